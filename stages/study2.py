@@ -58,7 +58,7 @@ def run_measures(ch: Channels) -> dict[str, float]:
         "bumpstop_impacts": contact_episodes(f),
         "bumpstop_peak_n": float(f.max()),
         "bumpstop_impact_peaks_n": impact_peaks(f),
-        "bumpstop_impulse_ns": float(np.trapezoid(f, t)),
+        "bumpstop_impulse_ns": float(np.trapz(f, t)),
         "tyre_peak_n": float(tyre.max()),
         "tyre_min_n": float(tyre.min()),
         "tyre_airborne_s": float(np.count_nonzero(tyre <= 0.0) * dt),

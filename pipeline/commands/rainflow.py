@@ -8,9 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-from models.csv_table import csv_text, read_csv_table
+from models.csv_table import csv_text
 from models.errors import InputError
 from models.progress import say
+from models.signal_file import read_signal
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, histogram_edges, range_mean_histogram
 
@@ -34,30 +35,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="bins per axis of the range-mean histogram (default 32)")
 
 
-def _signal(spec: str) -> tuple[Path, np.ndarray]:
-    path, column = Path(spec), None
-    if not path.exists() and ":" in spec:
-        head, column = spec.rsplit(":", 1)
-        path = Path(head)
-    table = read_csv_table(path)
-    if column is None:
-        if len(table) != 1:
-            raise InputError(path, "column", "FILE.csv:COLUMN for a file with several columns "
-                             f"({', '.join(table)})")
-        column = next(iter(table))
-    if column not in table:
-        raise InputError(path, "column", f"one of {', '.join(table)}", column)
-    x = table[column]
-    if x.size < 2:
-        raise InputError(path, column, "at least two samples", x.size)
-    return path, x
-
-
 def run(args: argparse.Namespace) -> int:
     if args.bins < 1:
         raise InputError(None, "--bins", "a positive number of bins", args.bins)
     if args.signal is not None:
-        path, x = _signal(args.signal)
+        sig = read_signal(args.signal)
+        path, x = sig.path, sig.values
         if args.out.suffix.lower() != ".csv":
             raise InputError(args.out, "--out", "a .csv path for --signal")
         cyc = count_cycles(x, residue=args.residue)
