@@ -277,3 +277,23 @@ def test_interface_order_from_mesh_names_or_frame_option():
     assert interface_order(mesh) == ["pad", "root", "tip"]          # alphabetical
     with pytest.raises(InputError):
         interface_order(mesh, frame="hub")
+
+
+def test_one_interface_cantilever_every_solver_same_frequencies():
+    """A clamped cantilever (one interface, no static modes): every solver reduces it and gives
+    the same fixed-interface frequencies; the first two bending modes match Euler-Bernoulli
+    (f = (beta L)^2 / (2 pi L^2) sqrt(E I / (rho A)), beta L = 1.8751, Rao, Mechanical
+    Vibrations, table 8.4) about both axes."""
+    mesh = beam_mesh_artifact(LENGTH, WIDTH, HEIGHT, 12, 2, 2, element_type="tet10")
+    mesh = {k: v for k, v in mesh.items() if k != "interface.tip"}
+    mesh["interface_names"] = np.array(["root"])
+    solvers = ["superlu"] + (["pardiso", "auto"] if pardiso_available() else [])
+    hz = {s: reduce_body(mesh, STEEL, 4, solver=s) for s in solvers}
+    ref = hz["superlu"]
+    assert int(ref["n_static_modes"]) == 0 and ref["mode_basis"].shape[1] == 4
+    for s in solvers:
+        assert np.abs(hz[s]["fixed_interface_hz"] / ref["fixed_interface_hz"] - 1).max() < 1e-9
+    area = WIDTH * HEIGHT
+    for k, inertia in enumerate(sorted([WIDTH * HEIGHT**3 / 12, HEIGHT * WIDTH**3 / 12])):
+        f = 1.8751**2 / (2 * np.pi * LENGTH**2) * np.sqrt(STEEL.E * inertia / (STEEL.rho * area))
+        assert abs(ref["fixed_interface_hz"][k] / f - 1) < 0.03, (k, ref["fixed_interface_hz"], f)

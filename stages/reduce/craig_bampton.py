@@ -149,7 +149,9 @@ def hcb_modes(K: sp.csr_matrix, M: sp.csr_matrix, nodes: np.ndarray,
 
     factor = SPDFactor(Kii, solver)
     rhs = -np.asarray((Kib @ T_all).todense())
-    static_interior = factor.solve(rhs)
+    # one interface (a clamped cantilever): no static modes, and PARDISO refuses a solve with
+    # zero right-hand sides (error -1), so none is made
+    static_interior = factor.solve(rhs) if n_static else np.zeros((len(dof_i), 0))
 
     # ARPACK shift-invert at sigma = 0 through the same factor (Exudyn: eigsh(Kii, M=Mii,
     # sigma=0), which factorises Kii itself); seeded start vector: reproducible

@@ -56,6 +56,8 @@ class SPDFactor:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         b = np.asarray(b, dtype=float)
+        if b.ndim == 2 and b.shape[1] == 0:   # no right-hand side: PARDISO would fail (-1)
+            return np.zeros_like(b)
         if self.solver == "pardiso":
             return self._pardiso_solve(b)
         return self._lu.solve(b)
