@@ -13,51 +13,28 @@ paper's ideal kerb step). Time runs from the start of the event: the front axle 
 station the event is applied to) is at x = 0 at t = 0; a rear wheel of a vehicle driven over the
 whole event meets the road wheelbase / speed later.
 
-Other profile kinds register themselves in :data:`PROFILE_KINDS` from their own modules, imported
-at the end of this one.
+Other profile kinds register themselves in :data:`PROFILE_KINDS` (``models.road_profile``, which
+imports nothing of the road) from their own modules, imported at the end of this one.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numba
 import numpy as np
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
+# The profile type and the kinds' registry live below this module and the kinds' modules, so a
+# kind's module (models/road_random.py, ...) imports them from there and no import runs in a circle.
+from models.road_profile import (PROFILE_KINDS, ProfileBuilder, SampledProfile,  # noqa: F401
+                                 check_profile, profile_kind)
 
 EVENTS_DIR = PACKAGE_DATA / "events"
 STATIONS = ("fl", "fr", "rl", "rr")
 TYRE_MODES = ("disc", "point")
-
-
-@dataclass(frozen=True)
-class SampledProfile:
-    """A road profile: ``x`` (n,) m non-decreasing; ``z`` (n,) or (2, n) m (left, right)."""
-
-    x: np.ndarray
-    z: np.ndarray
-
-    def track(self, side: str) -> np.ndarray:
-        """Heights under the ``"left"`` or ``"right"`` wheels (m)."""
-        if self.z.ndim == 1:
-            return self.z
-        return self.z[0 if side == "left" else 1]
-
-
-ProfileBuilder = Callable[[Params, int], SampledProfile]
-PROFILE_KINDS: dict[str, ProfileBuilder] = {}
-
-
-def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
-    """Register a profile builder under ``name`` (the ``kind`` of an event's [profile] table)."""
-    def register(builder: ProfileBuilder) -> ProfileBuilder:
-        PROFILE_KINDS[name] = builder
-        return builder
-    return register
 
 
 def _grid(p: Params) -> np.ndarray:
@@ -109,17 +86,6 @@ def sampled_profile(p: Params, seed: int) -> SampledProfile:
     x = np.atleast_1d(p.quantity("x", "m"))
     z = np.asarray(p.quantity("z", "m"))
     return check_profile(SampledProfile(x, z), p.file, p.prefix)
-
-
-def check_profile(profile: SampledProfile, file: str | Path, prefix: str) -> SampledProfile:
-    """Refuse a profile whose shapes or abscissae are unusable (InputError naming the field)."""
-    x, z = profile.x, profile.z
-    if x.ndim != 1 or len(x) < 2 or np.any(np.diff(x) < 0):
-        raise InputError(file, f"{prefix}.x", "at least two non-decreasing abscissae")
-    if not (z.shape == x.shape or z.shape == (2, len(x))):
-        raise InputError(file, f"{prefix}.z", f"{len(x)} heights or two tracks of {len(x)}",
-                         f"shape {z.shape}")
-    return profile
 
 
 # -- the rolling disc -------------------------------------------------------------------------
@@ -296,5 +262,6 @@ def station_roads(event: Event, stations: tuple[str, ...], apply_at: str, radius
     return roads
 
 
-# Other profile kinds register themselves on import (one line each):
+# Other profile kinds register themselves on import (one line each); their modules import
+# SampledProfile and profile_kind from models.road_profile, never from this module.
 from models import road_random  # noqa: E402,F401  (kinds "iso8608", "pave")

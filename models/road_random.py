@@ -43,7 +43,7 @@ from scipy.special import gamma, kv
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
-from models.road import SampledProfile, profile_kind
+from models.road_profile import SampledProfile, profile_kind
 
 ISO8608_TABLE = PACKAGE_DATA / "iso8608.toml"
 

@@ -1,0 +1,53 @@
+"""A road profile and the registry of profile kinds (the ``kind`` of an event's [profile] table).
+
+The bottom of the road models: :mod:`models.road` (events, the tyre's envelope) and every module
+that adds a profile kind (:mod:`models.road_random`, ...) import from here, so the kinds' modules
+never import :mod:`models.road`, which imports them to register their kinds.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from models.errors import InputError
+from models.params import Params
+
+
+@dataclass(frozen=True)
+class SampledProfile:
+    """A road profile: ``x`` (n,) m non-decreasing; ``z`` (n,) or (2, n) m (left, right)."""
+
+    x: np.ndarray
+    z: np.ndarray
+
+    def track(self, side: str) -> np.ndarray:
+        """Heights under the ``"left"`` or ``"right"`` wheels (m)."""
+        if self.z.ndim == 1:
+            return self.z
+        return self.z[0 if side == "left" else 1]
+
+
+ProfileBuilder = Callable[[Params, int], SampledProfile]
+PROFILE_KINDS: dict[str, ProfileBuilder] = {}
+
+
+def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
+    """Register a profile builder under ``name`` (the ``kind`` of an event's [profile] table)."""
+    def register(builder: ProfileBuilder) -> ProfileBuilder:
+        PROFILE_KINDS[name] = builder
+        return builder
+    return register
+
+
+def check_profile(profile: SampledProfile, file: str | Path, prefix: str) -> SampledProfile:
+    """Refuse a profile whose shapes or abscissae are unusable (InputError naming the field)."""
+    x, z = profile.x, profile.z
+    if x.ndim != 1 or len(x) < 2 or np.any(np.diff(x) < 0):
+        raise InputError(file, f"{prefix}.x", "at least two non-decreasing abscissae")
+    if not (z.shape == x.shape or z.shape == (2, len(x))):
+        raise InputError(file, f"{prefix}.z", f"{len(x)} heights or two tracks of {len(x)}",
+                         f"shape {z.shape}")
+    return profile
