@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from stages.mesh_import import _meshio
+import stages.mesh_import._meshio as _meshio
 from stages.mesh_import.raw import VolumeMesh, from_meshio
 
 

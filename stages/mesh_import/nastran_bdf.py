@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from models.errors import InputError
-from stages.mesh_import import _meshio
+import stages.mesh_import._meshio as _meshio
 from stages.mesh_import.raw import VolumeMesh, from_meshio
 
 

@@ -5,7 +5,10 @@ from pathlib import Path
 from typing import Callable
 
 from models.errors import InputError
-from stages.mesh_import import abaqus_inp, gmsh_msh, nastran_bdf, vtk_xml
+import stages.mesh_import.abaqus_inp as abaqus_inp
+import stages.mesh_import.gmsh_msh as gmsh_msh
+import stages.mesh_import.nastran_bdf as nastran_bdf
+import stages.mesh_import.vtk_xml as vtk_xml
 from stages.mesh_import.raw import VolumeMesh
 
 READERS: dict[str, Callable[[Path], VolumeMesh]] = {

@@ -14,7 +14,9 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import Params
-from stages.mesh_import import quality, selectors, topology
+import stages.mesh_import.quality as quality
+import stages.mesh_import.selectors as selectors
+import stages.mesh_import.topology as topology
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.units import length_scale
 

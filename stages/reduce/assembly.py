@@ -21,7 +21,7 @@ import scipy.sparse as sp
 
 from models.errors import InputError
 from models.progress import bar
-from stages.reduce import elements as el
+import stages.reduce.elements as el
 
 _CHUNK_ENTRIES = 8_000_000  # element-matrix entries per chunk (a few 100 MB of work arrays)
 

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from models.progress import bar
-from stages.reduce import elements as el
+import stages.reduce.elements as el
 from stages.reduce.assembly import Material, physical_gradients
 
 _CHUNK_VALUES = 20_000_000  # floats of gradient data per element chunk (about 160 MB)

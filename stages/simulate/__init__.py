@@ -1,33 +1,17 @@
 """Simulate one load case (vehicle, model, event, station): the contract channels.
 
 One entry, :func:`simulate`, dispatches on the vehicle file's ``kind``. Each kind's module
-registers its simulator with :func:`simulator` and is imported at the end of this file (one line
-per kind): ``simple`` is the saloon's QVM/FVM (study 1).
+registers its simulator with :func:`stages.simulate.registry.simulator` (never importing this
+package) and is imported at the end of this file (one line per kind): ``simple`` is the saloon's
+QVM/FVM (study 1).
 """
 from __future__ import annotations
-
-from typing import Callable, Protocol
 
 import numpy as np
 
 from models.params import Params
 from models.road import Event
-
-
-class Simulator(Protocol):
-    def __call__(self, vehicle: Params, model: str, event: Event,
-                 **options: object) -> dict[str, np.ndarray]: ...
-
-
-SIMULATORS: dict[str, Simulator] = {}
-
-
-def simulator(kind: str) -> Callable[[Simulator], Simulator]:
-    """Register the simulator of vehicle files whose ``kind`` is ``kind``."""
-    def register(fn: Simulator) -> Simulator:
-        SIMULATORS[kind] = fn
-        return fn
-    return register
+from stages.simulate.registry import SIMULATORS, Simulator, simulator  # noqa: F401
 
 
 def simulate(vehicle: Params, model: str, event: Event, **options: object) -> dict[str, np.ndarray]:

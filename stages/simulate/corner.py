@@ -19,7 +19,7 @@ from models.flexible_body import csr_from_arrays
 from models.mpv_vehicle import MODELS, build, solve
 from models.params import Params
 from models.road import Event, RoadGate, station_roads
-from stages.simulate import simulator
+from stages.simulate.registry import simulator
 from stages.simulate.simple import load_case_settings
 
 ARMS = ("flexible", "rigid")

@@ -9,7 +9,7 @@ from models.params import Params
 from models.qvm import build_qvm, qvm_station
 from models.road import STATIONS, Event, RoadGate, station_roads
 from models.solve import run
-from stages.simulate import simulator
+from stages.simulate.registry import simulator
 
 BUILDERS = {"qvm": build_qvm, "fvm": build_fvm}
 
