@@ -1,0 +1,181 @@
+"""The static stage: the flex body's full FE model under loads at its interfaces.
+
+``solve_static(flex, fixed, loads)`` takes the flex artifact's arrays (its stored stiffness
+matrix, its RBE2 interfaces with their weights and reference points) and returns the nodal
+displacement, stress and von Mises stress of the linear static solution with the ``fixed``
+interfaces clamped and a force and moment at each loaded interface's reference point
+(``interface_centre.<name>``). Every interface stays rigid (RBE2, as in the flexible body the
+simulation uses); an interface neither fixed nor loaded moves freely as a rigid patch.
+
+The RBE2 constraints are eliminated by master-slave substitution: u = P x with x = (the free
+interior DoFs, 6 rigid coordinates per free interface), P = [I; T_b] and T_b = [I, skew(x - c)]
+per interface node (Exudyn's RBE2 columns, :mod:`stages.reduce.craig_bampton`); then
+(P^T K P) x = P^T f, solved with one sparse Cholesky (PARDISO, else SuperLU). The rigid
+coordinates' last three are MINUS the small rotations (the sign of skew(x - c) r = r' x (x - c)
+with r' = -r), so a moment M enters as -M and the rotation reported is -r.
+
+Unit-load stress maps (one load case per column of ``loads``) are what quasi-static durability
+superposes: :func:`solve_static` takes several load cases at once and factorises once.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from models.errors import InputError
+from models.flexible_body import csr_from_arrays, interface_names
+# The FE kernels this stage shares with reduce (RBE2 columns, one SPD factorisation, nodal
+# stress recovery of a displacement field): one implementation each, in the reduce room, until
+# the stages' shared element module exists.
+from stages.reduce.assembly import Material
+from stages.reduce.craig_bampton import Interface, rigid_mapping
+from stages.reduce.factor import SPDFactor
+from stages.reduce.stress_modes import stress_modes, von_mises
+
+STRESS_ORDER = ("xx", "yy", "zz", "yz", "xz", "xy")
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """One or more load cases: displacement (c, n, 3) m, stress (c, n, 6) Pa (xx yy zz yz xz
+    xy), von Mises (c, n) Pa, each interface's rigid motion (c, 6: translation m, rotation rad)
+    and each fixed interface's reaction (c, 6: force N, moment N m about its reference point,
+    exerted ON the body)."""
+
+    displacement: np.ndarray
+    stress: np.ndarray
+    von_mises: np.ndarray
+    interface_motion: dict[str, np.ndarray]
+    reaction: dict[str, np.ndarray]
+
+
+def _interfaces(flex: Mapping[str, np.ndarray]) -> dict[str, Interface]:
+    return {n: Interface(n, np.asarray(flex[f"interface.{n}"], np.int64),
+                         np.asarray(flex[f"interface_weight.{n}"], float),
+                         np.asarray(flex[f"interface_centre.{n}"], float))
+            for n in interface_names(flex)}
+
+
+def _dofs(ids: np.ndarray) -> np.ndarray:
+    return (3 * np.asarray(ids, np.int64)[:, None] + np.arange(3)).ravel()
+
+
+def material_of(flex: Mapping[str, np.ndarray]) -> Material:
+    return Material(E=float(flex["material.E"]), nu=float(flex["material.nu"]),
+                    rho=float(flex["material.rho"]))
+
+
+def solve_static(flex: Mapping[str, np.ndarray], fixed: Sequence[str],
+                 loads: Sequence[Mapping[str, np.ndarray]], solver: str = "auto") -> StaticResult:
+    """Linear static solutions of the flex body's FE model (see the module doc).
+
+    flex: the flex artifact's arrays (``durability reduce``). fixed: names of the clamped
+    interfaces (at least one, so that the body cannot move rigidly). loads: one mapping per load
+    case, interface name -> (6,) force (N) and moment (N m) about the interface's reference
+    point, in the body's axes (a (3,) force means no moment). Returns a :class:`StaticResult`.
+    """
+    names = interface_names(flex)
+    ifaces = _interfaces(flex)
+    for n in fixed:
+        if n not in ifaces:
+            raise InputError(None, "--fix", f"an interface of the flex body, one of {names}", n)
+    if not fixed:
+        raise InputError(None, "--fix", "at least one clamped interface (else the body is free)")
+    cases = []
+    for case in loads:
+        vec = {}
+        for n, v in case.items():
+            if n not in ifaces:
+                raise InputError(None, "--load", f"an interface of the flex body, one of "
+                                 f"{names}", n)
+            if n in fixed:
+                raise InputError(None, "--load", "a load on an interface that is not clamped", n)
+            v = np.asarray(v, float).ravel()
+            if v.size == 3:
+                v = np.concatenate([v, np.zeros(3)])
+            if v.size != 6 or not np.all(np.isfinite(v)):
+                raise InputError(None, "--load", "finite FX,FY,FZ[,MX,MY,MZ]", v.tolist())
+            vec[n] = v
+        cases.append(vec)
+    nodes = np.asarray(flex["nodes"], float)
+    n_dof = 3 * len(nodes)
+    K = csr_from_arrays(flex, "stiffness_matrix", n_dof)
+
+    on_interface = np.zeros(n_dof, bool)
+    for i in ifaces.values():
+        on_interface[_dofs(i.nodes)] = True
+    interior = np.flatnonzero(~on_interface)
+    free = [n for n in names if n not in fixed]
+    # P: rows = all DoFs; columns = interior DoFs, then 6 per free interface
+    rows, cols, vals = [interior], [np.arange(len(interior))], [np.ones(len(interior))]
+    col0 = len(interior)
+    for k, n in enumerate(free):
+        T = rigid_mapping(nodes, ifaces[n])                      # (3 m, 6)
+        d = _dofs(ifaces[n].nodes)
+        rows.append(np.repeat(d, 6))
+        cols.append(np.tile(col0 + 6 * k + np.arange(6), len(d)))
+        vals.append(T.ravel())
+    P = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n_dof, col0 + 6 * len(free)))
+    Kr = (P.T @ K @ P).tocsr()
+    rhs = np.zeros((Kr.shape[0], len(cases)))
+    for c, case in enumerate(cases):
+        for k, n in enumerate(free):
+            if n in case:
+                f = case[n]
+                rhs[col0 + 6 * k: col0 + 6 * k + 3, c] = f[:3]
+                rhs[col0 + 6 * k + 3: col0 + 6 * k + 6, c] = -f[3:]   # see the module doc
+    factor = SPDFactor(Kr, solver)
+    x = factor.solve(rhs).reshape(Kr.shape[0], len(cases))
+    factor.release()
+    u = P @ x                                                       # (3n, cases)
+
+    motion = {}
+    for k, n in enumerate(free):
+        r = x[col0 + 6 * k: col0 + 6 * k + 6].T.copy()
+        r[:, 3:] *= -1.0
+        motion[n] = r
+    for n in fixed:
+        motion[n] = np.zeros((len(cases), 6))
+    # reactions: the nodal forces K u on each clamped interface, reduced to its reference point
+    f_int = K @ u
+    reaction = {}
+    for n in fixed:
+        i = ifaces[n]
+        # (K u)_i at a clamped node is the force the support exerts on the body there
+        fn = f_int[_dofs(i.nodes)].reshape(len(i.nodes), 3, -1).transpose(0, 2, 1)  # (k, c, 3)
+        arm = nodes[i.nodes] - i.centre
+        F = fn.sum(axis=0)
+        M = np.cross(arm[:, None, :], fn).sum(axis=0)
+        reaction[n] = np.hstack([F, M])
+    etype = str(flex["element_type"])
+    S = stress_modes(nodes, np.asarray(flex["elements"], np.int64), etype, material_of(flex), u)
+    stress = np.moveaxis(S, 2, 0)                                   # (cases, n, 6)
+    return StaticResult(displacement=u.T.reshape(len(cases), len(nodes), 3), stress=stress,
+                        von_mises=von_mises(stress, axis=-1), interface_motion=motion,
+                        reaction=reaction)
+
+
+def parse_load(text: str) -> tuple[str, np.ndarray]:
+    """``NAME:FX,FY,FZ[,MX,MY,MZ]`` (N, N m) -> (name, (6,) vector)."""
+    name, sep, values = text.partition(":")
+    try:
+        v = np.array([float(s) for s in values.split(",")]) if sep else np.array([])
+    except ValueError:
+        v = np.array([])
+    if not name or v.size not in (3, 6) or not np.all(np.isfinite(v)):
+        raise InputError(None, "--load", "NAME:FX,FY,FZ[,MX,MY,MZ] with finite numbers (N, N m)",
+                         text)
+    return name, np.concatenate([v, np.zeros(6 - v.size)])
+
+
+def interface_stiffness(flex: Mapping[str, np.ndarray], fixed: Sequence[str], name: str,
+                        direction: np.ndarray, solver: str = "auto") -> float:
+    """Stiffness (N/m) of interface ``name``'s reference point along the unit ``direction``
+    with the ``fixed`` interfaces clamped: 1 N along it, over the displacement along it."""
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    res = solve_static(flex, fixed, [{name: np.concatenate([d, np.zeros(3)])}], solver)
+    return float(1.0 / (res.interface_motion[name][0, :3] @ d))
