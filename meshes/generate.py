@@ -13,6 +13,7 @@ from meshes.arm import build_arm, interface_surfaces
 from meshes.fillets import SKIPPED_SEAMS
 from meshes.rigid_parts import write_rigid_parts
 from models.params import Params
+from models import schemas
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -30,7 +31,8 @@ INTERFACE_ORDER = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount"
 def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None) -> dict:
     import gmsh
 
-    vehicle, arm = Params.load(VEHICLE), Params.load(ARM_PARAMS)
+    vehicle = Params.load(VEHICLE, schemas.VEHICLE)
+    arm = Params.load(ARM_PARAMS, schemas.LOWER_ARM_GEOMETRY)
     h = size if size is not None else arm.quantity("mesh.size", "m", positive=True)
     gmsh.initialize(["-noenv"], readConfigFiles=False)
     try:
@@ -165,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
     _report_arm(props, HERE / "lower_arm.msh")
     steel = Params.load(ROOT / "models" / "materials.toml").quantity("steel.rho", "kg/m^3",
                                                                       positive=True)
-    rigid = write_rigid_parts(HERE, Params.load(VEHICLE), Params.load(RIGID_PARAMS), steel)
+    rigid = write_rigid_parts(HERE, Params.load(VEHICLE, schemas.VEHICLE),
+                              Params.load(RIGID_PARAMS, schemas.RIGID_PARTS_GEOMETRY), steel)
     write_parts_file(PARTS, rigid, props["volume"])
     for name, r in rigid.items():
         print(f"{name}: density {r['density']:.6g} kg/m^3 {r.get('sized', '')}")

@@ -171,7 +171,8 @@ class Event:
                 known = ", ".join(sorted(f.stem for f in EVENTS_DIR.glob("*.toml")))
                 raise InputError(None, "--event", f"one of {known} or a .toml file",
                                  str(name_or_path))
-        p = Params.load(path)
+        from models.schemas import EVENT
+        p = Params.load(path, EVENT)
         prof = p.section("profile")
         kind = prof.text("kind", choices=tuple(sorted(PROFILE_KINDS)))
         profile = check_profile(PROFILE_KINDS[kind](prof, seed), path, "profile")

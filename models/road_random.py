@@ -64,7 +64,8 @@ class Iso8608Class:
 
 def iso8608_class(name: str, table: str | Path = ISO8608_TABLE) -> Iso8608Class:
     """The class ``name`` (A to H) from the ISO 8608 table file."""
-    params = Params.load(table)
+    from models.schemas import ISO8608
+    params = Params.load(table, ISO8608)
     classes = params.section("classes")
     if not classes.has(name):
         raise InputError(table, "classes", f"one of the classes {', '.join(classes.keys())}", name)

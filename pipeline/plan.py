@@ -18,6 +18,8 @@ from pathlib import Path
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
+from models.schemas import RUN
+from pipeline.options_check import check_run_options
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code
 from pipeline.corner_inputs import PARTS_FILE, RIGID_PARTS
 from stages import study1, study2
@@ -61,7 +63,7 @@ def _path(p: Params, field: str, root: Path) -> Path:
 
 def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunConfig:
     """Read a run file; its events are the mission's (``[events.<name>]`` tables)."""
-    p = Params.load(path)
+    p = Params.load(path, RUN)
     raw = tomllib.loads(Path(path).read_text())     # lists and option tables (Params checked it)
     models = raw.get("models")
     if not isinstance(models, list) or not models or not all(isinstance(m, str) for m in models):
@@ -81,6 +83,7 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
         table = raw.get(stage, {}).get("options", {}) if isinstance(raw.get(stage), dict) else {}
         if not isinstance(table, dict):
             raise InputError(p.file, f"{stage}.options", "a table of command options")
+        check_run_options(p.file, {stage: table})     # every option, before the first step
         options[stage] = {k: str(v) for k, v in table.items()}
     vehicle = p.text("vehicle")
     vehicle_file = PACKAGE_DATA / f"{vehicle}.toml"

@@ -18,6 +18,7 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import Params
+from models.schemas import PARTS
 from models.progress import say
 from pipeline.artifacts import provenance, write_npz
 from stages.mesh_import import prepare, read_volume, rigid_part, tetralise_stl
@@ -53,7 +54,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _part(args: argparse.Namespace) -> Params | None:
     if args.part is None:
         return None
-    parts = Params.load(args.parts)
+    parts = Params.load(args.parts, PARTS)
     if not parts.has(args.part):
         raise InputError(args.parts, args.part, f"a part table, one of {parts.keys()}")
     return parts.section(args.part)

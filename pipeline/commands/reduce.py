@@ -13,6 +13,7 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
+from models.schemas import MATERIALS
 from models.progress import say
 from pipeline.artifacts import atomic_path, provenance, read_npz, write_npz
 from stages.reduce import reduce_body
@@ -43,7 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def load_material(path: Path, name: str) -> Material:
     """E, nu, rho of ``[name]`` in the materials file (unknown name -> InputError)."""
-    params = Params.load(path)
+    params = Params.load(path, MATERIALS)
     if not params.has(name):
         raise InputError(path, name, f"a material table, one of {params.keys()}")
     sec = params.section(name)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
+from models.schemas import VEHICLE
 from models.progress import say
 from models.road import Event
 from pipeline.artifacts import provenance, write_npz
@@ -54,7 +55,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     vpath = vehicle_file(args.vehicle)
-    vehicle = Params.load(vpath)
+    vehicle = Params.load(vpath, VEHICLE)
     event = Event.load(args.event, seed=args.seed)
     if args.out.suffix != ".npz":
         raise InputError(None, "--out", "a path ending in .npz", str(args.out))

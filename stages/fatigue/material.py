@@ -40,6 +40,8 @@ class FatigueMaterial:
 
 def load_material(materials: Params, name: str) -> FatigueMaterial:
     """The fatigue data of material ``name``; an unknown name or a missing field is an InputError."""
+    from models.schemas import MATERIALS
+    materials.check(MATERIALS)
     names = [n for n, _ in materials.sections()]
     if name not in names:
         raise InputError(materials.file, "material", f"one of {', '.join(names)}", name)

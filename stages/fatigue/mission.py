@@ -42,6 +42,8 @@ class Mission:
 
 
 def load_mission(p: Params, name: str) -> Mission:
+    from models.schemas import MISSION
+    p.check(MISSION)
     if not p.has("events"):
         raise InputError(p.file, "events", "a table of events")
     events = {}
