@@ -96,6 +96,8 @@ def write_format(path: Path, nodes, elements, kind, root):
         while rest:
             row, rest = rest[:8], rest[8:]
             lines.append("+       " + "".join(f"{f:<8}" for f in row) + ("+" if rest else ""))
+        # the spider's independent grid: a GRID of its own at the face's centre
+        lines.append(f"GRID,{len(nodes) + 1},,0.,0.1,0.05")
         text = path.read_text().replace("ENDDATA", "\n".join(lines) + "\nENDDATA")
         path.write_text(text)
     elif suffix == ".vtu":

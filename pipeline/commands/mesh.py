@@ -2,7 +2,7 @@
 
 (contract) ``durability mesh --input FILE [--units m|mm] --out MESH.npz``
 
-A volume mesh (.msh, .inp, .bdf/.nas, .vtu, .vtk; Tet4 or Tet10) becomes an FE part with its
+A volume mesh (.msh, .inp, .bdf/.nas/.dat (also gzipped), .vtu, .vtk; Tet4 or Tet10) becomes an FE part with its
 surface and interface node sets; a surface STL becomes a rigid part (mass properties for the
 density of ``--part`` in the parts file, or ``--density``), or with ``--flexible`` an FE part
 tetrahedralised by gmsh. Interfaces come from the file's named sets and the part's geometric
@@ -95,6 +95,11 @@ def run(args: argparse.Namespace) -> int:
     say(f"mesh: {summary['element_type']} {summary['nodes']} nodes, {summary['elements']} "
         f"elements, volume {float(arrays['volume']) * 1e6:.1f} cm^3{scale_note}{flip_note}; "
         f"interfaces (nodes): {sets or 'none'} -> {args.out}")
+    for warning in summary["warnings"]:
+        say(f"mesh: warning: {args.input.name}: {warning}")
+    if "material.E" in arrays:
+        say(f"mesh: the file's material: E {float(arrays['material.E']) / 1e9:.4g} GPa, nu "
+            f"{float(arrays['material.nu']):.4g}, rho {float(arrays['material.rho']):.5g} kg/m^3")
     slivers = int(np.sum(shape_quality(arrays["nodes"], arrays["elements"]) < SLIVER_QUALITY))
     if slivers:
         say(f"mesh: warning: {slivers} elements of shape quality below {SLIVER_QUALITY} "

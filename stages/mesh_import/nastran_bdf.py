@@ -1,84 +1,208 @@
-"""Nastran bulk data (.bdf, .nas): CTETRA (4 or 10 grids); interfaces are RBE2 spiders.
+"""Nastran decks (.bdf, .nas, .dat; gzip-compressed as .bdf.gz etc.) through pyNastran.
 
-meshio reads the GRID and CTETRA cards and skips the rigid elements, so the RBE2 cards are read
-here: ``RBE2 EID GN CM GM1 GM2 ...`` (fields of 8 characters, or free field separated by commas,
-with continuation lines), and each spider's dependent grids GMi become the node set
-``rbe2_<EID>``. The independent grid GN carries no element and is dropped with the other unused
-nodes; the interface's RBE2 is rebuilt by the reduce stage on the dependent nodes.
+pyNastran (the field's reader, `pyNastran.bdf.bdf.BDF`) parses small, large and free field cards
+with their continuations; here the deck's structure is recognised (a full deck with executive
+and case control up to ``CEND``; a bulk-only deck, with or without ``BEGIN BULK``), and the
+model becomes a volume mesh:
+
+* ``GRID`` positions in the basic system, resolved through every ``CORD2R/CORD2C/CORD2S`` (and
+  ``CORD1*``) chain by pyNastran's ``get_xyz_in_coord_array(cid=0)``;
+* ``CTETRA`` with 4 or 10 grids (Nastran's order G1-G4, then the mid-side grids of edges 12, 23,
+  31, 14, 24, 34, the contract's = VTK's order); every other element card is refused, naming the
+  card and how many there are (the pipeline's FE stages are tetrahedral);
+* every ``RBE2`` spider (independent grid GN, dependent grids GMi) and ``RBE3`` spider (reference
+  grid REFGRID, weighted grids Gij) an interface ``rbe2_<EID>`` / ``rbe3_<EID>``, its node set the
+  spider's grids on the part, its point (GN or REFGRID, basic system) kept as the interface point;
+  a comment line ``$ interface: NAME`` right above the card names it instead;
+* the ``MAT1`` the tetrahedra's ``PSOLID`` names: E, nu, rho (deck units; converted to SI by the
+  mesh stage with the length unit).
+
+MSC Nastran Quick Reference Guide (2021), Bulk Data entries GRID, CORD2R, CTETRA, RBE2, RBE3,
+MAT1, PSOLID.
 """
 from __future__ import annotations
 
+import contextlib
+import gzip
+import io
+import logging
+import re
 from pathlib import Path
 
 import numpy as np
 
 from models.errors import InputError
-import stages.mesh_import._meshio as _meshio
-from stages.mesh_import.raw import VolumeMesh, from_meshio
+from stages.mesh_import.raw import VolumeMesh
+
+NAME_COMMENT = re.compile(r"^\s*\$\s*interface\s*:\s*([A-Za-z0-9_.-]+)\s*$", re.I | re.M)
+CEND = re.compile(r"^\s*CEND\s*$", re.I | re.M)
+BEGIN_BULK = re.compile(r"^\s*BEGIN\s+(BULK|SUPER)\b.*$", re.I | re.M)
+# cards that describe the model but carry nothing the mesh artifact keeps (said, not refused)
+IGNORED_QUIETLY = {"ENDDATA", "GRID", "CTETRA", "RBE2", "RBE3", "MAT1", "PSOLID", "CORD2R",
+                   "CORD2C", "CORD2S", "CORD1R", "CORD1C", "CORD1S"}
+
+
+def deck_text(path: Path) -> str:
+    """The deck's text; a ``.gz`` file is decompressed transparently."""
+    try:
+        if path.suffix.lower() == ".gz":
+            with gzip.open(path, "rt", encoding="latin-1") as f:
+                return f.read()
+        return path.read_text(encoding="latin-1")
+    except (OSError, EOFError) as exc:
+        raise InputError(path, None, "a readable Nastran deck", str(exc).splitlines()[0]) from None
+
+
+def _quiet_log():
+    from cpylog import SimpleLogger
+
+    return SimpleLogger(level="critical")
+
+
+def _default_pid_is_eid(model) -> None:
+    """A blank CTETRA PID defaults to the EID (QRG, CTETRA; meshio writes it blank), where
+    pyNastran 1.4 requires the field."""
+    parse = model._card_parser_prepare["CTETRA"]
+
+    def ctetra(card, card_obj, comment=""):
+        if len(card_obj) > 2 and card_obj[2] in (None, ""):
+            card_obj[2] = card_obj[1]
+        return parse(card, card_obj, comment=comment)
+
+    model._card_parser_prepare["CTETRA"] = ctetra
+
+
+def load_model(path: Path):
+    """pyNastran's BDF model of the deck (not cross-referenced); failures -> InputError."""
+    from pyNastran.bdf.bdf import BDF
+
+    text = deck_text(path)
+    full_deck = CEND.search(text) is not None
+    if not full_deck:        # bulk data only: pyNastran's "punch" mode, after any BEGIN BULK
+        m = BEGIN_BULK.search(text)
+        if m is not None:
+            text = text[m.end():]
+    model = BDF(log=_quiet_log())
+    _default_pid_is_eid(model)
+    logging.getLogger("pyNastran").setLevel(logging.CRITICAL)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            model.read_bdf(io.StringIO(text), validate=False, xref=False,
+                           punch=not full_deck, read_includes=True)
+    except Exception as exc:   # pyNastran raises many kinds (SyntaxError, RuntimeError, ...)
+        detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise InputError(path, None, "a Nastran deck pyNastran can read", detail) from None
+    return model
+
+
+def _counts(cards) -> str:
+    kinds: dict[str, int] = {}
+    for c in cards:
+        kinds[c.type] = kinds.get(c.type, 0) + 1
+    return ", ".join(f"{k} {n}" for k, n in sorted(kinds.items()))
 
 
 def read(path: Path) -> VolumeMesh:
-    mesh = _meshio.read(path, "nastran", "Nastran bulk data")
-    index = {int(g): i for i, g in enumerate(mesh.points_id)}
-    sets = {}
-    for eid, grids in rbe2_spiders(path).items():
-        missing = [g for g in grids if g not in index]
-        if missing:
-            raise InputError(path, f"RBE2 {eid}", "dependent grids that are GRID points",
-                             f"unknown grid {missing[0]}")
-        sets[f"rbe2_{eid}"] = np.array([index[g] for g in grids], dtype=np.int64)
-    return from_meshio(mesh, path, extra_sets=sets)
+    """The deck's tetrahedra, spiders (interfaces with their points) and material (module doc)."""
+    path = Path(path)
+    model = load_model(path)
+    if not model.nodes:
+        raise InputError(path, "GRID", "GRID cards (the part's nodes)", "none")
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):   # pyNastran prints its diagnosis
+            nid_cp_cd, xyz, *_ = model.get_xyz_in_coord_array(cid=0, fdtype="float64",
+                                                               idtype="int64")
+    except Exception as exc:
+        raise InputError(path, "GRID/CORD", "grids in defined coordinate systems",
+                         str(exc).strip().splitlines()[0]) from None
+    grid_ids = np.asarray(nid_cp_cd[:, 0], dtype=np.int64)
+    order = np.argsort(grid_ids)
+    grid_ids, xyz = grid_ids[order], np.asarray(xyz, float)[order]
 
+    def index(ids, card: str) -> np.ndarray:
+        ids = np.asarray(ids, dtype=np.int64)
+        pos = np.clip(np.searchsorted(grid_ids, ids), 0, len(grid_ids) - 1)
+        bad = grid_ids[pos] != ids
+        if bad.any():
+            raise InputError(path, card, "grid ids of GRID cards", f"unknown grid {ids[bad][0]}")
+        return pos
 
-def _fields(line: str) -> list[str]:
-    if "," in line:
-        return [f.strip() for f in line.split(",")]
-    line = line.rstrip("\n")
-    return [line[i:i + 8].strip() for i in range(0, min(len(line), 72), 8)]
+    elements = list(model.elements.values())
+    other = [e for e in elements if e.type != "CTETRA"]
+    extra = list(model.masses.values()) + list(model.plotels.values())
+    if other or extra:
+        raise InputError(path, "elements", "CTETRA elements only (4 or 10 grids)",
+                         _counts(other + extra))
+    if not elements:
+        raise InputError(path, "CTETRA", "CTETRA elements (a tetrahedral volume mesh)", "none")
+    sizes = {len(e.nodes) for e in elements}
+    if len(sizes) > 1:
+        raise InputError(path, "CTETRA", "one element type (all 4-grid or all 10-grid)",
+                         f"{sum(len(e.nodes) == 4 for e in elements)} with 4 grids, "
+                         f"{sum(len(e.nodes) == 10 for e in elements)} with 10")
+    eids = [e.eid for e in elements]
+    ids = [e.node_ids for e in elements]
+    if any(g is None for row in ids for g in row):
+        eid = next(e for e, row in zip(eids, ids) if None in row)
+        raise InputError(path, f"CTETRA {eid}", "all 10 grids of a 10-grid CTETRA (no blank "
+                         "mid-side grid)", "a blank grid")
+    conn = index(np.array(ids, dtype=np.int64).ravel(), "CTETRA").reshape(len(ids), -1)
 
-
-def _cards(path: Path) -> list[list[str]]:
-    """The bulk data's cards as lists of fields, continuation lines joined."""
-    cards: list[list[str]] = []
-    in_bulk = False
-    for line in path.read_text(errors="replace").splitlines():
-        if not in_bulk:
-            in_bulk = line.strip().upper().startswith("BEGIN BULK")
-            continue
-        if not line.strip() or line.lstrip().startswith("$"):
-            continue
-        fields = _fields(line)
-        continuation = line[:1] in ("+", "*", ",") or (line[:1] == " " and fields[0] == "")
-        if continuation and cards:
-            cards[-1].extend(fields[1:])
+    sets: dict[str, np.ndarray] = {}
+    points: dict[str, np.ndarray] = {}
+    for eid, rigid in sorted(model.rigid_elements.items()):
+        if rigid.type == "RBE2":
+            point, spider = rigid.gn, list(rigid.Gmi)
+        elif rigid.type == "RBE3":
+            point = rigid.refgrid
+            spider = [g for group in rigid.Gijs for g in group]
         else:
-            cards.append(fields)
-    return cards
+            raise InputError(path, f"{rigid.type} {eid}", "RBE2 or RBE3 rigid elements",
+                             rigid.type)
+        named = NAME_COMMENT.search(rigid.comment or "")
+        name = named.group(1) if named else f"{rigid.type.lower()}_{eid}"
+        if name in sets:
+            raise InputError(path, f"{rigid.type} {eid}", "a unique interface name", name)
+        sets[name] = index(spider, f"{rigid.type} {eid}")
+        points[name] = xyz[index([point], f"{rigid.type} {eid}")[0]]
+
+    ignored = {k: n for k, n in model.card_count.items() if k not in IGNORED_QUIETLY}
+    warnings = ([f"cards not used by the mesh: " + ", ".join(f"{k} {n}" for k, n in
+                                                            sorted(ignored.items()))]
+                if ignored else [])
+    material, note = _material(model, elements, path)
+    if note:
+        warnings.append(note)
+    mesh = VolumeMesh(xyz, conn, sets)
+    mesh.interface_points = points
+    mesh.material = material
+    mesh.warnings = warnings
+    return mesh
 
 
-def rbe2_spiders(path: Path) -> dict[int, list[int]]:
-    """RBE2 element id -> its dependent grid ids (in the card's order)."""
-    spiders: dict[int, list[int]] = {}
-    for card in _cards(path):
-        if card[0].upper().rstrip("*") != "RBE2":
-            continue
-        try:
-            eid = int(card[1])
-            grids: list[int] = []
-            fields = [f for f in card[4:] if f and not f.startswith("+")]
-            k = 0
-            while k < len(fields):
-                f = fields[k]
-                if "." in f:          # ALPHA (thermal expansion) ends the list of grids
-                    break
-                if f.upper() == "THRU":
-                    grids.extend(range(grids[-1] + 1, int(fields[k + 1]) + 1))
-                    k += 2
-                    continue
-                grids.append(int(f))
-                k += 1
-        except (ValueError, IndexError):
-            raise InputError(path, "RBE2", "RBE2 EID GN CM GM1 GM2 ... (integer grid ids)",
-                             " ".join(card)) from None
-        spiders[eid] = grids
-    return spiders
+def _material(model, elements, path: Path) -> tuple[dict[str, float] | None, str | None]:
+    """E, nu, rho (deck units) of the one MAT1 the tetrahedra's PSOLIDs name, else None and why."""
+    pids = sorted({e.pid for e in elements})
+    mids = set()
+    for pid in pids:
+        prop = model.properties.get(pid)
+        if prop is None:
+            return None, (f"no PSOLID {pid} (the CTETRA's property): no material kept, give "
+                          "durability reduce --material")
+        if prop.type != "PSOLID":
+            raise InputError(path, f"PID {pid}", "a PSOLID for CTETRA", prop.type)
+        mids.add(prop.mid)
+    if len(mids) != 1:
+        return None, (f"{len(mids)} materials (MAT ids {sorted(mids)}): none kept, give "
+                      "durability reduce --material")
+    mid = mids.pop()
+    mat = model.materials.get(mid)
+    if mat is None or mat.type != "MAT1":
+        return None, (f"material {mid} is {'missing' if mat is None else mat.type}, not MAT1: "
+                      "none kept, give durability reduce --material")
+    values = {"E": mat.e, "nu": mat.nu, "rho": mat.rho}
+    for key, value in values.items():
+        if value is None or not np.isfinite(value) or value <= 0:
+            return None, (f"MAT1 {mid} has no {key}: material not kept, give durability "
+                          "reduce --material")
+    return {k: float(v) for k, v in values.items()}, None

@@ -53,6 +53,12 @@ _KEAST_L = np.vstack([np.full(4, 0.25), np.full((4, 4), 1.0 / 6.0) + np.eye(4) /
 _KEAST_W = np.array([-0.8, 0.45, 0.45, 0.45, 0.45]) / 6.0
 
 
+# the 4-point degree-2 rule (Zienkiewicz & Taylor vol. 1, table 6.4): where FE codes evaluate a
+# Tet10's stiffness and judge its Jacobian (a = 0.58541020, b = 0.13819660)
+_GAUSS4_L = np.full((4, 4), 0.1381966011250105) + np.eye(4) * (0.5854101966249685
+                                                             - 0.1381966011250105)
+
+
 def _det_j(nodes: np.ndarray, elements: np.ndarray, L: np.ndarray) -> np.ndarray:
     J = np.einsum("eai,pak->epik", nodes[elements], _tet10_gradients(L))   # (ne, q, 3, 3)
     return np.linalg.det(J)
@@ -61,6 +67,12 @@ def _det_j(nodes: np.ndarray, elements: np.ndarray, L: np.ndarray) -> np.ndarray
 def tet10_jacobians_at_nodes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     """det(dx/dxi) of each Tet10 at each of its ten nodes: (ne, 10); 6 V for a straight one."""
     return _det_j(nodes, elements, _NODES_L)
+
+
+def tet10_jacobians_at_integration_points(nodes: np.ndarray, elements: np.ndarray
+                                          ) -> np.ndarray:
+    """det(dx/dxi) of each Tet10 at the 4 points of the stiffness rule: (ne, 4)."""
+    return _det_j(nodes, elements, _GAUSS4_L)
 
 
 def tet10_volumes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:

@@ -23,6 +23,10 @@ class VolumeMesh:
     points: np.ndarray                      # (n, 3) float, file units
     elements: np.ndarray                    # (ne, 4|10) int, VTK order (as the reader gives)
     node_sets: dict[str, np.ndarray] = field(default_factory=dict)   # name -> point indices
+    # a spider's own point per interface (Nastran RBE2 GN / RBE3 REFGRID), file units
+    interface_points: dict[str, np.ndarray] = field(default_factory=dict)
+    material: dict[str, float] | None = None   # E, nu, rho of the file (its units), if it has one
+    warnings: list[str] = field(default_factory=list)   # what the reader only warns about
 
 
 def from_meshio(mesh, path: Path, extra_sets: dict[str, np.ndarray] | None = None) -> VolumeMesh:

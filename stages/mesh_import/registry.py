@@ -16,15 +16,21 @@ READERS: dict[str, Callable[[Path], VolumeMesh]] = {
     ".inp": abaqus_inp.read,     # Abaqus input deck
     ".bdf": nastran_bdf.read,    # Nastran bulk data
     ".nas": nastran_bdf.read,
+    ".dat": nastran_bdf.read,
     ".vtu": vtk_xml.read,        # VTK XML unstructured grid
     ".vtk": vtk_xml.read_legacy,  # VTK legacy
 }
+
+NASTRAN = (".bdf", ".nas", ".dat")   # read compressed too (gzip), by the Nastran reader
 
 
 def read_volume(path: str | Path) -> VolumeMesh:
     """Read a volume mesh with the reader its extension names (unknown extension: InputError)."""
     path = Path(path)
-    reader = READERS.get(path.suffix.lower())
+    suffix = path.suffix.lower()
+    if suffix == ".gz" and Path(path.stem).suffix.lower() in NASTRAN:   # lca.nas.gz
+        suffix = Path(path.stem).suffix.lower()
+    reader = READERS.get(suffix)
     if reader is None:
         raise InputError(path, "format", "a mesh file ending in " + ", ".join(sorted(READERS))
                          + " (or .stl for a surface)", path.suffix or "no extension")

@@ -2,7 +2,8 @@
 
 Checks (each refusal is an InputError naming the file and the field): units, no degenerate
 element, positive orientation (inside-out elements are flipped, which is lossless), Tet10
-mid-edge nodes in contract order and a positive Jacobian at every node of a curved Tet10, one
+mid-edge nodes in contract order and a positive Jacobian at every integration point of a curved
+Tet10 (at a node only: a warning), one
 connected body, a closed conforming surface, and every interface set non-empty.
 """
 from __future__ import annotations
@@ -17,6 +18,7 @@ from models.params import Params
 import stages.mesh_import.quality as quality
 import stages.mesh_import.selectors as selectors
 import stages.mesh_import.topology as topology
+from stages.mesh_import.file_material import material_si
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.units import length_scale
 
@@ -66,15 +68,22 @@ def prepare(raw: VolumeMesh, path: str | Path, units: str | None = None,
     flipped = vol < 0
     if flipped.any():   # node order inside out: swapping two corners (and mids) is lossless
         elements[flipped] = elements[flipped][:, quality.FLIP[elements.shape[1]]]
+    warnings = list(raw.warnings)
     if tet10:
-        det = quality.tet10_jacobians_at_nodes(nodes, elements)
+        # judged as FE codes judge an element: det J at its integration points (fatal there);
+        # det J <= 0 only at a node is a warning (the reduce stage straightens such elements)
+        det = quality.tet10_jacobians_at_integration_points(nodes, elements)
         bad = np.any(det <= 0, axis=1)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise InputError(path, f"elements[{i}]", "curved Tet10 elements with a positive "
-                             "Jacobian at every node (not inverted)",
+                             "Jacobian at every integration point (not inverted)",
                              f"{int(bad.sum())} inverted element(s), det J down to "
                              f"{det[bad].min():.3g}")
+        at_nodes = np.any(quality.tet10_jacobians_at_nodes(nodes, elements) <= 0, axis=1)
+        if at_nodes.any():
+            warnings.append(f"{int(at_nodes.sum())} curved Tet10 elements with det J <= 0 at a "
+                            "node (valid at their integration points; reduce straightens them)")
     volume = float(np.abs(vol).sum())
 
     n_bodies = topology.bodies(len(nodes), elements)
@@ -100,9 +109,15 @@ def prepare(raw: VolumeMesh, path: str | Path, units: str | None = None,
         "volume": np.array(volume), "interface_names": np.array(list(interfaces), dtype=str),
     }
     arrays.update({f"interface.{k}": v for k, v in interfaces.items()})
+    arrays.update({f"interface_point.{k}": np.asarray(p, float) * scale
+                   for k, p in raw.interface_points.items() if k in interfaces})
+    if raw.material is not None:
+        arrays.update({f"material.{k}": np.array(v) for k, v in
+                       material_si(raw.material, scale, path).items()})
     summary = {"nodes": len(nodes), "elements": len(elements), "element_type": kind,
                "flipped": int(flipped.sum()), "length_scale": scale,
-               "dropped_nodes": n_file - len(used), "surface_triangles": len(triangles)}
+               "dropped_nodes": n_file - len(used), "surface_triangles": len(triangles),
+               "warnings": warnings}
     return arrays, summary
 
 
