@@ -2,8 +2,9 @@
 
 Every command that reads a load history (``durability rainflow --signal``, ``durability damage
 --signal``) goes through :func:`read_signal`, so a new format is added here once. ``.csv``: a
-column by header name or 0-based index (:mod:`models.csv_table`). Further formats register a
-reader with :func:`signal_format`.
+column by header name or 0-based index (:mod:`models.csv_table`); ``.rsp``/``.rpc``/``.tim``
+(RPC-III): a channel by name or 1-based number (:mod:`models.rpc3_file`). Further formats
+register a reader with :func:`signal_format`.
 """
 from __future__ import annotations
 
@@ -79,3 +80,10 @@ def _read_csv(path: Path, channel: str | None) -> Signal:
     if channel not in table:
         raise InputError(path, "column", f"one of {', '.join(table)}", channel)
     return Signal(path, channel, table[channel])
+
+
+@signal_format(".rsp", ".rpc", ".tim")
+def _read_rpc3(path: Path, channel: str | None) -> Signal:
+    from models.rpc3_file import channel as pick, read_rpc3
+    c = pick(read_rpc3(path)[0], channel, path)
+    return Signal(path, c.name, c.values, c.dt, c.unit)

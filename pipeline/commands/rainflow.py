@@ -25,7 +25,8 @@ STRESS_KEYS = ("turning_points", "offsets", "channel_node", "channel_plane", "ma
 def add_arguments(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--stress", type=Path, help="stress artifact (build/stress/<...>.npz)")
-    src.add_argument("--signal", help="one channel: FILE.csv[:COLUMN] (column name or index)")
+    src.add_argument("--signal", help="one channel: FILE.csv[:COLUMN] (column name or index) "
+                     "or FILE.rsp:CHANNEL (RPC-III: name or 1-based number)")
     p.add_argument("--out", type=Path, required=True,
                    help="cycles artifact (.npz) for --stress, CYCLES.csv for --signal")
     p.add_argument("--residue", choices=RESIDUE_POLICIES, default="half",
