@@ -26,7 +26,9 @@ from models.progress import set_quiet  # noqa: E402
 from models.road import Event, RoadGate, station_roads  # noqa: E402
 from models.solve import settings  # noqa: E402
 from pipeline.artifacts import read_npz  # noqa: E402
-from pipeline.corner_inputs import rigid_part_artifacts, shipped_flex  # noqa: E402
+from models.corner_layout import RIGID_PARTS  # noqa: E402
+from pipeline.plan import Artifacts, default_plan, load_run  # noqa: E402
+from pipeline.runner import execute, steps_for  # noqa: E402
 from stages.simulate.corner import arm_model, rigid_parts  # noqa: E402
 from models.corner import DoubleWishboneCorner  # noqa: E402
 
@@ -66,11 +68,21 @@ def solve(arm, flex, parts, vehicle, profile=False):
     return wall, share
 
 
+def corner_artifacts(build: Path = ROOT / "build") -> tuple[Path, dict[str, Path]]:
+    """The default run's flex and rigid-part artifacts, brought up to date by the plan's steps."""
+    run = load_run()
+    a = Artifacts(build, run)
+    parts = {p: a.part_mesh(p) for p in RIGID_PARTS}
+    execute(steps_for(default_plan(run, build), [a.flex, *parts.values()]))
+    return a.flex, parts
+
+
 def main() -> int:
     set_quiet(True)
     vehicle = Params.load(ROOT / "models" / "mpv.toml")
-    flex = read_npz(shipped_flex(vehicle))
-    parts = {n: read_npz(p) for n, p in rigid_part_artifacts().items()}
+    flex_path, part_paths = corner_artifacts()
+    flex = read_npz(flex_path)
+    parts = {n: read_npz(p) for n, p in part_paths.items()}
     n_modes = flex["mode_basis"].shape[1]
     flexible, _ = solve("flexible", flex, parts, vehicle)
     print(f"FVM, flexible arm ({len(flex['nodes'])} nodes, {n_modes} modes), kerb 12 mm, "

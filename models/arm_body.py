@@ -20,7 +20,9 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadMassPropo
                                   MarkerSuperElementPosition, MarkerSuperElementRigid,
                                   NodeRigidBodyRxyz, ObjectRigidBody, SensorNode)
 
-INTERFACES = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad")
+from models.corner_layout import ARM_INTERFACES
+
+INTERFACES = ARM_INTERFACES
 _OUT = exu.OutputVariableType
 
 

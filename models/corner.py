@@ -29,6 +29,7 @@ from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBo
 from exudyn.rigidBodyUtilities import HomogeneousTransformation
 
 from models.arm_body import ArmHandles, ArmModel
+from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
 from models.params import Params
 from models.road import StationRoad
@@ -247,7 +248,7 @@ class DoubleWishboneCorner:
     @property
     def corner_mass(self) -> float:
         """Mass of every part of the corner (kg): hub, arms, tie rod."""
-        return sum(self.parts[k].mass for k in ("hub", "upper_arm", "tie_rod")) + self.arm.mass
+        return sum(self.parts[k].mass for k in RIGID_PARTS) + self.arm.mass
 
     def build(self, mbs: exu.MainSystem, chassis: Body, ground_point: int, road: StationRoad,
               body_share: float, gravity: float = G) -> CornerHandles:

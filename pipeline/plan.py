@@ -20,11 +20,12 @@ from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
 from pipeline.options_check import check_run_options
-from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code
-from pipeline.corner_inputs import PARTS_FILE, RIGID_PARTS
+from models.corner_layout import RIGID_PARTS
+from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
 from stages import study1, study2
 
 DEFAULT_RUN = PACKAGE_DATA / "runs" / "default.toml"
+PARTS_FILE = PROJECT_ROOT / "meshes" / "parts.toml"   # densities, interface selectors
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -197,7 +198,8 @@ def study1_steps(a: Artifacts) -> list[Step]:
     return steps
 
 
-def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...]) -> list[Step]:
+def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
+                 corner_args: tuple[str, ...]) -> list[Step]:
     """The paper's study 2: its events with a rigid arm too (the flexible-arm runs of its events
     are the durability chain's own, which must include them)."""
     missing = sorted(set(study2.EVENTS) - set(run.events))
@@ -211,8 +213,7 @@ def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...]) -> list
             steps.append(Step(
                 f"simulate {a.case(m, e)} (rigid arm)", "simulate",
                 ("--vehicle", run.vehicle, "--model", m, "--event", display_path(event),
-                 "--arm", "rigid", "--flex", display_path(a.flex),
-                 "--out", display_path(a.rigid_sim(m, e))),
+                 "--arm", "rigid", *corner_args, "--out", display_path(a.rigid_sim(m, e))),
                 (event, *corner), (a.rigid_sim(m, e),), "study2"))
     sims = [f(m, e) for f in (a.sim, a.rigid_sim) for m in study2.MODELS for e in study2.EVENTS]
     d = a.study2_dir
@@ -229,32 +230,39 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     """Every step of the run, in an order that respects their dependencies."""
     a = Artifacts(build, run)
     o = run.options
-    parts_file = PROJECT_ROOT / PARTS_FILE
+    parts_file = PARTS_FILE
     steps = study1_steps(a) + [
         Step("mesh", "mesh",
              ("--input", display_path(run.mesh_file), *_flags(o["mesh"]), "--part", run.part,
-              "--out", display_path(a.mesh)),
+              "--parts", display_path(parts_file), "--out", display_path(a.mesh)),
              (run.mesh_file, parts_file), (a.mesh,), "mesh"),
         Step("reduce", "reduce",
-             ("--mesh", display_path(a.mesh), *_flags(o["reduce"]),
-              "--render", display_path(a.flex_render), "--out", display_path(a.flex)),
-             (a.mesh, PACKAGE_DATA / "materials.toml"), (a.flex, a.flex_render), "reduce"),
+             ("--mesh", display_path(a.mesh), *_flags(o["reduce"]), "--out", display_path(a.flex)),
+             (a.mesh, PACKAGE_DATA / "materials.toml"), (a.flex,), "reduce"),
+        # the flex artifact's picture is the report's, so a report edit never reruns reduce
+        Step("render flex", "render",
+             ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
+             (a.flex,), (a.flex_render,), "report"),
     ]
     for part in RIGID_PARTS:
         stl = PROJECT_ROOT / "meshes" / f"{part}.stl"
         steps.append(Step(f"mesh {part}", "mesh",
                           ("--input", display_path(stl), "--part", part,
+                           "--parts", display_path(parts_file),
                            "--out", display_path(a.part_mesh(part))),
                           (stl, parts_file), (a.part_mesh(part),), "mesh"))
+    # every artifact the detailed corner reads is named on its command line (none built inside)
     corner = (run.vehicle_file, a.flex, *(a.part_mesh(p) for p in RIGID_PARTS))
+    corner_args = ("--flex", display_path(a.flex),
+                   *(x for p in RIGID_PARTS for x in ("--rigid", f"{p}={display_path(a.part_mesh(p))}")))
     for m in run.models:
         for e in run.events:
             steps.append(Step(
                 f"simulate {a.case(m, e)}", "simulate",
                 ("--vehicle", run.vehicle, "--model", m, "--event", display_path(run.event_file(e)),
-                 *_flags(o["simulate"]), "--flex", display_path(a.flex), "--out", display_path(a.sim(m, e))),
+                 *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
                 (run.event_file(e), *corner), (a.sim(m, e),), "simulate"))
-    steps += study2_steps(run, a, corner)
+    steps += study2_steps(run, a, corner, corner_args)
     for m in run.models:
         for e in run.events:
             steps.append(Step(
@@ -283,7 +291,7 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
         "report", "report",
         ("--run", display_path(run.file), "--build", display_path(build)),
         report_inputs(run, a), (a.report, a.summary), "report"))
-    return with_code(steps)
+    return with_options(with_code(steps), build)
 
 
 def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:

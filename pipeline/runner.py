@@ -11,14 +11,25 @@ what a stage is given, and both rerun only what is stale:
 a step is stale when its first output is missing or older than any of its inputs (Make's rule;
 every output is written atomically and the first output last, so its time stamp is the step's).
 
-A step's inputs are its data files, the artifacts it reads, and the project's own Python
-sources it imports (found by reading the command module's imports, transitively, inside
-the project only), so an edit of a stage's code reruns that stage and what follows it.
+A step's inputs are its data files, the artifacts it reads, the project's own Python sources
+it imports (found by reading the command module's imports, transitively, inside the project
+only), so an edit of a stage's code reruns that stage and what follows it, and its **options
+file**: ``<build>/.options/<target>.json``, the step's command line, rewritten only when it
+changes (:func:`write_options`, run by ``durability run`` and by ``--make-rules`` before
+anything is compared), so an edit of a stage's options in the run file reruns that stage and
+what follows it, and a build folder shared by two run files reruns what the other one changed.
+
+Every path and argument of a step must be one line of plain text (:func:`check_step`): a
+newline or a Make special character in a run-file value would end or change a rule.
 """
 from __future__ import annotations
 
 import ast
+import argparse
+import importlib
+import json
 import os
+import re
 import shlex
 import time
 from dataclasses import dataclass, field
@@ -44,6 +55,7 @@ class Step:
     outputs: tuple[Path, ...]
     stage: str = ""                      # the stage it belongs to, for timings ("simulate")
     code: tuple[Path, ...] = field(default=(), compare=False)
+    options: Path | None = None          # its options file (one of ``inputs``), see with_options
 
     @property
     def target(self) -> Path:
@@ -107,8 +119,80 @@ def with_code(steps: Sequence[Step]) -> list[Step]:
         if s.command not in cache:
             cache[s.command] = command_sources(s.command)
         out.append(Step(s.name, s.command, s.argv, s.inputs, s.outputs, s.stage,
-                        cache[s.command]))
+                        cache[s.command], s.options))
     return out
+
+
+OPTIONS_DIR = ".options"
+RUN_MARK = "run"                       # <build>/.options/run: the run file whose options are in place
+
+
+def with_options(steps: Sequence[Step], build: Path) -> list[Step]:
+    """The steps, each checked (:func:`check_step`) and with its options file as an input:
+    ``<build>/.options/<target below build>.json``. """
+    out = []
+    for s in steps:
+        check_step(s)
+        try:
+            rel = s.target.relative_to(build)
+        except ValueError:
+            rel = Path(s.target.name)
+        opt = build / OPTIONS_DIR / rel.with_name(rel.name + ".json")
+        out.append(Step(s.name, s.command, s.argv, (*s.inputs, opt), s.outputs, s.stage, s.code,
+                        opt))
+    return out
+
+
+def options_text(step: Step) -> str:
+    """What a step's options file holds: its command and arguments (JSON, one per line)."""
+    return json.dumps({"command": step.command, "argv": list(step.argv)}, indent=0) + "\n"
+
+
+def write_options(steps: Sequence[Step], build: Path | None = None,
+                  run_file: Path | None = None) -> int:
+    """Write each step's options file whose content differs (only those: an unchanged one keeps
+    its time stamp, so its step stays up to date), and ``<build>/.options/run`` naming the run
+    file (Make rereads its rules when another run file used the folder). Returns how many
+    options files changed."""
+    from pipeline.artifacts import write_bytes     # pipeline.artifacts imports nothing of ours
+    changed = 0
+    for s in steps:
+        if s.options is None:
+            continue
+        text = options_text(s)
+        try:
+            same = s.options.read_text() == text
+        except (FileNotFoundError, UnicodeDecodeError):
+            same = False
+        if not same:
+            write_bytes(s.options, text.encode())
+            changed += 1
+    if build is not None and run_file is not None:
+        mark = build / OPTIONS_DIR / RUN_MARK
+        text = str(Path(run_file).resolve()) + "\n"
+        if not mark.is_file() or mark.read_text() != text:
+            write_bytes(mark, text.encode())
+    return changed
+
+
+# One line of printable text without the characters that are special to Make in a rule's
+# target or prerequisite list (a path) or that could end a recipe line (an argument).
+_SAFE_PATH = re.compile(r"[A-Za-z0-9_.,+@=/-]+")
+_SAFE_ARG = re.compile(r"[^\x00-\x1f\x7f]*")
+
+
+def check_step(step: Step) -> None:
+    """Refuse a step whose paths Make cannot name or whose arguments could break a rule:
+    InputError naming the step (a run-file value with a newline, a path with a space)."""
+    for p in (*step.inputs, *step.outputs):
+        text = display_path(p)
+        if not _SAFE_PATH.fullmatch(text):
+            raise InputError(text, None, f"a path of letters, digits and _.,+@=/- only (step "
+                             f"'{step.name}': Make cannot name other paths safely)")
+    for a in step.argv:
+        if not _SAFE_ARG.fullmatch(a) or a.endswith("\\"):
+            raise InputError(None, f"step '{step.name}'", "option values of one line of printable "
+                             "text (no newline or control character, no trailing backslash)", a)
 
 
 def _mtime(path: Path) -> float | None:
@@ -130,6 +214,24 @@ def is_stale(step: Step) -> bool:
     return False
 
 
+def steps_for(steps: Sequence[Step], targets: Sequence[Path]) -> list[Step]:
+    """The steps (in plan order) that ``targets`` need: the steps writing them and, transitively,
+    those writing their inputs (what Make would visit for these goals)."""
+    writer = {o: s for s in steps for o in s.outputs}
+    need: set[str] = set()
+    todo = [writer[t] for t in targets if t in writer]
+    missing = [t for t in targets if t not in writer]
+    if missing:
+        raise InputError(missing[0], None, "an artifact the plan makes")
+    while todo:
+        s = todo.pop()
+        if s.name in need:
+            continue
+        need.add(s.name)
+        todo += [writer[p] for p in s.inputs if p in writer]
+    return [s for s in steps if s.name in need]
+
+
 @dataclass
 class StepResult:
     step: Step
@@ -144,14 +246,12 @@ def execute(steps: Sequence[Step], *, force: bool = False,
     A step whose input is neither present nor made by an earlier step is refused before
     anything runs, naming the file.
     """
-    from pipeline.cli import build_parser   # the CLI imports the commands, which import us
-
+    write_options(steps)
     made = {s.target for s in steps} | {o for s in steps for o in s.outputs}
     for s in steps:
         for p in s.inputs:
             if p not in made and not p.exists():
                 raise InputError(p, None, f"an existing input of step '{s.name}'")
-    parser = build_parser()
     results = []
     dirty: set[Path] = set()
     for i, s in enumerate(steps, 1):
@@ -159,8 +259,7 @@ def execute(steps: Sequence[Step], *, force: bool = False,
         t0 = time.perf_counter()
         if rerun:
             say(f"[{i}/{len(steps)}] {s.name}")
-            args = parser.parse_args([s.command, *s.argv])
-            code = int(args._run(args) or 0)
+            code = run_command(s.command, s.argv, s.name)
             if code != 0:
                 raise RuntimeError(f"step '{s.name}' exited with status {code}")
             dirty.update(s.outputs)
@@ -169,6 +268,23 @@ def execute(steps: Sequence[Step], *, force: bool = False,
         if on_step is not None:
             on_step(r)
     return results
+
+
+class _StepParser(argparse.ArgumentParser):
+    """A step's arguments come from the plan: a usage error is bad input (the run file's)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise InputError(None, self.prog, "arguments the command accepts", message)
+
+
+def run_command(command: str, argv: Sequence[str], name: str = "") -> int:
+    """Run ``durability <command> <argv>`` in this process: the command module's own parser
+    and ``run`` (the same code the CLI dispatches to)."""
+    module = importlib.import_module(f"pipeline.commands.{command}")
+    parser = _StepParser(prog=f"step '{name or command}'")
+    module.add_arguments(parser)
+    args = parser.parse_args(list(argv))
+    return int(module.run(args) or 0)
 
 
 def display_path(p: Path) -> str:
@@ -190,9 +306,14 @@ def make_rules(steps: Sequence[Step], *, rules_file: Path | None = None,
     is read from), so Make regenerates it when they change. Returns an includable makefile."""
     lines = ["# Generated by `durability run --make-rules` from the plan of `durability run`",
              "# (pipeline/runner.py): do not edit, edit the run file or the plan instead.", ""]
-    if rules_file is not None and rules_inputs:
-        lines += [f"{display_path(rules_file)}: {' '.join(display_path(p) for p in rules_inputs)}",
-                  ""]
+    options = [display_path(s.options) for s in steps if s.options is not None]
+    if rules_file is not None and (rules_inputs or options):
+        # a missing options file (or run mark) has an empty rule, so Make rewrites these rules,
+        # which writes it, instead of stopping at "no rule to make target"
+        own = [display_path(p) for p in rules_inputs]
+        lines += [f"{display_path(rules_file)}: {' '.join(own + options)}", "",
+                  " ".join(options + [display_path(p) for p in rules_inputs
+                                      if p.parent.name == OPTIONS_DIR]) + ":", ""]
     targets = []
     # A file a step writes besides its target is reached through that target.
     made_by = {o: s.target for s in steps for o in s.outputs}
@@ -207,4 +328,7 @@ def make_rules(steps: Sequence[Step], *, rules_file: Path | None = None,
         lines.append(f"\t{durability} {s.command} {args}")
         lines.append("")
     lines.append("DURABILITY_TARGETS := " + " ".join(targets))
+    for stage in dict.fromkeys(s.stage for s in steps if s.stage):   # `make <stage>`
+        lines.append(f"DURABILITY_TARGETS_{stage} := "
+                     + " ".join(display_path(s.target) for s in steps if s.stage == stage))
     return "\n".join(lines) + "\n"

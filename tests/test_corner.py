@@ -4,7 +4,7 @@ FE solve, the bump stop's and the tyre's contact laws, and bad parameter files.
 
 Most tests use a rigid arm and point-mass parts at the hardpoints (Table 2 masses): they isolate
 the corner's topology and elements. The flexible-arm test uses the shipped arm's flex artifact
-(built once into build/flex by the pipeline's own rule).
+(built once per session by the plan's own steps, in a temporary folder).
 """
 from __future__ import annotations
 
@@ -231,10 +231,16 @@ def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
 
 # -- the flexible arm against the full FE solve -------------------------------------------------
 @pytest.fixture(scope="module")
-def shipped_flex():
-    from pipeline.corner_inputs import shipped_flex as build_flex
+def shipped_flex(tmp_path_factory):
+    """The default run's flex artifact, built by its own plan steps in a folder of the test's."""
     from pipeline.artifacts import read_npz
-    return read_npz(build_flex(Params.load(MPV)))
+    from pipeline.plan import Artifacts, default_plan, load_run
+    from pipeline.runner import execute, steps_for
+    build = tmp_path_factory.mktemp("build")
+    run = load_run()
+    flex = Artifacts(build, run).flex
+    execute(steps_for(default_plan(run, build), [flex]))
+    return read_npz(flex)
 
 
 def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) -> np.ndarray:

@@ -112,3 +112,85 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
     _edit(tmp / "mission.toml")
     assert sorted(commands(make(tmp, run, "-n").stdout)) == sorted([
         "fatigue mpv-qvm.npz", "fatigue mpv-fvm.npz", "report report"])
+
+
+def make_goals(tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
+               ) -> subprocess.CompletedProcess:
+    cmd = ["make", "-C", str(PROJECT_ROOT), "--no-print-directory", f"BUILD={tmp / 'build'}",
+           f"RUN={run}", f"DUR={DUR}", "STAMP=", *flags, *goals]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+
+
+def _touch_all(tmp: Path, run: Path) -> None:
+    for d in ("mesh", "flex", "sim", "sim-rigid", "study1", "study2", "stress", "cycles",
+              "damage", "report"):
+        (tmp / "build" / d).mkdir(parents=True, exist_ok=True)     # touch makes no folders
+    touched = make(tmp, run, "-t")
+    assert touched.returncode == 0, touched.stderr
+    assert make(tmp, run, "-q").returncode == 0
+
+
+def test_stage_options_are_prerequisites_of_their_step(project):
+    """An edit of [reduce.options] reruns reduce and what reads the flex artifact, not the
+    meshes or study 1 (before, only the report reran, over the old artifacts)."""
+    tmp, run = project
+    _touch_all(tmp, run)
+    time.sleep(0.05)
+    run.write_text(re.sub(r"^modes = \d+", "modes = 4", run.read_text(), flags=re.M))
+    rerun = commands(make(tmp, run, "-n").stdout)
+    assert "reduce lower_arm.npz" in rerun and "render lower_arm.png" in rerun
+    assert "simulate mpv-fvm-kerb.npz" in rerun and "stress mpv-qvm-pave.npz" in rerun
+    assert "fatigue mpv-fvm.npz" in rerun and "report report" in rerun
+    assert not any(c.startswith("mesh") or "saloon" in c for c in rerun), rerun
+    # an edit that leaves the command lines as they were (a comment) reruns nothing
+    make(tmp, run, "-t")
+    _edit(run)
+    assert commands(make(tmp, run, "-n").stdout) == []
+
+
+def test_each_run_file_has_its_own_rules(project):
+    """Two run files in one build folder: each make reads its own run's rules, and what the
+    other run changed (here the number of modes) is stale again."""
+    tmp, run = project
+    other = tmp / "other.toml"
+    other.write_text(re.sub(r"^modes = \d+", "modes = 4", run.read_text(), flags=re.M))
+    _touch_all(tmp, run)
+    assert make(tmp, other, "-q").returncode == 1          # the other run's reduce differs
+    assert "reduce lower_arm.npz" in commands(make(tmp, other, "-n").stdout)
+    make(tmp, other, "-t")
+    assert make(tmp, other, "-q").returncode == 0
+    assert "reduce lower_arm.npz" in commands(make(tmp, run, "-n").stdout)
+    rules = sorted(p.name for p in (tmp / "build" / ".rules").glob("*.mk"))
+    assert len(rules) == 2 and rules[0].startswith("other-") and rules[1].startswith("run-")
+
+
+@pytest.mark.parametrize("value", ['"1e6\\nDUR = touch INJECTED; true\\nX ="', '"a\\rb"',
+                                   '"x\\\\"'])
+def test_option_text_cannot_end_a_make_line(project, value):
+    """A run-file option value with a newline (or a carriage return, or a trailing backslash
+    that would continue the line) is refused with exit 2 and one line, before any rule is
+    written; nothing is touched."""
+    tmp, run = project
+    run.write_text(run.read_text().replace("[stress.options]\n", f"[stress.options]\ngate = {value}\n"))
+    res = subprocess.run([str(DUR), "run", "--run", str(run), "--build", str(tmp / "build"),
+                          "--make-rules", str(tmp / "rules.mk")], capture_output=True, text=True,
+                         cwd=tmp, timeout=60)
+    assert res.returncode == 2, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "gate" in res.stderr, res.stderr
+    assert not (tmp / "rules.mk").exists()
+    made = make(tmp, run, "-n")
+    assert made.returncode != 0
+    assert not (PROJECT_ROOT / "INJECTED").exists() and not (tmp / "INJECTED").exists()
+
+
+def test_clean_then_goal_runs_one_after_the_other(project):
+    """`make clean mesh` on a built tree removes it, then makes the meshes (before, the forced
+    parallel make ran clean beside the up-to-date check: "Nothing to be done", no build)."""
+    tmp, run = project
+    _touch_all(tmp, run)
+    res = make_goals(tmp, run, "clean", "mesh")
+    assert res.returncode == 0, res.stderr
+    build = tmp / "build"
+    assert sorted(p.name for p in (build / "mesh").glob("*.npz")) == [
+        "hub.npz", "lower_arm.npz", "tie_rod.npz", "upper_arm.npz"]
+    assert not (build / "flex").exists() and not (build / "report").exists()

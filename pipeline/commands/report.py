@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
-import tempfile
 from pathlib import Path
 
 from models.errors import InputError
@@ -132,11 +131,20 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         provenance=_provenance(artifacts), options=run.options)
 
 
+def _fresh_dir(path: Path) -> Path:
+    """An empty folder ``path`` with the umask's permissions (mkdtemp would make it 0700, and
+    the report folder it becomes unreadable to anyone else)."""
+    if path.exists():
+        shutil.rmtree(path)
+    path.mkdir()
+    return path
+
+
 def _swap_in(tmp: Path, final: Path) -> None:
     """Move the finished folder ``tmp`` onto ``final`` (the old one removed only after)."""
     old = None
     if final.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{final.name}.old.", dir=final.parent))
+        old = _fresh_dir(final.parent / f".{final.name}.old.{os.getpid()}")
         os.replace(final, old / final.name)
     os.replace(tmp, final)
     if old is not None:
@@ -149,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     out = a.report
     data = gather(config, args.build)
     out.parent.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.parent.name}.", dir=out.parent.parent))
+    tmp = _fresh_dir(out.parent.parent / f".{out.parent.name}.tmp.{os.getpid()}")
     try:
         html = write_report(data, tmp)
         write_bytes(tmp / out.name, html.encode())

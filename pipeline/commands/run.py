@@ -14,7 +14,7 @@ from pathlib import Path
 from models.progress import say
 from pipeline.artifacts import write_bytes, write_json
 from pipeline.plan import add_run_arguments, Artifacts, default_plan, load_run
-from pipeline.runner import execute, is_stale, make_rules
+from pipeline.runner import OPTIONS_DIR, RUN_MARK, execute, is_stale, make_rules, write_options
 
 HELP = "the whole durability chain: mesh, reduce, simulate, stress, rainflow, fatigue, report"
 ORDER = 90
@@ -34,9 +34,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     config = load_run(args.run)
     steps = default_plan(config, args.build)
+    # each step's options file first (only the changed ones are rewritten), and the run file's
+    # name in the build folder, so that Make rereads these rules after another run file's
+    write_options(steps, args.build, config.file)
     if args.make_rules is not None:
+        mark = args.build / OPTIONS_DIR / RUN_MARK
         write_bytes(args.make_rules, make_rules(steps, rules_file=args.make_rules,
-                                                 rules_inputs=(config.file, config.mission)).encode())
+                                                 rules_inputs=(config.file, config.mission, mark)
+                                                 ).encode())
         say(f"run: wrote {len(steps)} rules to {args.make_rules}")
         return 0
     if args.dry_run:

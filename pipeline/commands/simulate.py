@@ -8,12 +8,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
+from models.mpv_vehicle import check_vehicle
 from models.params import PACKAGE_DATA, Params
 from models.schemas import VEHICLE
 from models.progress import say
 from models.road import Event
-from pipeline.artifacts import provenance, write_npz
+from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.simulate import simulate
 
 HELP = "simulate a vehicle model over a road event (static equilibrium, then the event)"
@@ -48,9 +50,45 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="detailed corner (mpv): the lower arm as a flexible FFRF body (default) "
                         "or a rigid body of the same mass and inertia")
     p.add_argument("--flex", type=Path, default=None,
-                   help="detailed corner (mpv): the arm's flex artifact (default: "
-                        "build/flex/lower_arm.npz, built first when missing or stale)")
+                   help="detailed corner (mpv, required): the lower arm's flex artifact "
+                        "(durability reduce)")
+    p.add_argument("--rigid", action="append", default=[], metavar="PART=FILE",
+                   help="detailed corner (mpv, required for each of "
+                        f"{', '.join(RIGID_PARTS)}): a rigid part's mesh artifact "
+                        "(durability mesh --part PART)")
     p.add_argument("--out", required=True, type=Path, help="output .npz")
+
+
+def _rigid_paths(values: list[str]) -> dict[str, Path]:
+    """``--rigid PART=FILE`` options: exactly one artifact for each rigid part of the corner."""
+    out: dict[str, Path] = {}
+    for v in values:
+        name, sep, file = v.partition("=")
+        if not sep or name not in RIGID_PARTS or not file or name in out:
+            raise InputError(None, "--rigid", f"PART=FILE, once for each of {', '.join(RIGID_PARTS)}",
+                             v)
+        out[name] = Path(file)
+    missing = [n for n in RIGID_PARTS if n not in out]
+    if missing:
+        raise InputError(None, "--rigid", f"PART=FILE for each of {', '.join(RIGID_PARTS)}",
+                         f"none for {', '.join(missing)}")
+    return out
+
+
+def corner_inputs(vehicle: Params, arm: str | None, flex: Path | None, rigid: list[str]
+                  ) -> tuple[dict, dict[str, Path]]:
+    """A corner vehicle's artifacts (every one named on the command line, none built here):
+    the simulator's keyword options and the provenance inputs."""
+    check_vehicle(vehicle)          # every field, before any artifact is read
+    if flex is None:
+        raise InputError(None, "--flex", "the lower arm's flex artifact (durability reduce)")
+    part_paths = _rigid_paths(rigid)
+    arrays = read_npz(flex, required=("nodes", "mode_basis", "mass_matrix.data",
+                                      "interface_names"))
+    parts = {n: read_npz(p, required=("mass", "centre_of_mass", "inertia"))
+             for n, p in part_paths.items()}
+    inputs = {"flex": flex} | {f"part.{n}": p for n, p in part_paths.items()}
+    return {"arm": arm or "flexible", "flex": arrays, "parts": parts}, inputs
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,8 +100,7 @@ def run(args: argparse.Namespace) -> int:
     info: dict = {}
     extra, inputs = {}, {}
     if vehicle.has("kind") and vehicle.text("kind") == "corner":
-        from pipeline.corner_inputs import corner_options
-        extra, inputs = corner_options(vehicle, args.arm, args.flex)
+        extra, inputs = corner_inputs(vehicle, args.arm, args.flex, args.rigid)
     channels = simulate(vehicle, args.model, event, station=args.station,
                         duration=args.duration, step=args.step, info=info, **extra)
     options = {"vehicle": args.vehicle, "model": args.model, "event": args.event,

@@ -18,6 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from models.progress import bar
+from models.stress_tensor import von_mises  # noqa: F401  (the stage's callers read it here)
 import stages.reduce.elements as el
 from stages.reduce.assembly import Material, physical_gradients
 
@@ -73,10 +74,3 @@ def stress_modes(nodes: np.ndarray, elements: np.ndarray, element_type: str, mat
     return out.reshape(n_nodes, 6, m)  # column c m + j: component c of mode j
 
 
-def von_mises(stress: np.ndarray, axis: int = -1) -> np.ndarray:
-    """von Mises equivalent stress of stress vectors (xx, yy, zz, yz, xz, xy along ``axis``):
-    sigma_v = sqrt(((sxx - syy)^2 + (syy - szz)^2 + (szz - sxx)^2) / 2 + 3 (syz^2 + sxz^2 + sxy^2))
-    """
-    xx, yy, zz, yz, xz, xy = np.moveaxis(np.asarray(stress), axis, 0)
-    return np.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-                   + 3.0 * (yz ** 2 + xz ** 2 + xy ** 2))

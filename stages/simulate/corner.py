@@ -14,6 +14,7 @@ import numpy as np
 
 from models.arm_body import FlexibleArm, RigidArm, rigid_properties
 from models.corner import DoubleWishboneCorner, RigidPart
+from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
 from models.flexible_body import csr_from_arrays
 from models.mpv_vehicle import MODELS, build, solve
@@ -23,7 +24,6 @@ from stages.simulate.registry import simulator
 from stages.simulate.simple import load_case_settings
 
 ARMS = ("flexible", "rigid")
-RIGID_PARTS = ("hub", "upper_arm", "tie_rod")
 
 
 def rigid_parts(vehicle: Params, parts: Mapping[str, Mapping[str, np.ndarray]]
