@@ -28,11 +28,13 @@ GMSH_TO_VTK_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]   # gmsh numbers the last mid
 INTERFACE_ORDER = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad")
 
 
-def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None) -> dict:
+def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
+                 vehicle_file: Path = VEHICLE, arm_file: Path = ARM_PARAMS) -> dict:
+    """The arm from the hardpoints of ``vehicle_file`` and the sections of ``arm_file``."""
     import gmsh
 
-    vehicle = Params.load(VEHICLE, schemas.VEHICLE)
-    arm = Params.load(ARM_PARAMS, schemas.LOWER_ARM_GEOMETRY)
+    vehicle = Params.load(vehicle_file, schemas.VEHICLE)
+    arm = Params.load(arm_file, schemas.LOWER_ARM_GEOMETRY)
     h = size if size is not None else arm.quantity("mesh.size", "m", positive=True)
     gmsh.initialize(["-noenv"], readConfigFiles=False)
     try:

@@ -102,6 +102,14 @@ VEHICLE_CORNER = {
     "torsion_bar": {"rate": "Q:N m/rad", "initial_twist": "Q:rad", "damping": "Q:N m s/rad"},
     # the force elements of the detailed corner (damper tables, bushings, stops) are being
     # extended by the corner's own loader, which checks them: generic checks only for now
+    # optional (pipeline/plan.py): another vehicle file than models/<vehicle>.toml, materials
+    # file, the arm generator's geometry file (the mesh is then generated) and the file its
+    # hardpoints come from, and "chain" (mesh to fatigue only, a campaign's case)
+    "vehicle_file": "str",
+    "materials": "str",
+    "arm_generator": "str",
+    "arm_hardpoints": "str",
+    "scope": "str:full|chain",
     "damper": "open", "bump_stop": "open", "rebound_stop": "open", "bushings": "open",
     "tyre": "open", "tie_rod_rubber": "open",
     "parts": {"check_tolerance": "Q:1", "*": "Q:kg"},

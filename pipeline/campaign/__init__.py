@@ -1,0 +1,12 @@
+"""Campaigns: studies of variants of one run, each case's steps run once per distinct input.
+
+- :mod:`pipeline.campaign.study`: the study file (base run, axes, design, outputs) and its cases;
+- :mod:`pipeline.campaign.overlay`: each case's input files (the base files with the axes'
+  values written in), in the case's own folder, and the case's run file;
+- :mod:`pipeline.campaign.graph`: the plan's steps of every case as tasks keyed by the hash of
+  their inputs, in a content-addressed store (a step shared by cases runs once);
+- :mod:`pipeline.campaign.execute`: the tasks on Dask (a LocalCluster, or a running scheduler)
+  or in this process, resumable;
+- :mod:`pipeline.campaign.results`: the outputs of each case, ``results.csv`` and ``index.html``;
+- :mod:`pipeline.campaign.constraint`: the optimiser's ``'name >= value'`` grammar.
+"""

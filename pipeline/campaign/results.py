@@ -1,0 +1,172 @@
+"""A case's outputs, and the campaign's ``results.csv`` and ``index.html``.
+
+A case with the fatigue chain gets its run's ``summary.json`` (the same function as the
+report's, :func:`stages.report.durability.summary_json`, from the same fatigue artifacts); an
+output key is a dotted path into it, ``arm.mass`` (kg, the flex artifact's) or
+``sim.<model>.<event>.<channel>.<max|min>`` (a simulation channel's extreme, SI).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from models.errors import InputError
+from pipeline.artifacts import read_json, read_npz, write_bytes, write_json
+from pipeline.campaign.graph import CasePlan
+from pipeline.campaign.study import Study
+from pipeline.plan import Artifacts
+
+
+def case_summary(plan: CasePlan) -> dict | None:
+    """The case's ``summary.json`` (written into its folder), or None for a run without the
+    fatigue chain."""
+    from pipeline.commands.report import _fatigue       # the report's reader of the artifacts
+    from stages.report.durability import ReportData, summary_json
+
+    run = plan.run
+    if not getattr(run, "part", ""):
+        return None
+    a = Artifacts(plan.folder, run)
+    fatigue = {m: _fatigue(a, m, run.events) for m in run.models}
+    mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
+    data = ReportData(title="", description=run.description, vehicle=run.vehicle, part=run.part,
+                      events=list(run.events), models=list(run.models), mission=mission,
+                      nodes=np.zeros((0, 3)), surface_triangles=np.zeros((0, 3), dtype=int),
+                      fatigue=fatigue, loads={})
+    summary = summary_json(data)
+    write_json(plan.folder / "summary.json", summary)
+    return summary
+
+
+def _dig(tree: Any, key: str) -> Any:
+    node = tree
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def case_outputs(plan: CasePlan, keys: list[str]) -> dict[str, float]:
+    """Each output key's value for one finished case (NaN where the summary has null)."""
+    run = plan.run
+    a = Artifacts(plan.folder, run)
+    summary = case_summary(plan)
+    out: dict[str, float] = {}
+    sims: dict[tuple[str, str], dict] = {}
+    for k in keys:
+        parts = k.split(".")
+        if parts[0] == "sim":
+            model, event, stat = parts[1], parts[2], parts[-1]
+            channel = ".".join(parts[3:-1])
+            if (model, event) not in sims:
+                sims[(model, event)] = read_npz(a.sim(model, event))
+            arr = sims[(model, event)]
+            if channel not in arr:
+                raise InputError(a.sim(model, event), channel, "a channel of the simulation, one "
+                                 "of " + ", ".join(sorted(arr)))
+            v = arr[channel]
+            out[k] = float(np.max(v) if stat == "max" else np.min(v))
+        elif k == "arm.mass":
+            out[k] = float(read_npz(a.flex, required=("mass",))["mass"])
+        else:
+            v = _dig(summary, k)
+            if v is not None and not isinstance(v, (int, float)):
+                raise InputError(plan.folder / "summary.json", k, "a number in the summary", v)
+            out[k] = math.nan if v is None else float(v)
+    return out
+
+
+def column(axis_name: str, unit: str) -> str:
+    return f"{axis_name} [{unit}]"
+
+
+def results_csv(study: Study, rows: list[dict]) -> str:
+    """One row per case: id, axis values (in the axes' units), outputs (SI), folder."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["case", *(column(a.name, a.unit) for a in study.axes), *study.outputs,
+                "folder"])
+    for r in rows:
+        w.writerow([r["case"], *(repr(r["values"][a.name]) for a in study.axes),
+                    *(repr(r["outputs"][k]) for k in study.outputs), r["folder"]])
+    return buf.getvalue()
+
+
+def read_results(path: Path) -> list[dict[str, str]]:
+    """The rows of a results.csv (strings), for the report and the tests."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def write_results(study: Study, rows: list[dict], folder: Path, meta: dict) -> Path:
+    """``results.csv``, ``campaign.json`` (counts, times) and ``index.html`` with its figures,
+    the page written whole to a temporary folder first."""
+    import matplotlib.pyplot as plt
+
+    from stages.campaign import output_against_axis, pareto_figure, pareto_front
+    from stages.report.page import Figure, Section, Table, render_page
+
+    folder.mkdir(parents=True, exist_ok=True)
+    write_bytes(folder / "results.csv", results_csv(study, rows).encode())
+    write_json(folder / "campaign.json", meta)
+    tmp = Path(tempfile.mkdtemp(prefix=".figures.", dir=folder))
+    try:
+        figures = []
+        for a in study.axes:
+            x = [r["values"][a.name] for r in rows]
+            for k in study.outputs:
+                name = f"{k}-vs-{a.name}.png".replace("/", "_")
+                y = [r["outputs"][k] for r in rows]
+                fig = output_against_axis(x, y, column(a.name, a.unit), k,
+                                          log=("life" in k or "damage" in k))
+                fig.savefig(tmp / name)
+                plt.close(fig)
+                figures.append(Figure(f"figures/{name}", f"{k} against {a.name} ({a.file} {a.key})"))
+        paras = [study.description, f"{len(rows)} cases ({study.design}) of the run "
+                 f"{study.run.file.name}; steps: {meta['steps_total']} distinct, "
+                 f"{meta['steps_ran']} ran in this invocation, {meta['steps_reused']} were "
+                 "already done."]
+        sections = []
+        if study.pareto:
+            mk, xk = study.pareto["minimise"], study.pareto["maximise"]
+            mv = [r["outputs"][mk] for r in rows]
+            xv = [r["outputs"][xk] for r in rows]
+            front = pareto_front(mv, xv)
+            fig = pareto_figure(mv, xv, front, mk, xk)
+            fig.savefig(tmp / "pareto.png")
+            plt.close(fig)
+            on = [r["case"] for r, f in zip(rows, front) if f]
+            sections.append(Section("pareto", "Pareto front", paragraphs=[
+                f"minimise {mk}, maximise {xk}: on the front: {', '.join(on)}"],
+                figures=[Figure("figures/pareto.png", f"{xk} against {mk}, Pareto front in red")]))
+            for r, f in zip(rows, front):
+                r["pareto"] = bool(f)
+        header = ["case", *(column(a.name, a.unit) for a in study.axes), *study.outputs]
+        table = Table(header, [[r["case"], *(f"{r['values'][a.name]:.6g}" for a in study.axes),
+                                *(f"{r['outputs'][k]:.6g}" for k in study.outputs)]
+                               for r in rows], caption="results.csv (outputs in SI units)")
+        sections.insert(0, Section("results", "Results", paragraphs=paras, tables=[table]))
+        sections.append(Section("plots", "Each output against each axis", figures=figures))
+        html = render_page(f"Campaign {study.name}", study.description, sections)
+        figs = folder / "figures"
+        if figs.exists():
+            shutil.rmtree(figs)
+        os.replace(tmp, figs)
+        write_bytes(folder / "index.html", html.encode())
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp)
+    return folder / "results.csv"
+
+
+def load_meta(folder: Path) -> dict:
+    return read_json(folder / "campaign.json")
