@@ -49,6 +49,11 @@ class RunConfig:
     events_dir: Path
     events: tuple[str, ...]
     options: dict[str, dict[str, str]]
+    # optional run-file keys (a campaign's case sets them to its own overlay files):
+    materials: Path = PACKAGE_DATA / "materials.toml"     # of reduce and fatigue
+    arm_generator: Path | None = None     # geometry file: the arm's mesh is generated from it
+    arm_hardpoints: Path | None = None    # vehicle file of the generator's hardpoints
+    scope: str = "full"                   # "chain": mesh to fatigue only (no studies, no report)
 
     def event_file(self, event: str) -> Path:
         return self.events_dir / f"{event}.toml"
@@ -88,12 +93,23 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
         options[stage] = {k: str(v) for k, v in table.items()}
     vehicle = p.text("vehicle")
     vehicle_file = PACKAGE_DATA / f"{vehicle}.toml"
+    if p.has("vehicle_file"):
+        vehicle_file = _path(p, "vehicle_file", root)
     if not vehicle_file.exists():
         raise InputError(p.file, "vehicle", f"a vehicle with a file in {PACKAGE_DATA}", vehicle)
+    # a vehicle without a flexible part (the saloon) has only its simulations; a part's mesh is
+    # a file or generated from the arm generator's geometry file
+    optional = {k: _path(p, k, root) for k in ("materials", "arm_generator", "arm_hardpoints")
+                if p.has(k)}
+    part = p.text("part") if p.has("part") else ""
+    if part and not p.has("mesh_file") and "arm_generator" not in optional:
+        raise InputError(p.file, "mesh_file", "the part's mesh file (or arm_generator)")
+    mesh_file = _path(p, "mesh_file", root) if p.has("mesh_file") else None
     return RunConfig(file=Path(path), description=p.text("description"), vehicle=vehicle,
-                     vehicle_file=vehicle_file, models=tuple(models), part=p.text("part"),
-                     mesh_file=_path(p, "mesh_file", root), mission=mission,
-                     events_dir=events_dir, events=events, options=options)
+                     vehicle_file=vehicle_file, models=tuple(models), part=part,
+                     mesh_file=mesh_file, mission=mission,
+                     events_dir=events_dir, events=events, options=options,
+                     scope=p.text("scope") if p.has("scope") else "full", **optional)
 
 
 def _flags(options: dict[str, str]) -> list[str]:
@@ -113,6 +129,11 @@ class Artifacts:
     @property
     def mesh(self) -> Path:
         return self.build / "mesh" / f"{self.run.part}.npz"
+
+    @property
+    def generated_mesh(self) -> Path:
+        """The part's mesh when the run generates it (``arm_generator``)."""
+        return self.build / "mesh" / f"{self.run.part}.msh"
 
     @property
     def flex(self) -> Path:
@@ -212,7 +233,7 @@ def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
             event = run.event_file(e)
             steps.append(Step(
                 f"simulate {a.case(m, e)} (rigid arm)", "simulate",
-                ("--vehicle", run.vehicle, "--model", m, "--event", display_path(event),
+                ("--vehicle", _vehicle_arg(run), "--model", m, "--event", display_path(event),
                  "--arm", "rigid", *corner_args, "--out", display_path(a.rigid_sim(m, e))),
                 (event, *corner), (a.rigid_sim(m, e),), "study2"))
     sims = [f(m, e) for f in (a.sim, a.rigid_sim) for m in study2.MODELS for e in study2.EVENTS]
@@ -226,19 +247,56 @@ def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
     return steps
 
 
+def _vehicle_arg(run: RunConfig) -> str:
+    """The vehicle by name when its file is the shipped one, else the file's path."""
+    if run.vehicle_file == PACKAGE_DATA / f"{run.vehicle}.toml":
+        return run.vehicle
+    return display_path(run.vehicle_file)
+
+
+def _materials_args(run: RunConfig) -> tuple[str, ...]:
+    if run.materials == PACKAGE_DATA / "materials.toml":
+        return ()
+    return ("--materials", display_path(run.materials))
+
+
+def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
+    """A vehicle without a flexible part (the saloon): its models over the mission's events."""
+    return [Step(f"simulate {a.case(m, e)}", "simulate",
+                 ("--vehicle", _vehicle_arg(run), "--model", m,
+                  "--event", display_path(run.event_file(e)), *_flags(run.options["simulate"]),
+                  "--out", display_path(a.sim(m, e))),
+                 (run.event_file(e), run.vehicle_file), (a.sim(m, e),), "simulate")
+            for m in run.models for e in run.events]
+
+
 def default_plan(run: RunConfig, build: Path) -> list[Step]:
     """Every step of the run, in an order that respects their dependencies."""
     a = Artifacts(build, run)
     o = run.options
+    if not run.part:
+        return with_options(with_code(simulation_steps(run, a)), build)
     parts_file = PARTS_FILE
-    steps = study1_steps(a) + [
+    full = run.scope == "full"        # "chain": no paper studies, no report (a campaign's case)
+    steps = study1_steps(a) if full else []
+    mesh_input = run.mesh_file
+    if run.arm_generator is not None:
+        mesh_input = a.generated_mesh
+        hardpoints = run.arm_hardpoints or run.vehicle_file
+        steps.append(Step(f"generate {run.part}", "generate",
+                          ("--config", display_path(run.arm_generator),
+                           "--hardpoints", display_path(hardpoints),
+                           "--out", display_path(mesh_input)),
+                          (run.arm_generator, hardpoints), (mesh_input,), "mesh"))
+    steps += [
         Step("mesh", "mesh",
-             ("--input", display_path(run.mesh_file), *_flags(o["mesh"]), "--part", run.part,
+             ("--input", display_path(mesh_input), *_flags(o["mesh"]), "--part", run.part,
               "--parts", display_path(parts_file), "--out", display_path(a.mesh)),
-             (run.mesh_file, parts_file), (a.mesh,), "mesh"),
+             (mesh_input, parts_file), (a.mesh,), "mesh"),
         Step("reduce", "reduce",
-             ("--mesh", display_path(a.mesh), *_flags(o["reduce"]), "--out", display_path(a.flex)),
-             (a.mesh, PACKAGE_DATA / "materials.toml"), (a.flex,), "reduce"),
+             ("--mesh", display_path(a.mesh), *_flags(o["reduce"]), *_materials_args(run),
+              "--out", display_path(a.flex)),
+             (a.mesh, run.materials), (a.flex,), "reduce"),
         # the flex artifact's picture is the report's, so a report edit never reruns reduce
         Step("render flex", "render",
              ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
@@ -259,10 +317,12 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
         for e in run.events:
             steps.append(Step(
                 f"simulate {a.case(m, e)}", "simulate",
-                ("--vehicle", run.vehicle, "--model", m, "--event", display_path(run.event_file(e)),
+                ("--vehicle", _vehicle_arg(run), "--model", m,
+                 "--event", display_path(run.event_file(e)),
                  *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
                 (run.event_file(e), *corner), (a.sim(m, e),), "simulate"))
-    steps += study2_steps(run, a, corner, corner_args)
+    if full:
+        steps += study2_steps(run, a, corner, corner_args)
     for m in run.models:
         for e in run.events:
             steps.append(Step(
@@ -283,14 +343,15 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
             ("--cycles", *map(display_path, cycles), "--stress", *map(display_path, stresses),
              "--flex", display_path(a.flex), "--mission", display_path(run.mission),
              "--events-dir", display_path(run.events_dir), *_flags(o["fatigue"]),
-             "--out", display_path(a.damage(m))),
-            (*cycles, *stresses, a.flex, run.mission, PACKAGE_DATA / "materials.toml",
+             *_materials_args(run), "--out", display_path(a.damage(m))),
+            (*cycles, *stresses, a.flex, run.mission, run.materials,
              *(run.event_file(e) for e in run.events)),
             (a.damage(m), a.damage_summary(m), a.damage_vtu(m)), "fatigue"))
-    steps.append(Step(
-        "report", "report",
-        ("--run", display_path(run.file), "--build", display_path(build)),
-        report_inputs(run, a), (a.report, a.summary), "report"))
+    if full:
+        steps.append(Step(
+            "report", "report",
+            ("--run", display_path(run.file), "--build", display_path(build)),
+            report_inputs(run, a), (a.report, a.summary), "report"))
     return with_options(with_code(steps), build)
 
 
