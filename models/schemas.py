@@ -16,6 +16,7 @@ only the generic checks of quantities apply there. ``description`` and ``note`` 
 allowed everywhere. A new road profile kind adds its keys to :data:`PROFILE_KINDS`; until it
 does, its ``[profile]`` table gets the generic checks only.
 """
+
 from __future__ import annotations
 
 from models.params import OneOf
@@ -28,11 +29,37 @@ PROFILE_KINDS: dict[str, dict] = {
     "step": {**_GRID, "height": "Q:m"},
     "pothole": {**_GRID, "depth": "Q:m", "pothole_length": "Q:m"},
     "sampled": {"x": "Q:m:n", "z": "Q:m:*", **_GRID},
-    "iso8608": {**_GRID, "class": "str", "taper": "Q:m", "n_min": "Q:1/m", "n_max": "Q:1/m",
-                "track_spacing": "Q:m", "seed": "Q:1"},
-    "pave": {**_GRID, "course_min": "Q:m", "course_max": "Q:m", "joint_min": "Q:m",
-             "joint_max": "Q:m", "joint_depth": "Q:m", "height_sd": "Q:m", "height_limit": "Q:m",
-             "crown": "Q:m", "seed": "Q:1"},
+    "iso8608": {
+        **_GRID,
+        "class": "str",
+        "taper": "Q:m",
+        "n_min": "Q:1/m",
+        "n_max": "Q:1/m",
+        "track_spacing": "Q:m",
+        "seed": "Q:1",
+    },
+    "pave": {
+        **_GRID,
+        "course_min": "Q:m",
+        "course_max": "Q:m",
+        "joint_min": "Q:m",
+        "joint_max": "Q:m",
+        "joint_depth": "Q:m",
+        "height_sd": "Q:m",
+        "height_limit": "Q:m",
+        "crown": "Q:m",
+        "seed": "Q:1",
+    },
+    # models/road_opencrg.py
+    "opencrg": {
+        "file": "str",
+        "left_offset": "Q:m",
+        "right_offset": "Q:m",
+        "start": "Q:m",
+        "position": "Q:m",
+        "length": "Q:m",
+        "spacing": "Q:m",
+    },
 }
 EVENT = {
     "profile": OneOf("kind", PROFILE_KINDS),
@@ -54,10 +81,13 @@ MISSION = {
 # -- materials (models/materials.toml; reduce's elastic constants, the fatigue stage's data) ----
 MATERIALS = {
     "*": {
-        "E": "Q:Pa", "nu": "Q:1", "rho": "Q:kg/m^3",
+        "E": "Q:Pa",
+        "nu": "Q:1",
+        "rho": "Q:kg/m^3",
         # the fatigue data's loader (stages/fatigue/material.py) owns this table's keys; the
         # strain-life tables are being added there
-        "fatigue": "open", "strain_life": "open",
+        "fatigue": "open",
+        "strain_life": "open",
     },
 }
 
@@ -66,42 +96,12 @@ MATERIALS = {
 # stage's own arguments (pipeline/options_check.py)
 RUN_STAGES = ("mesh", "reduce", "simulate", "stress", "rainflow", "fatigue")
 RUN = {
-    "vehicle": "str", "models": "str[]", "part": "str", "mesh_file": "str", "mission": "str",
+    "vehicle": "str",
+    "models": "str[]",
+    "part": "str",
+    "mesh_file": "str",
+    "mission": "str",
     "events_dir": "str",
-    **{stage: {"options": {"*": "scalar"}} for stage in RUN_STAGES},
-}
-
-# -- parts and their interface selectors (meshes/parts.toml; durability mesh --part) ------------
-SELECTOR = OneOf("shape", {
-    "cylinder": {"centre": XYZ, "axis": "Q:1:3", "radius": "Q:m", "length": "Q:m",
-                 "tolerance": "Q:m"},
-    "sphere": {"centre": XYZ, "radius": "Q:m"},
-})
-PARTS = {
-    "*": {"interfaces": "str", "material": "str", "density": "Q:kg/m^3", "mass": "Q:kg",
-          "cad_volume": "Q:m^3", "selectors": {"*": SELECTOR}},
-}
-
-# -- vehicles (models/<vehicle>.toml; durability simulate --vehicle) ---------------------------
-_SIMPLE_CORNER = {"wheel_mass": "Q:kg", "suspension_stiffness": "Q:N/m",
-                  "suspension_damping": "Q:N s/m", "tyre_stiffness": "Q:N/m",
-                  "tyre_damping": "Q:N s/m"}
-VEHICLE_SIMPLE = {
-    "kind": "str", "models": "str[]", "event_station": "str", "gravity": "Q:m/s^2",
-    "solver": {"step": "Q:s"},
-    "tyre": {"rolling_radius": "Q:m"},
-    "geometry": {"suspension_length": "Q:m"},
-    "qvm": {"station": "str", "body_mass": "Q:kg", **_SIMPLE_CORNER},
-    "fvm": {"body_mass": "Q:kg", "pitch_inertia": "Q:kg m^2", "roll_inertia": "Q:kg m^2",
-            "yaw_inertia": "Q:kg m^2", "cg_to_front_axle": "Q:m", "cg_to_rear_axle": "Q:m",
-            "half_track": "Q:m", "front": _SIMPLE_CORNER, "rear": _SIMPLE_CORNER},
-}
-VEHICLE_CORNER = {
-    "kind": "str", "models": "str[]", "event_station": "str", "gravity": "Q:m/s^2",
-    "hardpoints": {"*": {"*": XYZ}},
-    "torsion_bar": {"rate": "Q:N m/rad", "initial_twist": "Q:rad", "damping": "Q:N m s/rad"},
-    # the force elements of the detailed corner (damper tables, bushings, stops) are being
-    # extended by the corner's own loader, which checks them: generic checks only for now
     # optional (pipeline/plan.py): another vehicle file than models/<vehicle>.toml, materials
     # file, the arm generator's geometry file (the mesh is then generated) and the file its
     # hardpoints come from, and "chain" (mesh to fatigue only, a campaign's case)
@@ -110,18 +110,106 @@ VEHICLE_CORNER = {
     "arm_generator": "str",
     "arm_hardpoints": "str",
     "scope": "str:full|chain",
-    "damper": "open", "bump_stop": "open", "rebound_stop": "open", "bushings": "open",
-    "tyre": "open", "tie_rod_rubber": "open",
+    **{stage: {"options": {"*": "scalar"}} for stage in RUN_STAGES},
+}
+
+# -- parts and their interface selectors (meshes/parts.toml; durability mesh --part) ------------
+SELECTOR = OneOf(
+    "shape",
+    {
+        "cylinder": {
+            "centre": XYZ,
+            "axis": "Q:1:3",
+            "radius": "Q:m",
+            "length": "Q:m",
+            "tolerance": "Q:m",
+        },
+        "sphere": {"centre": XYZ, "radius": "Q:m"},
+    },
+)
+PARTS = {
+    "*": {
+        "interfaces": "str",
+        "material": "str",
+        "density": "Q:kg/m^3",
+        "mass": "Q:kg",
+        "cad_volume": "Q:m^3",
+        "selectors": {"*": SELECTOR},
+    },
+}
+
+# -- vehicles (models/<vehicle>.toml; durability simulate --vehicle) ---------------------------
+_SIMPLE_CORNER = {
+    "wheel_mass": "Q:kg",
+    "suspension_stiffness": "Q:N/m",
+    "suspension_damping": "Q:N s/m",
+    "tyre_stiffness": "Q:N/m",
+    "tyre_damping": "Q:N s/m",
+}
+VEHICLE_SIMPLE = {
+    "kind": "str",
+    "models": "str[]",
+    "event_station": "str",
+    "gravity": "Q:m/s^2",
+    "solver": {"step": "Q:s"},
+    "tyre": {"rolling_radius": "Q:m"},
+    "geometry": {"suspension_length": "Q:m"},
+    "qvm": {"station": "str", "body_mass": "Q:kg", **_SIMPLE_CORNER},
+    "fvm": {
+        "body_mass": "Q:kg",
+        "pitch_inertia": "Q:kg m^2",
+        "roll_inertia": "Q:kg m^2",
+        "yaw_inertia": "Q:kg m^2",
+        "cg_to_front_axle": "Q:m",
+        "cg_to_rear_axle": "Q:m",
+        "half_track": "Q:m",
+        "front": _SIMPLE_CORNER,
+        "rear": _SIMPLE_CORNER,
+    },
+}
+VEHICLE_CORNER = {
+    "kind": "str",
+    "models": "str[]",
+    "event_station": "str",
+    "gravity": "Q:m/s^2",
+    "hardpoints": {"*": {"*": XYZ}},
+    "torsion_bar": {
+        "rate": "Q:N m/rad",
+        "initial_twist": "Q:rad",
+        "damping": "Q:N m s/rad",
+    },
+    # the force elements of the detailed corner (damper tables, bushings, stops) are being
+    # extended by the corner's own loader, which checks them: generic checks only for now
+    "damper": "open",
+    "bump_stop": "open",
+    "rebound_stop": "open",
+    "bushings": "open",
+    "tyre": "open",
+    "tie_rod_rubber": "open",
     "parts": {"check_tolerance": "Q:1", "*": "Q:kg"},
     "arm": {"mesh": "str", "material": "str", "modes": "Q:1", "damping_ratio": "Q:1"},
-    "body": {"qvm": {"mass": "Q:kg"},
-             "fvm": {"mass": "Q:kg", "front_axle_load": "Q:kg", "wheelbase": "Q:m",
-                     "rear_half_track": "Q:m", "cg_height": "Q:m",
-                     "radius_of_gyration_pitch": "Q:m", "radius_of_gyration_roll": "Q:m",
-                     "radius_of_gyration_yaw": "Q:m", "body_point_height": "Q:m"}},
-    "simple_corner": {"wheel_mass": "Q:kg", "spring_stiffness": "Q:N/m", "tyre_stiffness": "Q:N/m",
-                      "spring_damping": "Q:N s/m", "tyre_damping": "Q:N s/m",
-                      "wheel_radius": "Q:m"},
+    "body": {
+        "qvm": {"mass": "Q:kg"},
+        "fvm": {
+            "mass": "Q:kg",
+            "front_axle_load": "Q:kg",
+            "wheelbase": "Q:m",
+            "rear_half_track": "Q:m",
+            "cg_height": "Q:m",
+            "radius_of_gyration_pitch": "Q:m",
+            "radius_of_gyration_roll": "Q:m",
+            "radius_of_gyration_yaw": "Q:m",
+            "body_point_height": "Q:m",
+        },
+    },
+    "simple_corner": {
+        "wheel_mass": "Q:kg",
+        "spring_stiffness": "Q:N/m",
+        "tyre_stiffness": "Q:N/m",
+        "spring_damping": "Q:N s/m",
+        "tyre_damping": "Q:N s/m",
+        "wheel_radius": "Q:m",
+    },
     "solver": {"step": "Q:s"},
 }
 VEHICLES = {"simple": VEHICLE_SIMPLE, "corner": VEHICLE_CORNER}
@@ -129,9 +217,23 @@ VEHICLE = OneOf("kind", VEHICLES)
 
 # -- the geometry generator's inputs (meshes/*.toml; meshes/generate.py) -----------------------
 LOWER_ARM_GEOMETRY = {
-    "section": {k: "Q:m" for k in ("thickness", "web", "rib", "leg", "notch_apex", "notch_round",
-                                   "pocket_round", "boss_fillet", "pocket_fillet", "outline_eye",
-                                   "outline_ball_joint", "boss_clearance")},
+    "section": {
+        k: "Q:m"
+        for k in (
+            "thickness",
+            "web",
+            "rib",
+            "leg",
+            "notch_apex",
+            "notch_round",
+            "pocket_round",
+            "boss_fillet",
+            "pocket_fillet",
+            "outline_eye",
+            "outline_ball_joint",
+            "boss_clearance",
+        )
+    },
     "front_bushing": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
     "rear_bushing": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
     "ball_joint": {"bore": "Q:m", "outer": "Q:m", "height": "Q:m"},
@@ -141,12 +243,40 @@ LOWER_ARM_GEOMETRY = {
 }
 _RIGID = {"stl_size": "Q:m", "mass": "Q:kg"}
 RIGID_PARTS_GEOMETRY = {
-    "upper_arm": {**_RIGID, **{k: "Q:m" for k in ("eye_outer", "eye_bore", "eye_length",
-                                                  "ball_joint_outer", "ball_joint_bore",
-                                                  "ball_joint_height")}},
+    "upper_arm": {
+        **_RIGID,
+        **{
+            k: "Q:m"
+            for k in (
+                "eye_outer",
+                "eye_bore",
+                "eye_length",
+                "ball_joint_outer",
+                "ball_joint_bore",
+                "ball_joint_height",
+            )
+        },
+    },
     "tie_rod": {**_RIGID, "end_radius": "Q:m"},
-    "hub": {**_RIGID, **{k: "Q:m" for k in ("tyre_radius", "rim_radius", "tyre_width", "tread",
-                                            "sidewall", "disc", "disc_offset", "hub_radius",
-                                            "hub_length", "brake_radius", "brake_thickness",
-                                            "brake_offset", "knuckle_radius")}},
+    "hub": {
+        **_RIGID,
+        **{
+            k: "Q:m"
+            for k in (
+                "tyre_radius",
+                "rim_radius",
+                "tyre_width",
+                "tread",
+                "sidewall",
+                "disc",
+                "disc_offset",
+                "hub_radius",
+                "hub_length",
+                "brake_radius",
+                "brake_thickness",
+                "brake_offset",
+                "knuckle_radius",
+            )
+        },
+    },
 }

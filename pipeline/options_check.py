@@ -7,11 +7,13 @@ mean another option. :func:`check_run_options` refuses all of them before the fi
 the run file and the dotted field named (``reduce.options.modse: expected an option of
 durability reduce (did you mean 'modes'?)``).
 """
+
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from models.errors import InputError
 from models.params import did_you_mean
@@ -28,7 +30,9 @@ PLAN_SET = {
 
 
 def _stage_parsers() -> dict[str, argparse.ArgumentParser]:
-    from pipeline.cli import build_parser     # the CLI's own parser (imported late: no cycle)
+    from pipeline.cli import (
+        build_parser,
+    )  # the CLI's own parser (imported late: no cycle)
 
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
@@ -44,19 +48,29 @@ def _options_of(parser: argparse.ArgumentParser) -> dict[str, argparse.Action]:
     return out
 
 
-def check_option(file: Path, stage: str, key: str, value: Any,
-                 options: Mapping[str, argparse.Action]) -> None:
+def check_option(
+    file: Path, stage: str, key: str, value: Any, options: Mapping[str, argparse.Action]
+) -> None:
     """One ``[<stage>.options]`` entry against the stage's argument ``--key``."""
     field = f"{stage}.options.{key}"
     name = key.replace("-", "_")
     if name in PLAN_SET.get(stage, ()):
-        raise InputError(file, field, f"an option the run file may set (the plan gives "
-                         f"--{key.replace('_', '-')} itself)", "a plan-set option")
+        raise InputError(
+            file,
+            field,
+            f"an option the run file may set (the plan gives "
+            f"--{key.replace('_', '-')} itself)",
+            "a plan-set option",
+        )
     action = options.get(name)
     if action is None:
-        raise InputError(file, field, f"an option of durability {stage}"
-                         + (did_you_mean(name, options) or f" (one of {', '.join(options)})"),
-                         "an unknown option")
+        raise InputError(
+            file,
+            field,
+            f"an option of durability {stage}"
+            + (did_you_mean(name, options) or f" (one of {', '.join(options)})"),
+            "an unknown option",
+        )
     if isinstance(value, (dict, list)) or action.nargs == 0:
         raise InputError(file, field, "one value (a string, number or boolean)", value)
     text = str(value)
@@ -65,11 +79,21 @@ def check_option(file: Path, stage: str, key: str, value: Any,
     try:
         converted = action.type(text) if callable(action.type) else text
     except (TypeError, ValueError, argparse.ArgumentTypeError) as exc:
-        raise InputError(file, field, f"a value of --{key.replace('_', '-')}: "
-                         f"{exc or 'the wrong type'}", value) from None
+        raise InputError(
+            file,
+            field,
+            f"a value of --{key.replace('_', '-')}: {exc or 'the wrong type'}",
+            value,
+        ) from None
     if action.choices is not None and converted not in action.choices:
-        raise InputError(file, field, "one of " + ", ".join(map(str, action.choices))
-                         + did_you_mean(text, action.choices), value)
+        raise InputError(
+            file,
+            field,
+            "one of "
+            + ", ".join(map(str, action.choices))
+            + did_you_mean(text, action.choices),
+            value,
+        )
 
 
 def check_run_options(file: Path, options: Mapping[str, Mapping[str, Any]]) -> None:
@@ -77,7 +101,9 @@ def check_run_options(file: Path, options: Mapping[str, Mapping[str, Any]]) -> N
     parsers = _stage_parsers()
     for stage, table in options.items():
         if stage not in parsers:
-            raise InputError(file, stage, "a stage of the run" + did_you_mean(stage, parsers))
+            raise InputError(
+                file, stage, "a stage of the run" + did_you_mean(stage, parsers)
+            )
         opts = _options_of(parsers[stage])
         for key, value in table.items():
             check_option(file, stage, key, value, opts)
