@@ -266,3 +266,4 @@ def station_roads(event: Event, stations: tuple[str, ...], apply_at: str, radius
 # Other profile kinds register themselves on import (one line each); their modules import
 # SampledProfile and profile_kind from models.road_profile, never from this module.
 from models import road_random  # noqa: E402,F401  (kinds "iso8608", "pave")
+from models import road_opencrg  # noqa: E402,F401  (kind "opencrg")
