@@ -12,6 +12,7 @@ from pathlib import Path
 from meshes.arm import build_arm, interface_surfaces
 from meshes.fillets import SKIPPED_SEAMS
 from meshes.rigid_parts import write_rigid_parts
+from models.corner_layout import ARM_INTERFACES, RIGID_PARTS
 from models.params import Params
 from models import schemas
 
@@ -24,8 +25,7 @@ RIGID_PARAMS = HERE / "rigid_parts.toml"
 
 # Physical-group order of the arm's interfaces: the FIRST becomes the flexible body's floating
 # frame (contracts.md). The front bushing eye is the natural reference: it is fixed to the body.
-GMSH_TO_VTK_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]   # gmsh numbers the last mid nodes 23, 13
-INTERFACE_ORDER = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad")
+INTERFACE_ORDER = ARM_INTERFACES
 
 
 def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
@@ -89,26 +89,19 @@ def straighten_inverted(gmsh) -> dict:
     """
     import numpy as np
 
-    from stages.mesh_import.quality import EDGES, tet10_jacobians_at_nodes
+    from models.tet10 import GMSH_TO_VTK_TET10, straighten_folded, tet10_node_points
 
     tags, xyz, _ = gmsh.model.mesh.getNodes()
-    x = xyz.reshape(-1, 3)
+    original = xyz.reshape(-1, 3)
     _, enodes = gmsh.model.mesh.getElementsByType(11)
     index = np.zeros(int(tags.max()) + 1, dtype=np.int64)
     index[tags.astype(np.int64)] = np.arange(len(tags))
     e = index[enodes.astype(np.int64)].reshape(-1, 10)[:, GMSH_TO_VTK_TET10]
-    moved = np.zeros(len(x), dtype=bool)
-    original = x.copy()
-    folded_first = None
-    while True:
-        bad = np.flatnonzero(np.any(tet10_jacobians_at_nodes(x, e) <= 0, axis=1))
-        folded_first = len(bad) if folded_first is None else folded_first
-        if len(bad) == 0:
-            break
-        for k, (a, b) in enumerate(EDGES):
-            mid = e[bad, 4 + k]
-            x[mid] = 0.5 * (x[e[bad, a]] + x[e[bad, b]])
-            moved[mid] = True
+    # folded = det J <= 0 at a node (the committed arm's criterion; reduce also checks its
+    # integration points)
+    x, done = straighten_folded(original, e, points=tet10_node_points())
+    moved = np.any(x != original, axis=1)
+    folded_first = int(done.sum())
     for i in np.flatnonzero(moved):
         gmsh.model.mesh.setNode(int(tags[i]), x[i].tolist(), [])
     shift = np.linalg.norm(x - original, axis=1)
@@ -138,7 +131,7 @@ def write_parts_file(path: Path, rigid: dict[str, dict], arm_volume: float) -> N
         "tie_rod": "steel (models/materials.toml); the generator sized the {sized} for the "
                    "Table 2 mass",
     }
-    for name in ("hub", "upper_arm", "tie_rod"):
+    for name in RIGID_PARTS:
         r = rigid[name]
         lines += ["", f"[{name}]", f'description = "rigid part, meshes/{name}.stl"',
                   f'density = {{ value = {r["density"]!r}, unit = "kg/m^3", source = "'

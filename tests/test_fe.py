@@ -12,7 +12,7 @@ import pytest
 import scipy.sparse.linalg as sla
 
 from fe_meshes import box_tet4, box_tet10, nodes_where, surface_triangles
-from stages.reduce import elements as el
+import models.tet10 as el
 from stages.reduce.assembly import (Material, element_volumes, mass_matrix, physical_gradients,
                                     stiffness_matrix)
 from stages.reduce.stress_modes import stress_modes

@@ -247,21 +247,25 @@ def test_cli_bad_input_exits_2_one_line_nothing_written(tmp_path, mesh_file, cas
         bad["interface.tip"] = np.array([], dtype=np.int64)
         args["--mesh"] = str(tmp_path / "bad.npz")
         np.savez(args["--mesh"], **bad)
-    r = _cli(*[x for kv in args.items() for x in kv], "--render", str(tmp_path / "x.png"))
+    r = _cli(*[x for kv in args.items() for x in kv])
     assert r.returncode == 2, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "error" in r.stderr
+    assert "unrecognized arguments" not in r.stderr and "usage" not in r.stderr
     assert not out.exists() and not out.with_suffix(".json").exists()
-    assert not (tmp_path / "x.png").exists()
 
 
-def test_cli_writes_flex_artifact_and_render(tmp_path, mesh_file):
+def test_cli_writes_flex_artifact_and_its_picture(tmp_path, mesh_file):
     out = tmp_path / "flex.npz"
     png = tmp_path / "flex.png"
     r = _cli("--mesh", str(mesh_file), "--material", "steel", "--modes", "3", "--out", str(out),
-             "--render", str(png), "--solver", "superlu")
+             "--solver", "superlu")
     assert r.returncode == 0, r.stderr
     flex = read_npz(out, required=("mass", "fixed_interface_hz", "stress_modes", "mode_basis"))
     assert abs(float(flex["mass"]) / (STEEL.rho * LENGTH * WIDTH * HEIGHT) - 1) < 1e-12
+    # the picture is the report's own step (durability render), not a side output of reduce
+    r = subprocess.run([sys.executable, "-m", "pipeline", "--quiet", "render", "--flex", str(out),
+                        "--out", str(png)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.with_suffix(".json").exists()
 

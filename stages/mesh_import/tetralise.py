@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from models.errors import InputError
+from models.tet10 import GMSH_TO_VTK_TET10
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.stl_surface import read_surface
 
 # gmsh's Tet10 numbers the last two mid-edge nodes 23, 13; VTK (contract) 13, 23
-GMSH_TO_VTK_TET10 = np.array([0, 1, 2, 3, 4, 5, 6, 7, 9, 8])
 FEATURE_ANGLE_DEG = 40.0   # surface patches split where facets meet at more than this
 
 

@@ -21,7 +21,7 @@ import scipy.sparse as sp
 
 from models.errors import InputError
 from models.progress import bar
-import stages.reduce.elements as el
+import models.tet10 as el
 
 _CHUNK_ENTRIES = 8_000_000  # element-matrix entries per chunk (a few 100 MB of work arrays)
 
@@ -71,45 +71,22 @@ def physical_gradients(nodes: np.ndarray, elements: np.ndarray, element_type: st
 def jacobian_determinants(nodes: np.ndarray, elements: np.ndarray, element_type: str,
                           points: np.ndarray) -> np.ndarray:
     """det J (ne, q) of each element at reference points (q, 3)."""
-    _, dN = _shape(element_type)(points)
-    return np.linalg.det(np.einsum("eai,qaj->eqij", nodes[elements], dN))
-
-
-def _check_points() -> np.ndarray:
-    """Where a Tet10 must have det J > 0: both quadrature rules and its own nodes (stress)."""
-    return np.vstack([el.rule_degree2()[0], el.rule_degree5()[0], el.tet10_node_points()])
+    _shape(element_type)             # an unknown element type is bad input here
+    return el.jacobian_determinants(nodes, elements, points, element_type)
 
 
 def straighten_inverted(nodes: np.ndarray, elements: np.ndarray, element_type: str
                         ) -> tuple[np.ndarray, int, float]:
-    """Move the mid-edge nodes of inverted curved Tet10 to their straight-edge midpoints.
-
-    A curved Tet10 whose mid-edge node sits far off the chord (gmsh's high-order curving of an
-    element spanning a small fillet) can have det J <= 0 at an integration point or at a node
-    although its corners are positively oriented; its stiffness, mass and stress are then
-    meaningless. Straightening those elements (a few per mille on the shipped arm) keeps them
-    valid at the price of a faceted surface there. Returns (nodes, number of elements
-    straightened, largest node move in m). Corner-inverted elements cannot be repaired: their
-    straight-sided det J stays <= 0 and the assembly refuses them.
+    """Curved Tet10 inverted at an integration point or a node made valid by moving their
+    mid-edge nodes onto the chords (:func:`models.tet10.straighten_folded`, at most 5 rounds).
+    Returns (nodes, number of elements straightened, largest node move in m); a Tet4 mesh is
+    returned as it is. Corner-inverted elements stay inverted and the assembly refuses them.
     """
     if element_type != "tet10":
         return nodes, 0, 0.0
-    nodes = np.array(nodes, float)
-    points = _check_points()
-    done = np.zeros(len(elements), bool)
-    moved = 0.0
-    for _ in range(5):   # straightening a shared mid node can (rarely) upset a neighbour
-        bad = (jacobian_determinants(nodes, elements, element_type, points) <= 0).any(axis=1)
-        if not bad.any():
-            break
-        e = elements[bad]
-        mids = e[:, 4:].ravel()
-        target = 0.5 * (nodes[e[:, el.TET10_EDGES[:, 0]]] + nodes[e[:, el.TET10_EDGES[:, 1]]])
-        target = target.reshape(-1, 3)
-        moved = max(moved, float(np.linalg.norm(nodes[mids] - target, axis=1).max()))
-        nodes[mids] = target
-        done |= bad
-    return nodes, int(done.sum()), moved
+    fixed, done = el.straighten_folded(nodes, elements, max_rounds=5)
+    moved = float(np.linalg.norm(fixed - nodes, axis=1).max()) if done.any() else 0.0
+    return fixed, int(done.sum()), moved
 
 
 def _chunks(n_elements: int, per_element: int) -> list[slice]:

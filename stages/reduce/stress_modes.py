@@ -19,7 +19,7 @@ import scipy.sparse as sp
 
 from models.progress import bar
 from models.stress_tensor import von_mises  # noqa: F401  (the stage's callers read it here)
-import stages.reduce.elements as el
+import models.tet10 as el
 from stages.reduce.assembly import Material, physical_gradients
 
 _CHUNK_VALUES = 20_000_000  # floats of gradient data per element chunk (about 160 MB)
