@@ -110,6 +110,11 @@ RUN = {
     "arm_generator": "str",
     "arm_hardpoints": "str",
     "scope": "str:full|chain",
+    # a user's arm (pipeline/plan.py, stages/place.py): the parts file of its mesh step (its
+    # interface selectors), and how its interfaces map onto the lower-arm hardpoints
+    "parts_file": "str",
+    "arm_placement": {"interfaces": {"*": "str"}, "transform": "str:none|best-fit",
+                      "tolerance": "Q:m", "overlay": "bool"},
     **{stage: {"options": {"*": "scalar"}} for stage in RUN_STAGES},
 }
 

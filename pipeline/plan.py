@@ -19,8 +19,9 @@ from pathlib import Path
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
-from pipeline.options_check import check_run_options
 from models.corner_layout import RIGID_PARTS
+from pipeline.checks import build_folder
+from pipeline.options_check import check_run_options
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
 from stages import study1, study2
 
@@ -32,7 +33,7 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """``--run`` and ``--build``, the options of every command that works on the whole run."""
     p.add_argument("--run", type=Path, default=DEFAULT_RUN,
                    help="run file (default: models/runs/default.toml)")
-    p.add_argument("--build", type=Path, default=Path("build"),
+    p.add_argument("--build", type=build_folder, default=Path("build"),
                    help="folder of the artifacts (default: build)")
 
 
@@ -54,6 +55,9 @@ class RunConfig:
     arm_generator: Path | None = None     # geometry file: the arm's mesh is generated from it
     arm_hardpoints: Path | None = None    # vehicle file of the generator's hardpoints
     scope: str = "full"                   # "chain": mesh to fatigue only (no studies, no report)
+    parts_file: Path = PARTS_FILE         # the arm's parts file (density, selectors, order)
+    # a user's arm: corner interface -> mesh set, transform, tolerance (m), overlay (stages/place)
+    placement: dict | None = None
 
     def event_file(self, event: str) -> Path:
         return self.events_dir / f"{event}.toml"
@@ -105,6 +109,15 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
     if part and not p.has("mesh_file") and "arm_generator" not in optional:
         raise InputError(p.file, "mesh_file", "the part's mesh file (or arm_generator)")
     mesh_file = _path(p, "mesh_file", root) if p.has("mesh_file") else None
+    if p.has("parts_file"):
+        optional["parts_file"] = _path(p, "parts_file", root)
+    if p.has("arm_placement"):
+        q = p.section("arm_placement")
+        optional["placement"] = {
+            "interfaces": {k: str(v) for k, v in raw["arm_placement"]["interfaces"].items()},
+            "transform": q.text("transform") if q.has("transform") else "none",
+            "tolerance": q.quantity("tolerance", "m", positive=True),
+            "overlay": bool(raw["arm_placement"].get("overlay", False))}
     return RunConfig(file=Path(path), description=p.text("description"), vehicle=vehicle,
                      vehicle_file=vehicle_file, models=tuple(models), part=part,
                      mesh_file=mesh_file, mission=mission,
@@ -134,6 +147,16 @@ class Artifacts:
     def generated_mesh(self) -> Path:
         """The part's mesh when the run generates it (``arm_generator``)."""
         return self.build / "mesh" / f"{self.run.part}.msh"
+
+    @property
+    def file_mesh(self) -> Path:
+        """A user's arm as imported, before ``durability place`` puts it in the corner."""
+        return self.build / "mesh" / f"{self.run.part}.file.npz"
+
+    @property
+    def vehicle_overlay(self) -> Path:
+        """The vehicle with the placed arm's hardpoints (``arm_placement.overlay``)."""
+        return self.build / "vehicle" / f"{self.run.vehicle}-{self.run.part}.toml"
 
     @property
     def flex(self) -> Path:
@@ -221,34 +244,38 @@ def study1_steps(a: Artifacts) -> list[Step]:
 
 def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
                  corner_args: tuple[str, ...]) -> list[Step]:
-    """The paper's study 2: its events with a rigid arm too (the flexible-arm runs of its events
-    are the durability chain's own, which must include them)."""
-    missing = sorted(set(study2.EVENTS) - set(run.events))
-    if missing:
-        raise InputError(run.mission, "events", f"the study-2 events {', '.join(study2.EVENTS)} "
-                         "among the mission's", f"missing {missing}")
-    steps = []
-    for m in study2.MODELS:
-        for e in study2.EVENTS:
-            event = run.event_file(e)
-            steps.append(Step(
-                f"simulate {a.case(m, e)} (rigid arm)", "simulate",
-                ("--vehicle", _vehicle_arg(run), "--model", m, "--event", display_path(event),
-                 "--arm", "rigid", *corner_args, "--out", display_path(a.rigid_sim(m, e))),
-                (event, *corner), (a.rigid_sim(m, e),), "study2"))
-    sims = [f(m, e) for f in (a.sim, a.rigid_sim) for m in study2.MODELS for e in study2.EVENTS]
+    """The paper's study 2, a calibrated reproduction: the paper's corner as printed
+    (``models/mpv-paper.toml``, with its calibrated bump-stop gap), not the realistic corner of
+    the durability runs, over its events with the flexible and the rigid arm."""
+    paper = PACKAGE_DATA / "mpv-paper.toml"
+    folders = {"flexible": a.build / "sim-paper", "rigid": a.build / "sim-paper-rigid"}
+    steps, sims = [], []
+    for arm, folder in folders.items():
+        for m in study2.MODELS:
+            for e in study2.EVENTS:
+                event = PACKAGE_DATA / "events" / f"{e}.toml"
+                out = folder / f"mpv-{m}-{e}.npz"
+                sims.append(out)
+                steps.append(Step(
+                    f"simulate mpv-paper-{m}-{e} ({arm} arm)", "simulate",
+                    ("--vehicle", "mpv-paper", "--model", m, "--event", display_path(event),
+                     "--arm", arm, *corner_args, "--out", display_path(out)),
+                    (event, paper, *corner[1:]), (out,), "study2"))
     d = a.study2_dir
     steps.append(Step("study2", "study2",
-                      ("--sim-dir", display_path(a.build / "sim"),
-                       "--rigid-dir", display_path(a.build / "sim-rigid"),
+                      ("--sim-dir", display_path(folders["flexible"]),
+                       "--rigid-dir", display_path(folders["rigid"]),
                        "--out-dir", display_path(d)),
                       (*sims, *(PACKAGE_DATA / "events" / f"{e}.toml" for e in study2.EVENTS)),
                       (d / "table.json", d / "table.md", *a.study2_figures), "study2"))
     return steps
 
 
-def _vehicle_arg(run: RunConfig) -> str:
-    """The vehicle by name when its file is the shipped one, else the file's path."""
+def _vehicle_arg(run: RunConfig, a: Artifacts) -> str:
+    """The vehicle by name when its file is the shipped one, else the file's path (the placed
+    arm's overlay when the run writes one)."""
+    if run.placement and run.placement["overlay"]:
+        return display_path(a.vehicle_overlay)
     if run.vehicle_file == PACKAGE_DATA / f"{run.vehicle}.toml":
         return run.vehicle
     return display_path(run.vehicle_file)
@@ -260,10 +287,25 @@ def _materials_args(run: RunConfig) -> tuple[str, ...]:
     return ("--materials", display_path(run.materials))
 
 
+def placement_step(run: RunConfig, a: Artifacts) -> Step:
+    """``durability place``: the imported arm into the corner (stages/place.py)."""
+    pl = run.placement
+    args = ["--mesh", display_path(a.file_mesh), "--vehicle", display_path(run.vehicle_file)]
+    for arm, name in pl["interfaces"].items():
+        args += ["--interface", f"{arm}={name}"]
+    args += ["--transform", pl["transform"], "--tolerance", repr(pl["tolerance"] * 1e3)]
+    outputs = [a.mesh, a.mesh.with_suffix(".placement.json")]
+    if pl["overlay"]:
+        args += ["--overlay", display_path(a.vehicle_overlay)]
+        outputs.append(a.vehicle_overlay)
+    return Step("place", "place", (*args, "--out", display_path(a.mesh)),
+                (a.file_mesh, run.vehicle_file), tuple(outputs), "mesh")
+
+
 def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
     """A vehicle without a flexible part (the saloon): its models over the mission's events."""
     return [Step(f"simulate {a.case(m, e)}", "simulate",
-                 ("--vehicle", _vehicle_arg(run), "--model", m,
+                 ("--vehicle", _vehicle_arg(run, a), "--model", m,
                   "--event", display_path(run.event_file(e)), *_flags(run.options["simulate"]),
                   "--out", display_path(a.sim(m, e))),
                  (run.event_file(e), run.vehicle_file), (a.sim(m, e),), "simulate")
@@ -291,8 +333,10 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     steps += [
         Step("mesh", "mesh",
              ("--input", display_path(mesh_input), *_flags(o["mesh"]), "--part", run.part,
-              "--parts", display_path(parts_file), "--out", display_path(a.mesh)),
-             (mesh_input, parts_file), (a.mesh,), "mesh"),
+              "--parts", display_path(run.parts_file),
+              "--out", display_path(a.file_mesh if run.placement else a.mesh)),
+             (mesh_input, run.parts_file), (a.file_mesh if run.placement else a.mesh,), "mesh"),
+        *([placement_step(run, a)] if run.placement else []),
         Step("reduce", "reduce",
              ("--mesh", display_path(a.mesh), *_flags(o["reduce"]), *_materials_args(run),
               "--out", display_path(a.flex)),
@@ -310,14 +354,16 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
                            "--out", display_path(a.part_mesh(part))),
                           (stl, parts_file), (a.part_mesh(part),), "mesh"))
     # every artifact the detailed corner reads is named on its command line (none built inside)
-    corner = (run.vehicle_file, a.flex, *(a.part_mesh(p) for p in RIGID_PARTS))
+    vehicle_input = (a.vehicle_overlay if run.placement and run.placement["overlay"]
+                     else run.vehicle_file)
+    corner = (vehicle_input, a.flex, *(a.part_mesh(p) for p in RIGID_PARTS))
     corner_args = ("--flex", display_path(a.flex),
                    *(x for p in RIGID_PARTS for x in ("--rigid", f"{p}={display_path(a.part_mesh(p))}")))
     for m in run.models:
         for e in run.events:
             steps.append(Step(
                 f"simulate {a.case(m, e)}", "simulate",
-                ("--vehicle", _vehicle_arg(run), "--model", m,
+                ("--vehicle", _vehicle_arg(run, a), "--model", m,
                  "--event", display_path(run.event_file(e)),
                  *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
                 (run.event_file(e), *corner), (a.sim(m, e),), "simulate"))
@@ -338,13 +384,15 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     for m in run.models:
         cycles = [a.cycles(m, e) for e in run.events]
         stresses = [a.stress(m, e) for e in run.events]
+        sims = [a.sim(m, e) for e in run.events]      # their peak states: stress gradients
         steps.append(Step(
             f"fatigue {run.vehicle}-{m}", "fatigue",
             ("--cycles", *map(display_path, cycles), "--stress", *map(display_path, stresses),
+             "--sim", *map(display_path, sims),
              "--flex", display_path(a.flex), "--mission", display_path(run.mission),
              "--events-dir", display_path(run.events_dir), *_flags(o["fatigue"]),
              *_materials_args(run), "--out", display_path(a.damage(m))),
-            (*cycles, *stresses, a.flex, run.mission, run.materials,
+            (*cycles, *stresses, *sims, a.flex, run.mission, run.materials,
              *(run.event_file(e) for e in run.events)),
             (a.damage(m), a.damage_summary(m), a.damage_vtu(m)), "fatigue"))
     if full:

@@ -323,3 +323,120 @@ def test_reduce_without_material_and_none_in_mesh_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--material" in err and "beam.npz" in err
     assert not out.exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# the user's arm in the corner (stages/place.py, durability place)
+
+LCA_MAP = {"front_bushing": "rbe2_44212", "rear_bushing": "rbe2_44209",
+           "ball_joint": "rbe2_44211", "damper_mount": "rbe2_44210", "bumpstop_pad": "rbe2_44210"}
+
+
+def test_best_fit_rigid_recovers_a_known_motion():
+    from scipy.spatial.transform import Rotation
+
+    from stages.place import best_fit_rigid
+
+    rng = np.random.default_rng(11)
+    p = rng.normal(0, 0.2, (5, 3))
+    R = Rotation.from_euler("zyx", [35.0, -12.0, 70.0], degrees=True).as_matrix()
+    t = np.array([0.3, -0.5, 0.2])
+    R_fit, t_fit = best_fit_rigid(p, p @ R.T + t)
+    np.testing.assert_allclose(R_fit, R, atol=1e-12)
+    np.testing.assert_allclose(t_fit, t, atol=1e-12)
+    # with noise: the least-squares optimum (no small rotation lowers the sum of squares)
+    q = p @ R.T + t + rng.normal(0, 1e-3, p.shape)
+    R_fit, t_fit = best_fit_rigid(p, q)
+    cost = np.sum((p @ R_fit.T + t_fit - q) ** 2)
+    for k in range(3):
+        d = Rotation.from_rotvec(1e-4 * np.eye(3)[k]).as_matrix() @ R_fit
+        tk = (q - p @ d.T).mean(axis=0)
+        assert np.sum((p @ d.T + tk - q) ** 2) > cost
+
+
+def _place_args(mesh, out, *extra, vehicle="mpv"):
+    args = ["place", "--mesh", mesh, "--vehicle", vehicle, "--out", out]
+    for arm, name in {**LCA_MAP, "bumpstop_pad": "bumpstop_pad"}.items():
+        args += ["--interface", f"{arm}={name}"]
+    return [*args, *extra]
+
+
+@pytest.fixture(scope="module")
+def lca_with_pad(tmp_path_factory):
+    out = tmp_path_factory.mktemp("pad") / "lca.npz"
+    parts = ROOT / "models" / "data" / "nastran" / "lca_parts.toml"
+    assert run("mesh", "--input", LCA, "--part", "openfedem_lca", "--parts", parts,
+               "--out", out) == 0
+    return out
+
+
+def test_lca_refused_in_the_mpv_corner_naming_interface_and_distance(lca_with_pad, tmp_path,
+                                                                    capsys):
+    out = tmp_path / "placed.npz"
+    assert run(*_place_args(lca_with_pad, out, "--transform", "best-fit")) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "rear_bushing (rbe2_44209)" in err
+    assert "103.88 mm away" in err and "lca.npz" in err
+    assert not out.exists()
+
+
+def test_lca_overlay_moves_the_hardpoints_onto_its_points(lca_with_pad, tmp_path):
+    import json
+
+    from models.params import Params
+    from models.schemas import VEHICLE
+
+    out, overlay = tmp_path / "placed.npz", tmp_path / "vehicle.toml"
+    assert run(*_place_args(lca_with_pad, out, "--transform", "best-fit",
+                            "--overlay", overlay)) == 0
+    placed, original = read_npz(out), read_npz(lca_with_pad)
+    report = json.loads(out.with_suffix(".placement.json").read_text())["placement"]
+    R, t = placed["placement.rotation"], placed["placement.translation"]
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(R) == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(placed["nodes"], original["nodes"] @ R.T + t, atol=1e-15)
+    assert list(placed["interface_names"]) == list(LCA_MAP)
+    vehicle = Params.load(overlay, VEHICLE)
+    mpv = Params.load(ROOT / "models" / "mpv.toml")
+    from stages.place import HARDPOINT_OF
+    for arm, hp in HARDPOINT_OF.items():
+        moved = np.asarray(vehicle.quantity(f"hardpoints.lower_arm.{hp}", "m"))
+        np.testing.assert_allclose(moved, placed[f"interface_point.{arm}"], atol=1e-6)
+        d = np.linalg.norm(placed[f"interface_point.{arm}"]
+                           - np.asarray(mpv.quantity(f"hardpoints.lower_arm.{hp}", "m")))
+        assert report["interfaces"][arm]["distance_m"] == pytest.approx(d, abs=1e-12)
+    # the rest of the vehicle is the vehicle's
+    np.testing.assert_array_equal(vehicle.quantity("hardpoints.hub.wheel_centre", "m"),
+                                  mpv.quantity("hardpoints.hub.wheel_centre", "m"))
+
+
+def test_arm_in_vehicle_axes_passes_the_tolerance(lca_with_pad, tmp_path):
+    """The LCA moved rigidly onto exact hardpoints (a vehicle file made for it) is accepted
+    without a transform and found again by the best fit (residual 0)."""
+    from scipy.spatial.transform import Rotation
+
+    from stages.place import HARDPOINT_OF, interface_point
+
+    mesh = read_npz(lca_with_pad)
+    R = Rotation.from_euler("z", 20.0, degrees=True).as_matrix()
+    t = np.array([0.1, -0.45, 0.12])
+    text = (ROOT / "models" / "mpv.toml").read_text()
+    import re
+    for arm, hp in HARDPOINT_OF.items():
+        name = {**LCA_MAP, "bumpstop_pad": "bumpstop_pad"}[arm]
+        p = R @ interface_point(mesh, name) + t
+        text = re.sub(rf"^{hp} = {{ value = \[[^\]]*\]", f"{hp} = {{ value = [{p[0]!r}, {p[1]!r}, "
+                      f"{p[2]!r}]", text, count=1, flags=re.M)
+    vfile = tmp_path / "exact.toml"
+    vfile.write_text(text)
+    moved = dict(mesh)
+    moved["nodes"] = mesh["nodes"] @ R.T + t
+    for k in [k for k in mesh if k.startswith("interface_point.")]:
+        moved[k] = R @ mesh[k] + t
+    np.savez(tmp_path / "moved.npz", **moved)
+    assert run(*_place_args(tmp_path / "moved.npz", tmp_path / "p.npz", "--tolerance", "0.001",
+                            vehicle=vfile)) == 0
+    assert run(*_place_args(lca_with_pad, tmp_path / "q.npz", "--transform", "best-fit",
+                            "--tolerance", "0.001", vehicle=vfile)) == 0
+    q = read_npz(tmp_path / "q.npz")
+    np.testing.assert_allclose(q["placement.rotation"], R, atol=1e-9)
