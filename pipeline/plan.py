@@ -19,9 +19,8 @@ from pathlib import Path
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
-from models.corner_layout import RIGID_PARTS
-from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
+from models.corner_layout import RIGID_PARTS
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
 from stages import study1, study2
 
@@ -33,7 +32,7 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """``--run`` and ``--build``, the options of every command that works on the whole run."""
     p.add_argument("--run", type=Path, default=DEFAULT_RUN,
                    help="run file (default: models/runs/default.toml)")
-    p.add_argument("--build", type=build_folder, default=Path("build"),
+    p.add_argument("--build", type=Path, default=Path("build"),
                    help="folder of the artifacts (default: build)")
 
 
@@ -244,27 +243,26 @@ def study1_steps(a: Artifacts) -> list[Step]:
 
 def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
                  corner_args: tuple[str, ...]) -> list[Step]:
-    """The paper's study 2, a calibrated reproduction: the paper's corner as printed
-    (``models/mpv-paper.toml``, with its calibrated bump-stop gap), not the realistic corner of
-    the durability runs, over its events with the flexible and the rigid arm."""
-    paper = PACKAGE_DATA / "mpv-paper.toml"
-    folders = {"flexible": a.build / "sim-paper", "rigid": a.build / "sim-paper-rigid"}
-    steps, sims = [], []
-    for arm, folder in folders.items():
-        for m in study2.MODELS:
-            for e in study2.EVENTS:
-                event = PACKAGE_DATA / "events" / f"{e}.toml"
-                out = folder / f"mpv-{m}-{e}.npz"
-                sims.append(out)
-                steps.append(Step(
-                    f"simulate mpv-paper-{m}-{e} ({arm} arm)", "simulate",
-                    ("--vehicle", "mpv-paper", "--model", m, "--event", display_path(event),
-                     "--arm", arm, *corner_args, "--out", display_path(out)),
-                    (event, paper, *corner[1:]), (out,), "study2"))
+    """The paper's study 2: its events with a rigid arm too (the flexible-arm runs of its events
+    are the durability chain's own, which must include them)."""
+    missing = sorted(set(study2.EVENTS) - set(run.events))
+    if missing:
+        raise InputError(run.mission, "events", f"the study-2 events {', '.join(study2.EVENTS)} "
+                         "among the mission's", f"missing {missing}")
+    steps = []
+    for m in study2.MODELS:
+        for e in study2.EVENTS:
+            event = run.event_file(e)
+            steps.append(Step(
+                f"simulate {a.case(m, e)} (rigid arm)", "simulate",
+                ("--vehicle", _vehicle_arg(run, a), "--model", m, "--event", display_path(event),
+                 "--arm", "rigid", *corner_args, "--out", display_path(a.rigid_sim(m, e))),
+                (event, *corner), (a.rigid_sim(m, e),), "study2"))
+    sims = [f(m, e) for f in (a.sim, a.rigid_sim) for m in study2.MODELS for e in study2.EVENTS]
     d = a.study2_dir
     steps.append(Step("study2", "study2",
-                      ("--sim-dir", display_path(folders["flexible"]),
-                       "--rigid-dir", display_path(folders["rigid"]),
+                      ("--sim-dir", display_path(a.build / "sim"),
+                       "--rigid-dir", display_path(a.build / "sim-rigid"),
                        "--out-dir", display_path(d)),
                       (*sims, *(PACKAGE_DATA / "events" / f"{e}.toml" for e in study2.EVENTS)),
                       (d / "table.json", d / "table.md", *a.study2_figures), "study2"))
@@ -384,15 +382,13 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     for m in run.models:
         cycles = [a.cycles(m, e) for e in run.events]
         stresses = [a.stress(m, e) for e in run.events]
-        sims = [a.sim(m, e) for e in run.events]      # their peak states: stress gradients
         steps.append(Step(
             f"fatigue {run.vehicle}-{m}", "fatigue",
             ("--cycles", *map(display_path, cycles), "--stress", *map(display_path, stresses),
-             "--sim", *map(display_path, sims),
              "--flex", display_path(a.flex), "--mission", display_path(run.mission),
              "--events-dir", display_path(run.events_dir), *_flags(o["fatigue"]),
              *_materials_args(run), "--out", display_path(a.damage(m))),
-            (*cycles, *stresses, *sims, a.flex, run.mission, run.materials,
+            (*cycles, *stresses, a.flex, run.mission, run.materials,
              *(run.event_file(e) for e in run.events)),
             (a.damage(m), a.damage_summary(m), a.damage_vtu(m)), "fatigue"))
     if full:
