@@ -29,6 +29,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from models.turning_points import turning_points
+
 RESIDUE_POLICIES = ("half", "repeated")
 
 
@@ -43,31 +45,22 @@ class Cycles(NamedTuple):
 
 @numba.njit(cache=True, nogil=True)
 def _reversals(x, out):
-    """Peaks and valleys of ``x`` into ``out``; returns how many (as the standard's step 1).
+    """Peaks and valleys of ``x`` into ``out`` (room for ``len(x) + 1``); returns how many (the
+    standard's step 1, by the project's one peak-valley filter with no gate).
 
     The first and the last samples count as reversals; repeated samples are skipped; a sample
-    is a reversal where the slope changes sign.
+    is a reversal where the slope changes sign. A history that never leaves its first value
+    (two samples or more) is the pair first, last: one half cycle of range 0, as the
+    ``rainflow`` package counts it.
     """
     n = x.shape[0]
     if n < 2:
         return 0
-    out[0] = x[0]
-    nr = 1
-    xcur = x[1]
-    dlast = x[1] - x[0]
-    for k in range(2, n):
-        xn = x[k]
-        if xn == xcur:
-            continue
-        dnext = xn - xcur
-        # branch-free: always store, advance only at a reversal (about 2/3 of random samples,
-        # so a branch would be mispredicted often)
-        out[nr] = xcur
-        nr += dlast * dnext < 0.0
-        xcur = xn
-        dlast = dnext
-    out[nr] = xcur
-    return nr + 1
+    nr = turning_points(x, 0.0, out)
+    if nr == 1:
+        out[1] = x[n - 1]
+        nr = 2
+    return nr
 
 
 @numba.njit(cache=True, nogil=True)
@@ -177,7 +170,7 @@ def _count_all(values, offsets, repeated, n_chunks):
     used = np.zeros(nch, dtype=np.int64)
     # Channels in contiguous chunks, one scratch array per chunk (not one per channel); a
     # chunk writes its channels' cycles packed from the start of its region, so the pages
-    # touched are those of the cycles, and the compaction is one contiguous copy per chunk.
+    # touched are those of the cycles, and the gathering is one contiguous copy per chunk.
     per_chunk = (nch + n_chunks - 1) // n_chunks
     for k in numba.prange(n_chunks):
         scratch = np.empty(3 * longest + 3)
@@ -193,20 +186,23 @@ def _count_all(values, offsets, repeated, n_chunks):
     out_off = np.zeros(nch + 1, dtype=np.int64)
     for c in range(nch):
         out_off[c + 1] = out_off[c] + used[c]
-    # Compact in place, chunk after chunk (a forward copy: every target starts at or before its
-    # source); the untouched tail of the bound-sized arrays is never paged in.
-    for k in range(n_chunks):
+    # Gather the chunks' packed cycles into arrays of the exact size, chunks in parallel (a
+    # compaction in place would have to run chunk after chunk: a third of the whole count's
+    # time on one thread); the untouched tail of the bound-sized arrays is never paged in.
+    total = out_off[nch]
+    out_rng = np.empty(total)
+    out_mean = np.empty(total)
+    out_cnt = np.empty(total)
+    for k in numba.prange(n_chunks):
         c0 = min(nch, k * per_chunk)
         c1 = min(nch, (k + 1) * per_chunk)
         s = bound[c0]
         d = out_off[c0]
-        if s != d:
-            for i in range(out_off[c1] - d):
-                rng[d + i] = rng[s + i]
-                mean[d + i] = mean[s + i]
-                cnt[d + i] = cnt[s + i]
-    total = out_off[nch]
-    return rng[:total], mean[:total], cnt[:total], out_off
+        for i in range(out_off[c1] - d):
+            out_rng[d + i] = rng[s + i]
+            out_mean[d + i] = mean[s + i]
+            out_cnt[d + i] = cnt[s + i]
+    return out_rng, out_mean, out_cnt, out_off
 
 
 def count_cycles(values: np.ndarray, offsets: np.ndarray | None = None,

@@ -6,6 +6,9 @@ damage read from the component's S-N curve (``miner`` variant below the knee).
 """
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
+import numba
 import numpy as np
 
 from stages.fatigue.material import FatigueMaterial
@@ -26,15 +29,62 @@ def cycle_damage(cycle_range: np.ndarray, cycle_mean: np.ndarray, count: np.ndar
     return np.where(count > 0.0, count * per_cycle, 0.0)
 
 
+# Cycle entries per chunk of the Miner sum: the chunk's temporaries (a dozen arrays of it) stay
+# in the core's cache instead of paging in arrays of the whole run's cycles (35 M entries
+# = 280 MB each); chunks end at channel boundaries.
+CHUNK_CYCLES = 1 << 15
+
+
+@numba.njit(cache=True, nogil=True)
+def _csr_sums(d, offsets, out):
+    """out[c] = d[offsets[c] - offsets[0]:...].sum() in index order (the order of
+    ``np.bincount``, so the sums are those of a sequential Miner sum bit for bit)."""
+    base = offsets[0]
+    for c in range(offsets.shape[0] - 1):
+        acc = 0.0
+        for i in range(offsets[c] - base, offsets[c + 1] - base):
+            acc += d[i]
+        out[c] = acc
+
+
 def channel_damage(cycle_range: np.ndarray, cycle_mean: np.ndarray, count: np.ndarray,
                    offsets: np.ndarray, material: FatigueMaterial, *, miner: str = "haibach",
                    mean_stress: str = "fkm") -> np.ndarray:
-    """Miner sum per channel of CSR cycles (channel c owns [offsets[c], offsets[c+1]))."""
-    d = cycle_damage(cycle_range, cycle_mean, count, material, miner=miner,
-                     mean_stress=mean_stress)
+    """Miner sum per channel of CSR cycles (channel c owns [offsets[c], offsets[c+1])).
+
+    Ranges and means in Pa; returns the damage (n_channels,). The cycles are damaged in chunks
+    of about :data:`CHUNK_CYCLES` entries (whole channels) on one thread per core (numpy and
+    the compiled sum release the GIL); each channel's sum runs in index order.
+    """
+    cycle_range = np.asarray(cycle_range, dtype=float)
+    cycle_mean = np.asarray(cycle_mean, dtype=float)
+    count = np.asarray(count, dtype=float)
+    offsets = np.ascontiguousarray(offsets, dtype=np.int64)
     n_ch = offsets.size - 1
-    owner = np.repeat(np.arange(n_ch), np.diff(offsets))
-    return np.bincount(owner, weights=d, minlength=n_ch)
+    out = np.zeros(n_ch)
+    if n_ch <= 0:
+        return out
+    # chunk boundaries: the first channel starting at or after each multiple of CHUNK_CYCLES
+    marks = np.arange(offsets[0], offsets[-1], CHUNK_CYCLES)
+    bounds = np.unique(np.concatenate([[0], np.minimum(np.searchsorted(offsets, marks), n_ch),
+                                       [n_ch]]))
+
+    def chunk(k: int) -> None:
+        c0, c1 = int(bounds[k]), int(bounds[k + 1])
+        a, b = offsets[c0], offsets[c1]
+        d = cycle_damage(cycle_range[a:b], cycle_mean[a:b], count[a:b], material, miner=miner,
+                         mean_stress=mean_stress)
+        _csr_sums(d, offsets[c0:c1 + 1], out[c0:c1])
+
+    n_chunks = bounds.size - 1
+    n_workers = min(n_chunks, max(1, numba.get_num_threads()))
+    if n_workers == 1:
+        for k in range(n_chunks):
+            chunk(k)
+    else:
+        with ThreadPoolExecutor(max_workers=n_workers) as pool:
+            list(pool.map(chunk, range(n_chunks)))
+    return out
 
 
 def life(damage: np.ndarray) -> np.ndarray:
@@ -42,3 +92,4 @@ def life(damage: np.ndarray) -> np.ndarray:
     damage = np.asarray(damage, dtype=float)
     with np.errstate(divide="ignore"):
         return np.where(damage > 0.0, 1.0 / damage, np.inf)
+

@@ -86,11 +86,12 @@ def recover_turning_points(stress_modes: np.ndarray, modal_q: np.ndarray,
         idx = surface_nodes[b0:b0 + nb]
         rows_modes, ncomp, _ = channel_modes(stress_modes, idx, equivalent, normals, n_planes)
         stream = TurningPointStream(idx.size * per_node_ch, gate)
-        out = np.empty((rows_modes.shape[0], min(block_time, n_t)))
+        out = np.empty(rows_modes.shape[0] * min(block_time, n_t))
         t_product = t_reduce = 0.0
         for t0 in range(0, n_t, block_time):
             t1 = min(n_t, t0 + block_time)
-            rows = out[:, :t1 - t0]
+            # contiguous also for the last, shorter block (the compiled loops run on unit stride)
+            rows = out[:rows_modes.shape[0] * (t1 - t0)].reshape(rows_modes.shape[0], t1 - t0)
             c0 = time.perf_counter()
             np.matmul(rows_modes, qt[:, t0:t1], out=rows)
             c1 = time.perf_counter()

@@ -1,79 +1,47 @@
-"""Turning points (peaks and valleys) of many histories, streamed block by block in time.
+"""Turning points of the equivalent stress of many channels, streamed block by block in time.
 
-A hysteresis gate (Pa) drops reversals smaller than the gate: a new extreme is confirmed only
-once the history has moved back from it by more than the gate. With gate 0 the result is the
-exact peak-valley sequence (first sample, every slope reversal, last extreme), equal samples
-skipped. The state of every channel (last confirmed point, running extreme, direction) carries
-over from one time block to the next, so a history never has to be held whole.
+The peak-valley filter itself (hysteresis gate in Pa, state carried from one time block to the
+next, so a history never has to be held whole) is the project's one turning-point kernel,
+:mod:`models.turning_points`; this module feeds it a block of a product at a time, reducing each
+channel's tensor rows to the equivalent stress first (into a buffer of one block's length that
+stays in cache), all compiled.
 """
 from __future__ import annotations
 
 import numba
 import numpy as np
 
-from stages.stress.equivalent import equivalent_scalar
+from models import turning_points as tp_kernel
+from stages.stress.equivalent import equivalent_rows
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def feed_block(rows, code, ncomp, t_start, gate, cand, direction, last, cnt, buf):
     """Feed a block of histories: ``rows`` (n_channels * ncomp, n_t), time along axis 1.
 
     ``ncomp`` = 6: each channel's rows are the tensor components, reduced by ``code``
     (:func:`~stages.stress.equivalent.equivalent_scalar`); ``ncomp`` = 1: the rows are the
     channels' histories already (normal stresses on planes). ``t_start`` = 0 marks the
-    history's first sample, which is always a turning point. Sequential and without the GIL:
-    the recovery runs blocks of nodes on several threads.
+    history's first sample, which is always a turning point. ``buf`` (n_channels, capacity)
+    needs room for ``cnt + n_t + 1`` points per channel. Sequential and without the GIL: the
+    recovery runs blocks of nodes on several threads.
     """
     nch = rows.shape[0] // ncomp
     nt = rows.shape[1]
+    eq = np.empty(nt)
+    qpr = np.empty((4, nt))
     for ch in range(nch):
         r = ch * ncomp
-        # the channel's state in locals (registers) for the time loop, stored back after it
-        c_cand = cand[ch]
-        c_dir = direction[ch]
-        c_last = last[ch]
-        n = cnt[ch]
-        out = buf[ch]
-        for t in range(nt):
-            if ncomp == 6:
-                x = equivalent_scalar(code, rows[r, t], rows[r + 1, t], rows[r + 2, t],
-                                      rows[r + 3, t], rows[r + 4, t], rows[r + 5, t])
-            else:
-                x = rows[r, t]
-            if t_start == 0 and t == 0:
-                out[n] = x
-                n += 1
-                c_last = x
-                c_cand = x
-                c_dir = 0
-            elif c_dir == 0:
-                if x - c_last > gate:
-                    c_dir = 1
-                    c_cand = x
-                elif c_last - x > gate:
-                    c_dir = -1
-                    c_cand = x
-            elif c_dir > 0:
-                if x > c_cand:
-                    c_cand = x
-                elif c_cand - x > gate:
-                    out[n] = c_cand
-                    n += 1
-                    c_last = c_cand
-                    c_dir = -1
-                    c_cand = x
-            else:
-                if x < c_cand:
-                    c_cand = x
-                elif x - c_cand > gate:
-                    out[n] = c_cand
-                    n += 1
-                    c_last = c_cand
-                    c_dir = 1
-                    c_cand = x
-        cand[ch] = c_cand
-        direction[ch] = c_dir
-        last[ch] = c_last
+        if ncomp == 6:
+            equivalent_rows(code, rows, r, eq, qpr)
+            x = eq
+        else:
+            x = rows[r]
+        n, c, d, la = tp_kernel.feed(x, gate, t_start == 0, cand[ch], direction[ch], last[ch],
+                                     buf[ch], cnt[ch])
+        cand[ch] = c
+        direction[ch] = d
+        last[ch] = la
         cnt[ch] = n
 
 
@@ -81,9 +49,7 @@ def feed_block(rows, code, ncomp, t_start, gate, cand, direction, last, cnt, buf
 def finish(cand, direction, cnt, buf):
     """End of the histories: the running extreme is the last turning point."""
     for ch in range(cand.shape[0]):
-        if direction[ch] != 0:
-            buf[ch, cnt[ch]] = cand[ch]
-            cnt[ch] += 1
+        cnt[ch] = tp_kernel.finish(cand[ch], direction[ch], buf[ch], cnt[ch])
 
 
 class TurningPointStream:
