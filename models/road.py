@@ -267,3 +267,4 @@ def station_roads(event: Event, stations: tuple[str, ...], apply_at: str, radius
 # SampledProfile and profile_kind from models.road_profile, never from this module.
 from models import road_random  # noqa: E402,F401  (kinds "iso8608", "pave")
 from models import road_opencrg  # noqa: E402,F401  (kind "opencrg")
+from models import road_rpc3  # noqa: E402,F401  (kind "rpc3")

@@ -50,6 +50,9 @@ PROFILE_KINDS: dict[str, dict] = {
         "crown": "Q:m",
         "seed": "Q:1",
     },
+    # models/road_rpc3.py
+    "rpc3": {"file": "str", "channel": "str", "left_channel": "str", "right_channel": "str",
+             "position": "Q:m"},
     # models/road_opencrg.py
     "opencrg": {
         "file": "str",

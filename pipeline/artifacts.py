@@ -35,7 +35,13 @@ _LIBRARIES = ("exudyn", "numpy", "scipy", "meshio", "trimesh", "gmsh", "numba", 
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it onto ``path``."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.is_dir():
+        raise InputError(path, None, "an output file path, not a folder")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise InputError(path, None, "an output path inside a folder (a file is in the way)",
+                         str(next(p for p in path.parents if p.is_file()))) from None
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     tmp_path = Path(tmp)
@@ -54,8 +60,24 @@ def write_bytes(path: str | Path, data: bytes) -> None:
 
 
 def write_json(path: str | Path, obj: Any) -> None:
-    write_bytes(path, (json.dumps(obj, indent=2, sort_keys=True, default=_json_default) + "\n")
-                .encode())
+    """Write ``obj`` as JSON (atomically). JSON has no Infinity or NaN: a non-finite number is
+    written as ``null`` (a writer whose reader must tell why adds its own flag beside it, e.g.
+    ``infinite_life``), so every file is valid JSON for any reader."""
+    text = json.dumps(_json_finite(obj), indent=2, sort_keys=True, allow_nan=False)
+    write_bytes(path, (text + "\n").encode())
+
+
+def _json_finite(obj: Any) -> Any:
+    """``obj`` with numpy values as Python ones and every non-finite float as None."""
+    if isinstance(obj, dict):
+        return {str(k) if isinstance(k, Path) else k: _json_finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_finite(v) for v in obj]
+    if isinstance(obj, (np.generic, np.ndarray)):
+        return _json_finite(obj.tolist())
+    if isinstance(obj, float):
+        return obj if np.isfinite(obj) else None
+    return _json_default(obj) if not isinstance(obj, (str, int, bool, type(None))) else obj
 
 
 def _json_default(obj: Any) -> Any:
@@ -109,6 +131,11 @@ def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray], prov: Mapping[
     The JSON goes first so that the ``.npz``, the file Make rules look at, exists only once both do.
     """
     path = Path(path)
+    if path.suffix != ".npz":   # its provenance goes beside it as .json: never onto itself
+        raise InputError(path, None, "an artifact path ending in .npz", path.suffix or "none")
+    for p in (path, path.with_suffix(".json")):   # both refused before either is written
+        if p.is_dir():
+            raise InputError(p, None, "an output file path, not a folder")
     write_json(path.with_suffix(".json"), prov)
     write_bytes(path, npz_bytes(arrays))
 
@@ -117,12 +144,21 @@ def read_npz(path: str | Path, required: tuple[str, ...] = ()) -> dict[str, np.n
     """Load an artifact (never with pickle); refuse a missing file or missing keys clearly."""
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
+        with open(path, "rb") as f:
+            magic = f.read(4)
     except FileNotFoundError:
         raise InputError(path, None, "an existing .npz artifact") from None
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise InputError(path, None, "a readable .npz artifact", str(exc)) from None
+    except OSError as exc:   # a folder, no permission
+        raise InputError(path, None, "a readable .npz artifact", exc.strerror) from None
+    if magic not in (b"PK\x03\x04", b"PK\x05\x06"):   # an .npz is a zip of .npy arrays
+        raise InputError(path, None, "a .npz artifact (a zip of .npy arrays)",
+                         "an empty file" if not magic else "a file of another format")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise InputError(path, None, "a readable .npz artifact", str(exc) or type(exc).__name__
+                         ) from None
     for key in required:
         if key not in data:
             raise InputError(path, key, "this array in the artifact (missing)")

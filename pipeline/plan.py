@@ -19,6 +19,7 @@ from pathlib import Path
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
+from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
 from models.corner_layout import RIGID_PARTS
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
@@ -32,7 +33,7 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """``--run`` and ``--build``, the options of every command that works on the whole run."""
     p.add_argument("--run", type=Path, default=DEFAULT_RUN,
                    help="run file (default: models/runs/default.toml)")
-    p.add_argument("--build", type=Path, default=Path("build"),
+    p.add_argument("--build", type=build_folder, default=Path("build"),
                    help="folder of the artifacts (default: build)")
 
 

@@ -192,3 +192,52 @@ def test_export_unknown_pattern_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "sim.npz" in err and "arm.*.moment" in err
     assert not out.exists()
+
+
+def _rpc3_event(tmp_path, unit="mm", **profile):
+    t = np.arange(600) * 2e-3
+    z = 8.0 * np.sin(2 * np.pi * 3.0 * t) * (t > 0.2)          # mm, 3 Hz after 0.2 s
+    (tmp_path / "wheel.rsp").write_bytes(encode_rpc3(["wheel_z_fl", "wheel_z_fr"], [unit, unit],
+                                                     np.vstack([0.5 * z, z]), 2e-3))
+    keys = {"file": '"wheel.rsp"', "left_channel": '"1"', "right_channel": '"wheel_z_fr"'}
+    keys |= profile
+    body = "\n".join(f"{k} = {v}" for k, v in keys.items())
+    ev = tmp_path / "rig.toml"
+    ev.write_text(f'[profile]\nkind = "rpc3"\n{body}\nposition = {{ value = 0.5, unit = "m" }}\n'
+                  '[traverse]\nspeed = { value = 10, unit = "km/h" }\n'
+                  'duration = { value = 1.2, unit = "s" }\ntyre = "point"\n')
+    return ev, t, z
+
+
+def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
+    from models.road import Event
+
+    ev, t, z = _rpc3_event(tmp_path)
+    event = Event.load(ev)
+    x = event.profile.x
+    assert x[0] == 0.0 and x[1] == pytest.approx(0.5) and np.diff(x[1:]) == pytest.approx(
+        10 / 3.6 * 2e-3)
+    np.testing.assert_allclose(event.profile.track("right")[1:], z * 1e-3, atol=1e-9)
+    np.testing.assert_allclose(event.profile.track("left")[1:], 0.5 * z * 1e-3, atol=1e-9)
+    # through the simulate stage: the road input under the wheel is the channel, delayed by the
+    # lead-in (0.5 m at 10 km/h = 0.18 s)
+    out = tmp_path / "sim.npz"
+    assert main(["--quiet", "simulate", "--vehicle", "saloon", "--model", "qvm", "--event",
+                 str(ev), "--out", str(out)]) == 0
+    sim = np.load(out)
+    station = next(k.split(".")[0] for k in sim.files if k.endswith(".road_z"))
+    road = sim[f"{station}.road_z"]
+    time = sim["time"]
+    side = "right" if station[1] == "r" else "left"
+    ref = np.interp(time - 0.18, t, (z if side == "right" else 0.5 * z) * 1e-3, left=0.0)
+    assert np.abs(road - ref).max() < 1e-6
+    assert np.abs(sim[f"{station}.wheel_z"]).max() > 1e-3        # the vehicle responds
+
+
+def test_rpc3_force_channel_refused(tmp_path):
+    from models.errors import InputError
+    from models.road import Event
+
+    ev, _, _ = _rpc3_event(tmp_path, unit="N")
+    with pytest.raises(InputError, match="displacement channel"):
+        Event.load(ev)

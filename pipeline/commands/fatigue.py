@@ -12,6 +12,7 @@ import numpy as np
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.progress import say
+from pipeline.checks import bounded_int
 from pipeline.artifacts import atomic_path, provenance, read_npz, write_json, write_npz
 from pipeline.commands.damage import add_material_arguments
 from stages.fatigue import EventCycles, assess, load_material, load_mission
@@ -38,7 +39,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="event files, for the road length of distance-based mission entries")
     p.add_argument("--out", type=Path, required=True, help="damage artifact build/damage/<...>.npz")
     add_material_arguments(p)
-    p.add_argument("--bins", type=int, default=32, help="bins of the critical node's rainflow "
+    p.add_argument("--bins", type=bounded_int(1, 1000, "bins per axis"), default=32,
+                   help="bins of the critical node's rainflow "
                    "matrix per axis (default 32)")
 
 

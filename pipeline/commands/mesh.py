@@ -20,6 +20,7 @@ from models.errors import InputError
 from models.params import Params
 from models.schemas import PARTS
 from models.progress import say
+from pipeline.checks import check_mesh_arrays, size_warnings
 from pipeline.artifacts import provenance, write_npz
 from stages.mesh_import import prepare, read_volume, rigid_part, tetralise_stl
 from stages.mesh_import.quality import SLIVER_QUALITY, shape_quality
@@ -78,6 +79,8 @@ def run(args: argparse.Namespace) -> int:
         write_npz(args.out, arrays, provenance("mesh", options, inputs))
         say(f"mesh: rigid part {args.input.name}: {float(arrays['mass']):.4g} kg, centre of mass "
             f"{arrays['centre_of_mass'].round(4).tolist()} m -> {args.out}")
+        for warning in size_warnings(arrays["vertices"], args.units, float(arrays["mass"])):
+            say(f"mesh: warning: {args.input.name}: {warning}")
         return 0
     if is_stl:
         scale = length_scale(read_surface(args.input).vertices, args.units, args.input)
@@ -88,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         raw = read_volume(args.input)
         units = args.units
     arrays, summary = prepare(raw, args.input, units, part)
+    check_mesh_arrays(arrays, args.input)     # e.g. overlapping interface sets: refused here
     write_npz(args.out, arrays, provenance("mesh", options, inputs))
     sets = ", ".join(f"{n} {len(arrays['interface.' + n])}" for n in arrays["interface_names"])
     scale_note = " (converted from mm)" if summary["length_scale"] != 1.0 else ""
@@ -95,7 +99,9 @@ def run(args: argparse.Namespace) -> int:
     say(f"mesh: {summary['element_type']} {summary['nodes']} nodes, {summary['elements']} "
         f"elements, volume {float(arrays['volume']) * 1e6:.1f} cm^3{scale_note}{flip_note}; "
         f"interfaces (nodes): {sets or 'none'} -> {args.out}")
-    for warning in summary["warnings"]:
+    mass = (float(arrays["volume"]) * float(arrays["material.rho"]) if "material.rho" in arrays
+            else None)
+    for warning in [*summary["warnings"], *size_warnings(arrays["nodes"], units, mass)]:
         say(f"mesh: warning: {args.input.name}: {warning}")
     if "material.E" in arrays:
         say(f"mesh: the file's material: E {float(arrays['material.E']) / 1e9:.4g} GPa, nu "

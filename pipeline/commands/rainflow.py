@@ -12,6 +12,7 @@ from models.csv_table import csv_text
 from models.errors import InputError
 from models.progress import say
 from models.signal_file import read_signal
+from pipeline.checks import check_offsets, finite
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, histogram_edges, range_mean_histogram
 
@@ -36,27 +37,37 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="bins per axis of the range-mean histogram (default 32)")
 
 
+# A rainflow matrix of more bins per axis than this resolves nothing more (bins^2 cells of 8 B)
+MAX_BINS = 1000
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.bins < 1:
-        raise InputError(None, "--bins", "a positive number of bins", args.bins)
+    if not 1 <= args.bins <= MAX_BINS:
+        raise InputError(None, "--bins", f"1 to {MAX_BINS} bins per axis", args.bins)
     if args.signal is not None:
         sig = read_signal(args.signal)
         path, x = sig.path, sig.values
         if args.out.suffix.lower() != ".csv":
             raise InputError(args.out, "--out", "a .csv path for --signal")
         cyc = count_cycles(x, residue=args.residue)
+        finite(path, sig.name, cyc.range, "cycle ranges overflow: the signal's values are too "
+               "large for binary64 differences")
         write_bytes(args.out, csv_text({"range": cyc.range, "mean": cyc.mean,
                                         "count": cyc.count}).encode())
         say(f"rainflow: {path.name}: {x.size} samples -> {cyc.range.size} cycle entries, "
             f"{cyc.count.sum():g} cycles -> {args.out}")
         return 0
     stress = read_npz(args.stress, required=STRESS_KEYS)
+    finite(args.stress, "turning_points", stress["turning_points"])
+    check_offsets(args.stress, stress["offsets"], stress["turning_points"].size)
     cyc = count_cycles(stress["turning_points"], stress["offsets"], residue=args.residue)
     # Rainflow matrix of the channel with the largest range (the likeliest critical one).
     n_ch = stress["offsets"].size - 1
     owner = np.repeat(np.arange(n_ch), np.diff(cyc.offsets))
     top = int(owner[np.argmax(cyc.range)]) if cyc.range.size else 0
     sl = slice(cyc.offsets[top], cyc.offsets[top + 1])
+    finite(args.stress, "turning_points", cyc.range, "cycle ranges overflow: turning points "
+           "too large for binary64 differences")
     r_edges, m_edges = histogram_edges(cyc.range[sl], cyc.mean[sl], args.bins)
     arrays = {
         "range": cyc.range, "mean": cyc.mean, "count": cyc.count, "offsets": cyc.offsets,

@@ -16,6 +16,7 @@ from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.schemas import MATERIALS
 from models.progress import say
+from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.reduce import reduce_body
 from stages.reduce.assembly import Material
@@ -23,6 +24,9 @@ from stages.reduce.factor import SOLVERS
 
 HELP = "Craig-Bampton reduction of a Tet4/Tet10 mesh with RBE2 interfaces and stress modes"
 ORDER = 20
+# More modes than this is no durability model (the default arm's 20 reach 2.6 kHz, far above the
+# road's content); a mistyped 3000 would run for hours and need gigabytes of basis.
+MAX_MODES = 500
 MESH_REQUIRED = ("nodes", "elements", "element_type", "surface_triangles", "surface_nodes")
 
 
@@ -30,7 +34,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mesh", required=True, type=Path, help="mesh artifact (durability mesh)")
     p.add_argument("--material", default=None, help="material name in the materials file "
                    "(default: the mesh's own material, e.g. a Nastran deck's MAT1)")
-    p.add_argument("--modes", required=True, type=int, help="number of fixed-interface modes")
+    p.add_argument("--modes", required=True, type=bounded_int(1, MAX_MODES, "fixed-interface modes"),
+                   help=f"number of fixed-interface modes (1 to {MAX_MODES})")
     p.add_argument("--out", required=True, type=Path, help="flex artifact to write (.npz)")
     p.add_argument("--materials", type=Path, default=PACKAGE_DATA / "materials.toml",
                    help="materials file (default: models/materials.toml)")
@@ -63,9 +68,11 @@ def mesh_material(mesh, path: Path) -> Material:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.modes < 1:
-        raise InputError(None, "--modes", "an integer >= 1", args.modes)
+    if not 1 <= args.modes <= MAX_MODES:
+        raise InputError(None, "--modes", f"an integer from 1 to {MAX_MODES} (fixed-interface "
+                         "modes; the eigen solution's cost grows with modes x DOFs)", args.modes)
     mesh = read_npz(args.mesh, required=MESH_REQUIRED)
+    check_mesh_arrays(mesh, args.mesh)
     material = (load_material(args.materials, args.material) if args.material is not None
                 else mesh_material(mesh, args.mesh))
     if str(mesh["element_type"]) not in ("tet4", "tet10"):
@@ -78,7 +85,11 @@ def run(args: argparse.Namespace) -> int:
     options = {"material": args.material or "mesh", "modes": args.modes, "frame": args.frame,
                "solver": args.solver}
     inputs = {"mesh": args.mesh} | ({"materials": args.materials} if args.material else {})
+    for key, values in flex.items():
+        finite(args.mesh, key, values, "of the reduced body; a degenerate mesh or material")
     write_npz(args.out, flex, provenance("reduce", options, inputs))
+    for warning in size_warnings(flex["nodes"], None, float(flex["mass"])):
+        say(f"reduce: warning: {args.mesh.name}: {warning}")
     say(f"reduce: wrote {args.out} (mass {float(flex['mass']):.4g} kg; fixed-interface "
         + ", ".join(f"{f:.1f}" for f in np.asarray(flex['fixed_interface_hz'])[:6]) + " Hz)")
     return 0

@@ -15,6 +15,7 @@ from models.params import PACKAGE_DATA, Params
 from models.schemas import VEHICLE
 from models.progress import say
 from models.road import Event
+from pipeline.checks import bounded_int, check_corner_flex, positive_float
 from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.simulate import simulate
 
@@ -43,9 +44,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="wheel station the event is applied at (fl, fr, rl, rr), or 'all' for "
                         "the whole vehicle (rear delayed by wheelbase/speed); default: the "
                         "vehicle file's event_station")
-    p.add_argument("--duration", type=float, default=None, help="s (default: the event's)")
-    p.add_argument("--step", type=float, default=None, help="solver step and output period, s")
-    p.add_argument("--seed", type=int, default=0, help="seed of random road events")
+    p.add_argument("--duration", type=positive_float("s"), default=None,
+                   help="s (default: the event's)")
+    p.add_argument("--step", type=positive_float("s", 0.1), default=None,
+                   help="solver step and output period, s")
+    p.add_argument("--seed", type=bounded_int(0, 2**63 - 1, "(a seed)"), default=0,
+                   help="seed of random road events (a non-negative integer)")
+    p.add_argument("--force", action="store_true",
+                   help=f"run more than {MAX_STEPS:.0e} solver steps (a long event)")
     p.add_argument("--arm", choices=("flexible", "rigid"), default=None,
                    help="detailed corner (mpv): the lower arm as a flexible FFRF body (default) "
                         "or a rigid body of the same mass and inertia")
@@ -85,10 +91,28 @@ def corner_inputs(vehicle: Params, arm: str | None, flex: Path | None, rigid: li
     part_paths = _rigid_paths(rigid)
     arrays = read_npz(flex, required=("nodes", "mode_basis", "mass_matrix.data",
                                       "interface_names"))
+    check_corner_flex(arrays, flex, vehicle)    # before Exudyn sees it (no solver chatter)
     parts = {n: read_npz(p, required=("mass", "centre_of_mass", "inertia"))
              for n, p in part_paths.items()}
     inputs = {"flex": flex} | {f"part.{n}": p for n, p in part_paths.items()}
     return {"arm": arm or "flexible", "flex": arrays, "parts": parts}, inputs
+
+
+# About 3 ms a step for the corner with the flexible arm (README, bench_corner): 2e6 steps are
+# about 2 hours; a mistyped duration (1e9 s) would run for years without a word.
+MAX_STEPS = 2_000_000
+
+
+def check_cost(vehicle: Params, event: Event, args: argparse.Namespace) -> None:
+    """Refuse a run of more than MAX_STEPS solver steps unless --force, with its cost."""
+    step = args.step if args.step is not None else vehicle.quantity("solver.step", "s",
+                                                                    positive=True)
+    duration = args.duration if args.duration is not None else event.duration
+    steps = duration / step
+    if steps > MAX_STEPS and not args.force:
+        raise InputError(None, "--duration", f"at most {MAX_STEPS:.0e} solver steps, or --force "
+                         f"(about {steps * 3e-3 / 3600:.3g} h at 3 ms a step)",
+                         f"{duration:g} s at {step:g} s = {steps:.3g} steps")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -97,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
     event = Event.load(args.event, seed=args.seed)
     if args.out.suffix != ".npz":
         raise InputError(None, "--out", "a path ending in .npz", str(args.out))
+    check_cost(vehicle, event, args)
     info: dict = {}
     extra, inputs = {}, {}
     if vehicle.has("kind") and vehicle.text("kind") == "corner":

@@ -9,6 +9,7 @@ import numpy as np
 
 from models.errors import InputError
 from models.progress import say
+from pipeline.checks import check_mesh_arrays, finite, same_input
 from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.stress import EQUIVALENTS, SIGNS, recover_turning_points
 
@@ -45,15 +46,21 @@ def event_name(sim: Path) -> str:
     return parts[2]
 
 
+MAX_PLANES = 180
+
+
 def run(args: argparse.Namespace) -> int:
     if args.gate < 0 or not np.isfinite(args.gate):
         raise InputError(None, "--gate", "a non-negative gate in Pa", args.gate)
-    if args.planes < 1:
-        raise InputError(None, "--planes", "a positive number of planes", args.planes)
+    if not 1 <= args.planes <= MAX_PLANES:
+        raise InputError(None, "--planes", f"1 to {MAX_PLANES} planes (180 = 1 deg apart; cost "
+                         "and artifact size grow with the planes)", args.planes)
     event = args.event or event_name(args.sim)
     flex = read_npz(args.flex, required=("stress_modes", "surface_nodes", "nodes",
                                          "surface_triangles"))
+    check_mesh_arrays(flex, args.flex)
     sim = read_npz(args.sim, required=("time", "arm.modal_q"))
+    same_input(args.sim, "flex", args.flex, "--flex")     # the flex the simulation used
     modes, q, time = flex["stress_modes"], sim["arm.modal_q"], sim["time"]
     if modes.ndim != 3 or modes.shape[1] != 6:
         raise InputError(args.flex, "stress_modes", "an array (n_nodes, 6, n_modes)", modes.shape)
@@ -68,6 +75,9 @@ def run(args: argparse.Namespace) -> int:
                                  sign=args.sign, gate=args.gate, nodes=flex["nodes"],
                                  surface_triangles=flex["surface_triangles"],
                                  n_planes=args.planes)
+    for key in ("turning_points", "max_abs_equivalent"):
+        finite(args.sim, "arm.modal_q", getattr(res, key), f"stress overflows: the {key} "
+               f"from modal coordinates up to {np.abs(q).max():.3g}")
     arrays = {
         "turning_points": res.turning_points, "offsets": res.offsets,
         "channel_node": res.channel_node, "channel_plane": res.channel_plane,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from models.errors import InputError
 from models.params import Params
 from models.progress import say
 from models.road import Event
@@ -32,14 +33,31 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="folder for the figures and the table (default build/study2)")
 
 
+def run_label(path: Path, prov: object) -> tuple[str, str, str]:
+    """(arm, model, event) of a simulation artifact, from its own provenance."""
+    opts = prov.get("options", {}) if isinstance(prov, dict) else {}
+    if not isinstance(opts, dict) or not all(k in opts for k in ("model", "event")):
+        raise InputError(path.with_suffix(".json"), "options", "a simulation's provenance "
+                         "(options model, event, arm)")
+    return (str(opts.get("arm", "none")), str(opts["model"]), Path(str(opts["event"])).stem)
+
+
 def run(args: argparse.Namespace) -> int:
     runs, inputs, solve = {}, {}, {}
     for arm, folder in (("flexible", args.sim_dir), ("rigid", args.rigid_dir)):
         for model in study2.MODELS:
             for event in study2.EVENTS:
                 path = folder / f"mpv-{model}-{event}.npz"
-                runs[(arm, model, event)] = read_npz(path, required=REQUIRED)
-                seconds = read_json(path.with_suffix(".json")).get("solve_seconds", {})
+                arrays = read_npz(path, required=REQUIRED)
+                prov = read_json(path.with_suffix(".json"))
+                label = run_label(path, prov)      # what the artifact itself says it is
+                if label != (arm, model, event):
+                    swapped = " (--sim-dir and --rigid-dir swapped?)" if label[0] != arm else ""
+                    raise InputError(path, "options", f"a run of the {arm} arm, {model}, {event}"
+                                     f" (its place in {folder})", f"the provenance of arm "
+                                     f"{label[0]}, {label[1]}, {label[2]}{swapped}")
+                runs[label] = arrays
+                seconds = prov.get("solve_seconds", {})
                 solve[f"{arm} {model} {event}"] = float(seconds.get("static", 0.0)
                                                         + seconds.get("dynamic", 0.0))
                 inputs[f"{arm}-{model}-{event}"] = path
