@@ -440,3 +440,21 @@ def test_arm_in_vehicle_axes_passes_the_tolerance(lca_with_pad, tmp_path):
                             "--tolerance", "0.001", vehicle=vfile)) == 0
     q = read_npz(tmp_path / "q.npz")
     np.testing.assert_allclose(q["placement.rotation"], R, atol=1e-9)
+
+
+def test_names_file_renames_spiders(tmp_path, capsys):
+    text, ref = part_deck("box", "free")
+    deck = tmp_path / "box.bdf"
+    deck.write_text(text)
+    names = tmp_path / "names.toml"
+    names.write_text('[interfaces]\nrbe2_9001 = "root"\nrbe3_9002 = "tip"\n')
+    out = tmp_path / "m.npz"
+    assert run("mesh", "--input", deck, "--names", names, "--out", out) == 0
+    art = read_npz(out)
+    assert list(art["interface_names"]) == ["root", "tip"]
+    np.testing.assert_array_equal(art["interface.root"], ref["root"])
+    np.testing.assert_allclose(art["interface_point.tip"], ref["points"]["tip"], atol=1e-12)
+    names.write_text('[interfaces]\nrbe2_9999 = "root"\n')
+    assert run("mesh", "--input", deck, "--names", names, "--out", tmp_path / "n.npz") == 2
+    err = capsys.readouterr().err
+    assert "names.toml" in err and "rbe2_9999" in err

@@ -23,6 +23,7 @@ from models.progress import say
 from pipeline.checks import check_mesh_arrays, size_warnings
 from pipeline.artifacts import provenance, write_npz
 from stages.mesh_import import prepare, read_volume, rigid_part, tetralise_stl
+from stages.mesh_import.interface_names import load_names, rename
 from stages.mesh_import.quality import SLIVER_QUALITY, shape_quality
 from stages.mesh_import.stl_surface import read_surface
 from stages.mesh_import.units import length_scale
@@ -42,6 +43,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "interface selectors and order")
     p.add_argument("--parts", type=Path, default=DEFAULT_PARTS,
                    help=f"parts file (default: {DEFAULT_PARTS})")
+    p.add_argument("--names", type=Path, default=None,
+                   help="interface names file (TOML [interfaces] <set> = \"<name>\"), e.g. "
+                        "for a Nastran deck's rbe2_<EID> spiders")
     p.add_argument("--density", type=float, default=None,
                    help="density of a rigid STL part in kg/m^3 (overrides the parts file)")
     p.add_argument("--flexible", action="store_true",
@@ -90,6 +94,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         raw = read_volume(args.input)
         units = args.units
+    if args.names is not None:
+        raw = rename(raw, load_names(args.names), args.names)
+        inputs["names"] = args.names
     arrays, summary = prepare(raw, args.input, units, part)
     check_mesh_arrays(arrays, args.input)     # e.g. overlapping interface sets: refused here
     write_npz(args.out, arrays, provenance("mesh", options, inputs))
