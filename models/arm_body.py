@@ -21,6 +21,7 @@ from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadMassPropo
                                   NodeRigidBodyRxyz, ObjectRigidBody, SensorNode)
 
 from models.corner_layout import ARM_INTERFACES
+from models.rigid_motion import rigid_properties  # noqa: F401  (the corner's rigid arm)
 
 INTERFACES = ARM_INTERFACES
 _OUT = exu.OutputVariableType
@@ -44,28 +45,6 @@ class ArmModel(Protocol):
     points: dict[str, np.ndarray]
 
     def add(self, mbs: exu.MainSystem, gravity: float) -> ArmHandles: ...
-
-
-def rigid_properties(mass_matrix, nodes: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
-    """Mass (kg), centre of mass (3,) and inertia about it (3, 3) of an FE body from its
-    consistent mass matrix: project M on the six rigid-body motions (v = t + w x x)."""
-    n = len(nodes)
-    phi = np.zeros((3 * n, 6))
-    for i in range(3):
-        phi[i::3, i] = 1.0
-    x, y, z = nodes[:, 0], nodes[:, 1], nodes[:, 2]
-    # w = e_x: v = (0, -z, y); w = e_y: v = (z, 0, -x); w = e_z: v = (-y, x, 0)
-    phi[1::3, 3], phi[2::3, 3] = -z, y
-    phi[0::3, 4], phi[2::3, 4] = z, -x
-    phi[0::3, 5], phi[1::3, 5] = -y, x
-    Mr = phi.T @ (mass_matrix @ phi)
-    m = Mr[0, 0]
-    # Mr[0:3, 3:6] = m [c]x^T: the coupling of translation and rotation gives the centre of mass
-    S = Mr[3:6, 0:3] / m          # = [c]x
-    c = np.array([S[2, 1], S[0, 2], S[1, 0]])
-    J0 = Mr[3:6, 3:6]
-    Jc = J0 - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
-    return float(m), c, 0.5 * (Jc + Jc.T)
 
 
 @dataclass

@@ -21,6 +21,8 @@ from typing import Any, Mapping
 import numpy as np
 import scipy.sparse as sp
 
+from models.rigid_motion import skew_columns
+
 FLEX_KEYS = ("nodes", "elements", "element_type", "surface_triangles", "mode_basis",
              "eigenvalues", "stress_modes", "interface_names",
              "mass_matrix.data", "mass_matrix.indices", "mass_matrix.indptr",
@@ -103,18 +105,6 @@ def add_interface_markers(mbs: Any, ffrf_object: int, arrays: Mapping[str, np.nd
     return markers
 
 
-def _skew_columns(v: np.ndarray) -> np.ndarray:
-    """Exudyn's ``ComputeSkewMatrix`` vectorised: (3n,) -> (3n, 3); (3n, m) -> (3n, 3m), the
-    3x3 block of node i and column j being skew(v[3i:3i+3, j])."""
-    vec = v.ndim == 1
-    w = v.reshape(-1, 3, 1) if vec else v.reshape(-1, 3, v.shape[1])   # (n, 3, m)
-    x, y, z = w[:, 0], w[:, 1], w[:, 2]
-    o = np.zeros_like(x)
-    S = np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1),
-                  np.stack([-y, x, o], -1)], axis=1)                     # (n, 3 rows, m, 3 cols)
-    return S.reshape(3 * len(w), 3 * w.shape[2])
-
-
 def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
                                rigid_body_node_type: str = "NodeType.RotationEulerParameters",
                                round_threshold: float = 1e-13) -> Any:
@@ -131,8 +121,8 @@ def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
     n_nodes, n_modes = len(arrays["nodes"]), psi.shape[1]
     x_ref = np.asarray(arrays["nodes"], float).ravel()
     phit = np.tile(np.eye(3), (n_nodes, 1))                  # (3n, 3) rigid translations
-    x_tilde = _skew_columns(x_ref)                             # (3n, 3)
-    psi_tilde = _skew_columns(psi)                             # (3n, 3m)
+    x_tilde = skew_columns(x_ref)                             # (3n, 3)
+    psi_tilde = skew_columns(psi)                             # (3n, 3m)
     M_psi, M_psi_tilde = M @ psi, M @ psi_tilde
     M_phit, M_x_tilde = M @ phit, M @ x_tilde
 
@@ -159,7 +149,7 @@ def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
         "Mtt": Mtt,
         "totalMass": total_mass,
         "chiU": chi_u,
-        "chiUtilde": _skew_columns(chi_u),
+        "chiUtilde": skew_columns(chi_u),
         "mPsiTildePsi": psi_tilde.T @ M_psi,
         "mPsiTildePsiTilde": psi_tilde.T @ M_psi_tilde,
         "mPhitTPsi": phit.T @ M_psi,

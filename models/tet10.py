@@ -169,3 +169,14 @@ def straighten_folded(nodes: np.ndarray, elements: np.ndarray, points: np.ndarra
         done |= bad
         rounds += 1
     return nodes, done
+
+
+def linear_subtriangles(triangles: np.ndarray) -> np.ndarray:
+    """Surface triangles (nt, 3) or 6-node (nt, 6: corners 0-2, mids 01, 12, 20, a Tet10 face)
+    -> linear triangles: a 6-node triangle's four sub-triangles (4 nt, 3), each keeping the
+    orientation of its parent."""
+    if triangles.shape[1] == 3:
+        return triangles
+    c0, c1, c2, m01, m12, m20 = triangles.T
+    return np.concatenate([np.column_stack(t) for t in
+                           ((c0, m01, m20), (m01, c1, m12), (m20, m12, c2), (m01, m12, m20))])

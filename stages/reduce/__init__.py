@@ -15,6 +15,7 @@ import numpy as np
 from models.errors import InputError
 from models.flexible_body import csr_to_arrays
 from models.progress import say
+from models.rigid_motion import rigid_properties
 from stages.reduce.assembly import (Material, NodePattern, mass_matrix, stiffness_matrix,
                                     straighten_inverted)
 from stages.reduce.craig_bampton import HCBResult, hcb_modes, make_interface
@@ -42,23 +43,6 @@ def interface_order(mesh: Mapping[str, np.ndarray], frame: str | None = None) ->
             raise InputError(None, "--frame", f"one of the mesh's interfaces {names}", frame)
         names = [frame] + [n for n in names if n != frame]
     return names
-
-
-def rigid_mass_properties(M, nodes: np.ndarray) -> tuple[float, np.ndarray]:
-    """Total mass (kg) and centre of mass (m) from the consistent mass matrix.
-
-    With e_d the unit translation along d and x_d the nodal coordinates along d placed on the
-    d-DoFs: m = e_d^T M e_d, c_d = e_d^T M x_d / m.
-    """
-    e = np.zeros(M.shape[0])
-    e[0::3] = 1.0
-    mass = float(e @ (M @ e))
-    com = np.empty(3)
-    for d in range(3):
-        e_d, x_d = np.zeros(M.shape[0]), np.zeros(M.shape[0])
-        e_d[d::3], x_d[d::3] = 1.0, nodes[:, d]
-        com[d] = e_d @ (M @ x_d) / mass
-    return mass, com
 
 
 def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int,
@@ -90,7 +74,7 @@ def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int
     hcb: HCBResult = hcb_modes(K, M, nodes, interfaces, n_modes, solver)
     S = stress_modes(nodes, elements, etype, material, hcb.basis)
 
-    mass, com = rigid_mass_properties(M, nodes)
+    mass, com, _ = rigid_properties(M, nodes)
     out: dict[str, np.ndarray] = {k: np.asarray(mesh[k]) for k in MESH_KEYS if k in mesh}
     out["nodes"] = nodes                      # as used (straightened mid nodes, if any)
     out["straightened_elements"] = np.array(n_straight)

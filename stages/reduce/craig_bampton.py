@@ -24,6 +24,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
+from models.rigid_motion import skew
+from models.tet10 import linear_subtriangles
 from stages.reduce.factor import SPDFactor
 
 
@@ -44,15 +46,6 @@ def _triangle_area_weights(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarr
     return np.bincount(triangles.ravel(), weights=np.repeat(area / 3.0, 3), minlength=len(nodes))
 
 
-def _linear_subtriangles(triangles: np.ndarray) -> np.ndarray:
-    """6-node triangles (corners 0-2, mids 01, 12, 20) -> their 4 linear sub-triangles."""
-    if triangles.shape[1] == 3:
-        return triangles
-    c0, c1, c2, m01, m12, m20 = triangles.T
-    return np.concatenate([np.column_stack(t) for t in
-                           ((c0, m01, m20), (m01, c1, m12), (m20, m12, c2), (m01, m12, m20))])
-
-
 def interface_weights(nodes: np.ndarray, surface_triangles: np.ndarray,
                       node_set: np.ndarray) -> np.ndarray:
     """Weights (sum 1) of an interface's nodes, proportional to their share of its surface area.
@@ -69,7 +62,7 @@ def interface_weights(nodes: np.ndarray, surface_triangles: np.ndarray,
     tris = surface_triangles[inside[surface_triangles].all(axis=1)]
     if len(tris) == 0:
         return np.full(len(node_set), 1.0 / len(node_set))
-    share = _triangle_area_weights(nodes, _linear_subtriangles(tris))[node_set]
+    share = _triangle_area_weights(nodes, linear_subtriangles(tris))[node_set]
     return share / share.sum()
 
 
@@ -79,20 +72,12 @@ def make_interface(name: str, nodes: np.ndarray, surface_triangles: np.ndarray,
     return Interface(name, np.asarray(node_set, dtype=np.int64), w, w @ nodes[node_set])
 
 
-def skew_rows(p: np.ndarray) -> np.ndarray:
-    """(k, 3) vectors -> (k, 3, 3) skew matrices, Exudyn's ``Skew``: skew(p) v = p x v."""
-    z = np.zeros(len(p))
-    return np.stack([np.stack([z, -p[:, 2], p[:, 1]], -1),
-                     np.stack([p[:, 2], z, -p[:, 0]], -1),
-                     np.stack([-p[:, 1], p[:, 0], z], -1)], axis=1)
-
-
 def rigid_mapping(nodes: np.ndarray, iface: Interface) -> np.ndarray:
     """T (3k, 6): node displacements of a rigid interface motion, Exudyn's RBE2 columns."""
     k = len(iface.nodes)
     T = np.zeros((k, 3, 6))
     T[:, :, :3] = np.eye(3)
-    T[:, :, 3:] = skew_rows(nodes[iface.nodes] - iface.centre)
+    T[:, :, 3:] = skew(nodes[iface.nodes] - iface.centre)
     return T.reshape(3 * k, 6)
 
 

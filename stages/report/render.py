@@ -19,15 +19,9 @@ from matplotlib import colors as mcolors  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
+from models.tet10 import linear_subtriangles  # noqa: E402
+
 _LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
-
-
-def _linear_triangles(triangles: np.ndarray) -> np.ndarray:
-    if triangles.shape[1] == 3:
-        return triangles
-    c0, c1, c2, m01, m12, m20 = triangles.T
-    return np.concatenate([np.column_stack(t) for t in
-                           ((c0, m01, m20), (m01, c1, m12), (m20, m12, c2), (m01, m12, m20))])
 
 
 def render_surface_field(nodes: np.ndarray, triangles: np.ndarray, field: np.ndarray,
@@ -40,7 +34,7 @@ def render_surface_field(nodes: np.ndarray, triangles: np.ndarray, field: np.nda
     The caller writes to a temporary path where atomicity matters (pipeline.artifacts)."""
     nodes = np.asarray(nodes, float)
     field = np.asarray(field, float)
-    tris = _linear_triangles(np.asarray(triangles))
+    tris = linear_subtriangles(np.asarray(triangles))
     xyz = nodes[tris]                                        # (nt, 3, 3)
     face_value = field[tris].mean(axis=1)
     lo = np.nanmin(face_value) if vmin is None else vmin
