@@ -48,66 +48,68 @@ def prepare(study: Study, build: Path, cases: list[Case] | None = None,
 
 
 @contextmanager
-def dask_client(scheduler: str | None, workers: int) -> Iterator[object]:
-    """A client of the running scheduler at ``scheduler``, or of a LocalCluster of ``workers``
-    single-threaded worker processes on 127.0.0.1 (closed on exit, Ctrl-C included)."""
+def executor(scheduler: str | None, workers: int, store: Path) -> Iterator[object | None]:
+    """A Dask client of the running scheduler at ``scheduler``, or of a LocalCluster of
+    ``workers`` single-threaded worker processes on 127.0.0.1, every worker checked to see
+    ``store``; None (this process) for ``workers == 0``. Closed on exit, Ctrl-C included."""
+    if scheduler is None and workers == 0:
+        yield None
+        return
     from distributed import Client, LocalCluster
 
+    cluster = None
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError) as exc:
             raise InputError(None, "--scheduler", "the address of a running dask scheduler "
                              "(tcp://HOST:PORT)", f"{scheduler}: {exc}") from None
-        try:
-            yield client
-        finally:
-            client.close()
-        return
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=None, memory_limit=0,
-                           silence_logs=logging.ERROR)
-    client = Client(cluster)
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None, memory_limit=0,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
     try:
+        check_workers(client, store)
         yield client
     finally:
         client.close()
-        cluster.close()
+        if cluster is not None:
+            cluster.close()
 
 
-def run_graph(graph: Graph, scheduler: str | None, workers: int, check_folder: Path,
-              name: str) -> dict:
-    """Run the graph's steps that are not done; returns the counts of this invocation."""
+def run_graph(graph: Graph, client: object | None, name: str) -> dict:
+    """Run the graph's steps that are not done (on ``client``, or here for None); returns the
+    counts of this invocation."""
     keys = list(graph.tasks)
     todo = [graph.tasks[k].spec() for k in keys if not graph.is_done(k)]
     deps = {k: graph.tasks[k].deps for k in keys}
     case_keys = [set(k for _, k in c.steps) for c in graph.cases]
     pending = set(s["key"] for s in todo)
-    cases_done = sum(1 for ks in case_keys if not ks & pending)
     ran = 0
     t0 = time.perf_counter()
     progress = bar(total=len(todo), desc=f"campaign {name}", unit="step")
-    progress.set_postfix_str(f"cases {cases_done}/{len(case_keys)}")
+
+    def cases_line() -> str:
+        return f"cases {sum(1 for ks in case_keys if not ks & pending)}/{len(case_keys)}"
+
+    progress.set_postfix_str(cases_line())
 
     def on_done(result: dict) -> None:
-        nonlocal ran, cases_done
+        nonlocal ran
         ran += bool(result["ran"])
         pending.discard(result["key"])
-        cases_done = sum(1 for ks in case_keys if not ks & pending)
         progress.update(1)
-        progress.set_postfix_str(f"cases {cases_done}/{len(case_keys)}")
+        progress.set_postfix_str(cases_line())
 
     try:
-        if not todo:
-            pass
-        elif scheduler is None and workers == 0:
+        if todo and client is None:
             run_here(todo, deps, on_done)
-        else:
-            with dask_client(scheduler, workers) as client:
-                n = check_workers(client, check_folder)
-                say(f"campaign {name}: {len(todo)} of {len(keys)} steps to run on {n} "
-                    f"worker{'s' if n != 1 else ''}")
-                run_dask(client, todo, deps, on_done)
+        elif todo:
+            n = len(client.scheduler_info()["workers"])
+            say(f"campaign {name}: {len(todo)} of {len(keys)} steps to run on {n} "
+                f"worker{'s' if n != 1 else ''}")
+            run_dask(client, todo, deps, on_done)
     finally:
         progress.close()
     return {"steps_total": len(keys), "steps_ran": ran, "steps_reused": len(keys) - ran,
@@ -140,7 +142,10 @@ def run_campaign(study: Study, build: Path, scheduler: str | None = None,
         workers = os.cpu_count() or 1
     folder = campaign_folder(build, study.name)
     graph = prepare(study, build)
-    meta = run_graph(graph, scheduler, workers, graph.store_root, study.name)
+    if all(graph.is_done(k) for k in graph.tasks):       # nothing to run: no cluster
+        scheduler, workers = None, 0
+    with executor(scheduler, workers, graph.store_root) as client:
+        meta = run_graph(graph, client, study.name)
     rows = collect(study, graph)
     meta |= {"study": str(study.file), "cases": len(rows),
              "scheduler": scheduler or ("this process" if workers == 0 else

@@ -34,7 +34,7 @@ def run_step(spec: dict, *upstream: object) -> dict:
     the graph). A step already done (its ``step.json`` and outputs present) is not run again.
     """
     from models.progress import is_quiet, set_quiet
-    from pipeline.cli import build_parser
+    from pipeline.runner import run_command
 
     store = Path(spec["store"])
     if not store.parent.is_dir():
@@ -51,14 +51,14 @@ def run_step(spec: dict, *upstream: object) -> dict:
     set_quiet(True)                  # the stages' bars and lines: the campaign has its own bar
     t0 = time.perf_counter()
     try:
-        args = build_parser().parse_args([spec["command"], *spec["argv"]])
-        try:
-            code = int(args._run(args) or 0)
+        try:    # the command module's own parser and code, as `durability run` calls it
+            code = run_command(spec["command"], spec["argv"], spec["name"])
         except InputError as exc:
             raise StepFailed(f"step '{spec['name']}': bad input: {exc}") from None
         if code != 0:
             raise StepFailed(f"step '{spec['name']}' exited with status {code}")
         seconds = time.perf_counter() - t0
+        _log_execution(store.parent, spec, seconds)
         write_json(store / DONE, {"key": spec["key"], "name": spec["name"],
                                   "command": ["durability", spec["command"], *spec["argv"]],
                                   "seconds": seconds, "host": socket.gethostname(),
@@ -67,6 +67,32 @@ def run_step(spec: dict, *upstream: object) -> dict:
         set_quiet(quiet)
         running.unlink(missing_ok=True)
     return {"key": spec["key"], "ran": True, "seconds": seconds, "host": socket.gethostname()}
+
+
+EXECUTIONS = "executions.log"
+
+
+def _log_execution(store_root: Path, spec: dict, seconds: float) -> None:
+    """One line per execution of a step (key, host, pid, seconds) appended to the store's log:
+    how many times each step really ran, over every invocation (one short ``O_APPEND`` write)."""
+    line = f"{spec['key']} {socket.gethostname()} {os.getpid()} {seconds:.3f}\n".encode()
+    fd = os.open(store_root / EXECUTIONS, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(fd, line)
+    finally:
+        os.close(fd)
+
+
+def executions(store_root: Path) -> dict[str, int]:
+    """How many times each step key ran (from the store's log)."""
+    counts: dict[str, int] = {}
+    log = store_root / EXECUTIONS
+    if log.is_file():
+        for line in log.read_text().splitlines():
+            if line:
+                k = line.split()[0]
+                counts[k] = counts.get(k, 0) + 1
+    return counts
 
 
 def probe(path: str) -> str:

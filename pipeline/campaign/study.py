@@ -113,6 +113,7 @@ class Study:
     seed: int
     outputs: list[str]
     pareto: dict[str, str] = field(default_factory=dict)   # minimise / maximise: output keys
+    optimise: dict[str, Any] = field(default_factory=dict)  # the design loop's settings
 
     def cases(self) -> list[Case]:
         """The design's cases, in a fixed order (ids ``case-000``, ...)."""
@@ -372,10 +373,10 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
         for k in ("minimise", "maximise"):
             if pareto.get(k) not in outputs:
                 raise InputError(path, f"pareto.{k}", "one of the outputs", pareto.get(k))
-    if optimise and not isinstance(raw["optimise"], dict):
-        raise InputError(path, "optimise", "a table", raw["optimise"])
+    optimise_t = _table(raw, "optimise", path) if optimise else {}
+    _unknown(optimise_t, ("tolerance", "description", "note"), path, "optimise")
     name = path.stem
     return Study(file=path, name=name, description=str(raw.get("description", "")), run=run,
                  axes=axes, fixed=fixed, design=design, count=count, seed=seed,
                  outputs=list(outputs), pareto={k: pareto[k] for k in ("minimise", "maximise")
-                                                if k in pareto})
+                                                if k in pareto}, optimise=optimise_t)
