@@ -36,7 +36,9 @@ def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
     vehicle = Params.load(vehicle_file, schemas.VEHICLE)
     arm = Params.load(arm_file, schemas.LOWER_ARM_GEOMETRY)
     h = size if size is not None else arm.quantity("mesh.size", "m", positive=True)
-    gmsh.initialize(["-noenv"], readConfigFiles=False)
+    # not interruptible: gmsh would install a SIGINT handler, which only the main thread may
+    # (a campaign's Dask worker runs it in a worker thread)
+    gmsh.initialize(["-noenv"], readConfigFiles=False, interruptible=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.NumThreads", 1)

@@ -23,8 +23,8 @@ from pipeline.artifacts import read_json, read_npz, write_bytes, write_json
 from pipeline.plan import add_run_arguments, Artifacts, RunConfig, default_plan, load_run
 from stages import study1, study2
 from stages.fatigue import load_material
-from stages.report.durability import (ExtraFigure, LoadHistory, ModelFatigue, ReportData,
-                                      damage_ratios, summary_json, write_report)
+from stages.report.durability import (ExtraFigure, LoadHistory, ModelFatigue, RatioRange,
+                                      ReportData, damage_ratios, summary_json, write_report)
 
 HELP = "the durability report (HTML + figures) and build/damage/summary.json"
 ORDER = 80
@@ -128,7 +128,27 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         loads=loads, extra_figures=extra, extra_markdown=text,
         yield_strength=_yield_strength(run),
         inputs=[(role, str(p), file_sha256(p)) for role, p in inputs],
-        provenance=_provenance(artifacts), options=run.options)
+        provenance=_provenance(artifacts), options=run.options,
+        ratio_range=_ratio_range(build))
+
+
+SENSITIVITY_STUDY = "studies/qvm-fvm-sensitivity.toml"
+
+
+def _ratio_range(build: Path) -> RatioRange:
+    """``ratio_qvm_fvm.mission`` of every case of the sensitivity campaign's results.csv in
+    this build folder (``durability campaign --study studies/qvm-fvm-sensitivity.toml``), or
+    an empty range saying it is absent."""
+    import csv
+    path = build / "campaigns" / Path(SENSITIVITY_STUDY).stem / "results.csv"
+    if not path.is_file():
+        return RatioRange(SENSITIVITY_STUDY, "")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if rows and "ratio_qvm_fvm.mission" not in rows[0]:
+        raise InputError(path, "ratio_qvm_fvm.mission", "this column of the campaign's results")
+    return RatioRange(SENSITIVITY_STUDY, str(path),
+                      [float(r["ratio_qvm_fvm.mission"]) for r in rows])
 
 
 def _fresh_dir(path: Path) -> Path:

@@ -53,6 +53,15 @@ class ExtraFigure:
 
 
 @dataclass
+class RatioRange:
+    """The headline ratio over the cases of a campaign (studies/qvm-fvm-sensitivity.toml)."""
+
+    study: str                    # the study file
+    results: str                  # its results.csv ("" when the campaign has not been run)
+    values: list[float] = field(default_factory=list)    # ratio_qvm_fvm.mission per case
+
+
+@dataclass
 class ReportData:
     title: str
     description: str
@@ -71,6 +80,8 @@ class ReportData:
     inputs: list[tuple[str, str, str]] = field(default_factory=list)     # (role, path, sha256)
     provenance: list[tuple[str, dict]] = field(default_factory=list)     # (artifact, prov JSON)
     options: dict = field(default_factory=dict)                          # the run's options
+    convergence: dict | None = None       # hot-spot convergence study (columns, rows, caption)
+    ratio_range: RatioRange | None = None  # the headline ratio over the sensitivity campaign
 
 
 def _sci(x: float | None) -> str:
@@ -176,7 +187,29 @@ def _answer(data: ReportData) -> str:
             f"gives {_sci(r['mission'])} times the damage of the full-vehicle model at the "
             f"arm's critical location: life {_count(q['life_km'])} km (QVM) against "
             f"{_count(f['life_km'])} km (FVM). Ratio QVM / FVM of the damage per pass: "
-            f"{per_event}.")
+            f"{per_event}. These loads come from the run's vehicle file (for the shipped MPV, "
+            "the realistic corner of models/mpv.toml: asymmetric damper at about 0.3 of "
+            "critical on the QVM body, rebound stop, polyurethane bump stop from about 33 mm of "
+            "wheel travel, rubber lower-arm bushings, a radial-spring tyre with fore-aft force, "
+            "no value calibrated to the paper) and the mission's events at road speed. Study 2 "
+            "below is the paper's corner as printed, a calibrated reproduction; these lives do "
+            "not rest on it." + _ratio_range_text(data))
+
+
+def _ratio_range_text(data: ReportData) -> str:
+    """The ratio's range over the sensitivity campaign, or that it has not been run."""
+    rr = data.ratio_range
+    if rr is None:
+        return ""
+    if not rr.results:
+        return (f" (The ratio's sensitivity to the pothole's speed, the damper and the bump "
+                f"stop's gap is not shown: run `durability campaign --study {rr.study}`.)")
+    finite = [v for v in rr.values if math.isfinite(v)]
+    if not finite:
+        return f" (The sensitivity campaign {rr.results} has no finite ratio.)"
+    return (f" Over the {len(rr.values)} cases of the sensitivity campaign ({rr.study}: pothole "
+            f"speed, damper level, bump-stop gap about this corner) the mission ratio ranges "
+            f"from {_sci(min(finite))} to {_sci(max(finite))} ({rr.results}).")
 
 
 def _validity(data: ReportData) -> str:

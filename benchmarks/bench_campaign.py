@@ -1,0 +1,94 @@
+"""Campaign speed-up: an eight-case study on a LocalCluster of two workers against one.
+
+The saloon (simulations only; cheap enough for a benchmark, the same Dask graph as any run):
+two damper levels x four pothole depths, the kerb and the pothole at 8 s each, 20 distinct
+steps (the kerb's runs are shared by the four depths). Each cluster is started and its workers
+warmed (the simulate command imported) before the clock starts, so the time is the campaign's
+steps; each side runs into a fresh build folder (nothing reused). Aim: speed-up >= 1.7 on two
+cores. The machine may be shared: the load average before and after is printed with the ratio.
+"""
+from __future__ import annotations
+
+import logging
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from pipeline.campaign.driver import prepare, run_graph  # noqa: E402
+from pipeline.campaign.execute import check_workers  # noqa: E402
+from pipeline.campaign.study import load_study  # noqa: E402
+
+STUDY = """
+description = "benchmark: saloon, damper level x pothole depth, 8 cases"
+run = "studies/runs/saloon.toml"
+[axes.damper]
+file = "vehicle"
+key = ["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]
+scale = true
+values = [0.8, 1.2]
+unit = "1"
+[axes.depth]
+file = "events/pothole"
+key = "profile.depth"
+values = [35, 40, 45, 50]
+unit = "mm"
+[fixed.kerb]
+file = "events/kerb"
+key = "traverse.duration"
+value = 8
+unit = "s"
+[fixed.pothole]
+file = "events/pothole"
+key = "traverse.duration"
+value = 8
+unit = "s"
+[outputs]
+keys = ["sim.fvm.pothole.rr.body_z.min"]
+"""
+
+
+def _warm() -> int:
+    import pipeline.commands.simulate  # noqa: F401  (Exudyn and the models, once per worker)
+    return os.getpid()
+
+
+def campaign_seconds(workers: int, folder: Path, study_file: Path) -> tuple[float, dict]:
+    from distributed import Client, LocalCluster
+
+    study = load_study(study_file)
+    build = folder / f"build-{workers}"
+    graph = prepare(study, build)
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      host="127.0.0.1", dashboard_address=None, memory_limit=0,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        check_workers(client, graph.store_root)
+        client.run(_warm)
+        t0 = time.perf_counter()
+        meta = run_graph(graph, client, study.name)
+        return time.perf_counter() - t0, meta
+
+
+def main() -> int:
+    os.chdir(ROOT)
+    with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
+        folder = Path(tmp)
+        study_file = folder / "bench8.toml"
+        study_file.write_text(STUDY)
+        load0 = os.getloadavg()
+        t1, m1 = campaign_seconds(1, folder, study_file)
+        t2, m2 = campaign_seconds(2, folder, study_file)
+        load1 = os.getloadavg()
+    assert m1["steps_ran"] == m2["steps_ran"] == m1["steps_total"]
+    print(f"campaign: 8 cases, {m1['steps_total']} distinct steps: one worker {t1:.1f} s, "
+          f"two workers {t2:.1f} s; speed-up {t1 / t2:.2f}x (aim >= 1.7x); "
+          f"load average before {load0[0]:.1f}, after {load1[0]:.1f} on {os.cpu_count()} cores")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
