@@ -38,6 +38,7 @@ class ArmHandles:
     modal_sensor: int | None = None
     rear_frame_rotation: np.ndarray | None = None
     extra: dict[str, int] = field(default_factory=dict)
+    front_frame: int | None = None     # rigid marker at the front eye (compliant bushings)
 
 
 class ArmModel(Protocol):
@@ -69,9 +70,11 @@ class RigidArm:
                    for n, p in self.points.items()}
         rear = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
                                              localPosition=list(self.points["rear_bushing"] - c)))
+        front = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
+                                              localPosition=list(self.points["front_bushing"] - c)))
         rot = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
                                        outputVariableType=_OUT.RotationMatrix))
-        return ArmHandles(markers, rear, rot)
+        return ArmHandles(markers, rear, rot, front_frame=front)
 
 
 def marker_subset(points: np.ndarray, weights: np.ndarray, count: int = 6
@@ -177,4 +180,5 @@ class FlexibleArm:
                                        outputVariableType=_OUT.RotationMatrix))
         q = mbs.AddSensor(SensorNode(nodeNumber=modal, storeInternal=True, writeToFile=False,
                                      outputVariableType=_OUT.Coordinates))
-        return ArmHandles(markers, rear, rot, q, extra={"object": obj, "node": node})
+        return ArmHandles(markers, rear, rot, q, extra={"object": obj, "node": node},
+                          front_frame=frame)

@@ -1,17 +1,19 @@
 """The detailed double-wishbone corner (paper study 2, Fig. 1) in Exudyn.
 
 Chrono::Vehicle's split: the geometry (hardpoints, rates, masses) lives in the vehicle's parameter
-file (``models/mpv.toml``), the topology lives here. Parts and how they connect (paper Fig. 1):
+file (``models/mpv.toml``, the realistic corner; ``models/mpv-paper.toml``, the paper's), the
+topology lives here and the force laws in :mod:`models.corner_rates`. Parts and how they connect:
 
 - upper arm: revolute joint to the body on its pivot axis; the torsion bar is a torsional spring
   about that axis between body and upper arm (preloaded by its initial twist);
-- lower arm (rigid or flexible, :mod:`models.arm_body`): its bushings as joints to the body (front
-  eye spherical, rear eye held radially to the pivot axis: together a revolute joint for the rigid
-  arm), spherical joint to the hub at its ball joint; the damper and the bump stop act on it at
-  their own interfaces;
+- lower arm (rigid or flexible, :mod:`models.arm_body`): its bushings either as ideal joints (the
+  paper: front eye spherical, rear eye held radially to the pivot axis, together a revolute
+  joint) or as compliant rubber bushings (six rates each); spherical joint to the hub at its ball
+  joint; the damper (with its rebound stop) and the bump stop act on it at their own interfaces;
 - hub (with wheel): spherical joints to both arms, spherical joint to the tie rod's outer end;
 - tie rod: its inner end on four linear springs to the body (the rack-end rubber);
-- tyre: vertical point contact at the wheel centre (compression only), carrying the road input.
+- tyre: vertical point contact, or the radial-spring tyre (:mod:`models.tyre`) whose force
+  (Fx, Fz) points at the wheel centre, carrying the road input.
 
 Vehicle axes ISO 8855 (x forward, y left, z up), positions in m at the design position.
 """
@@ -22,21 +24,22 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBodyPosition,
-                                  MarkerBodyRigid, NodeRigidBodyRxyz, ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorSpringDamper, ObjectConnectorTorsionalSpringDamper,
-                                  ObjectJointGeneric, ObjectJointSpherical, ObjectRigidBody,
-                                  SensorBody, SensorNode, SensorObject)
+                                  MarkerBodyRigid, NodeRigidBodyRxyz,
+                                  ObjectConnectorCartesianSpringDamper,
+                                  ObjectConnectorRigidBodySpringDamper, ObjectConnectorSpringDamper,
+                                  ObjectConnectorTorsionalSpringDamper, ObjectJointGeneric,
+                                  ObjectJointSpherical, ObjectRigidBody, SensorBody, SensorNode,
+                                  SensorObject)
 from exudyn.rigidBodyUtilities import HomogeneousTransformation
 
 from models.arm_body import ArmHandles, ArmModel
 from models.corner_layout import RIGID_PARTS
+from models.corner_rates import BushingRates, CornerRates, tyre_force
 from models.errors import InputError
 from models.params import Params
-from models.road import StationRoad
+from models.tyre import RadialSpringTyre, TyreOnProfile
 
 _OUT = exu.OutputVariableType
-G = 9.81  # m/s^2, standard gravity (the saloon models use the same value)
-
 
 # -- data -------------------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -121,59 +124,6 @@ class Hardpoints:
         return unit(self.upper_rear - self.upper_front)
 
 
-@dataclass(frozen=True)
-class CornerRates:
-    """Force elements of the corner, SI."""
-
-    torsion_rate: float          # N m/rad
-    torsion_twist: float         # rad, twist at the design position
-    torsion_damping: float       # N m s/rad
-    damper: float                # N s/m, linear
-    bump_gap: float              # m
-    bump_k1: float               # N/m
-    bump_k3: float               # N/m^3
-    bump_damping: float          # N s/m, in contact only
-    tyre_stiffness: float        # N/m
-    tyre_damping: float          # N s/m
-    rubber_stiffness: float      # N/m, each of the four tie-rod springs
-    rubber_radius: float         # m
-    rubber_length: float         # m
-
-    @classmethod
-    def from_params(cls, p: Params) -> "CornerRates":
-        return cls(
-            torsion_rate=p.quantity("torsion_bar.rate", "N m/rad", positive=True),
-            torsion_twist=p.quantity("torsion_bar.initial_twist", "rad"),
-            torsion_damping=p.quantity("torsion_bar.damping", "N m s/rad", nonnegative=True),
-            damper=p.quantity("damper.damping", "N s/m", nonnegative=True),
-            bump_gap=p.quantity("bump_stop.gap", "m", nonnegative=True),
-            bump_k1=p.quantity("bump_stop.k1", "N/m", positive=True),
-            bump_k3=p.quantity("bump_stop.k3", "N/m^3", nonnegative=True),
-            bump_damping=p.quantity("bump_stop.damping", "N s/m", nonnegative=True),
-            tyre_stiffness=p.quantity("tyre.stiffness", "N/m", positive=True),
-            tyre_damping=p.quantity("tyre.damping", "N s/m", nonnegative=True),
-            rubber_stiffness=p.quantity("tie_rod_rubber.stiffness", "N/m", positive=True),
-            rubber_radius=p.quantity("tie_rod_rubber.radius", "m", positive=True),
-            rubber_length=p.quantity("tie_rod_rubber.length", "m", positive=True),
-        )
-
-
-# -- force laws (plain functions: the tests check them directly) -------------------------------
-def bump_stop_force(compression: float, rate: float, r: CornerRates) -> float:
-    """Bump-stop force (N, >= 0) at ``compression`` (m, > 0 in contact) and its rate (m/s):
-    k1 d + k3 d^3 + c d' in contact, zero out of contact, never tensile."""
-    if compression <= 0.0:
-        return 0.0
-    f = r.bump_k1 * compression + r.bump_k3 * compression ** 3 + r.bump_damping * rate
-    return f if f > 0.0 else 0.0
-
-
-def tyre_force(deflection: float, rate: float, stiffness: float, damping: float) -> float:
-    """Point-contact tyre force (N, >= 0): k d + c d' while in contact; it lifts off, never pulls."""
-    f = stiffness * deflection + damping * rate
-    return f if (deflection > 0.0 and f > 0.0) else 0.0
-
-
 # -- geometry helpers ---------------------------------------------------------------------------
 def unit(v: np.ndarray) -> np.ndarray:
     return np.asarray(v, dtype=float) / np.linalg.norm(v)
@@ -228,7 +178,10 @@ class CornerHandles:
     arm: ArmHandles
     sensors: dict[str, int]
     static_tyre_load: float   # N, the QVM corner weight the tyre's free radius is set for
-    rear_frame: np.ndarray    # rear-eye joint frame in chassis axes (z = the arm's pivot axis)
+    rear_frame: np.ndarray    # lower-arm pivot-axis frame in chassis axes (z = the pivot axis)
+    tyre: RadialSpringTyre | None = None
+    wheel_centre: np.ndarray | None = None    # design position (m)
+    compliant_bushings: bool = False
 
 
 class DoubleWishboneCorner:
@@ -250,124 +203,156 @@ class DoubleWishboneCorner:
         """Mass of every part of the corner (kg): hub, arms, tie rod."""
         return sum(self.parts[k].mass for k in RIGID_PARTS) + self.arm.mass
 
-    def build(self, mbs: exu.MainSystem, chassis: Body, ground_point: int, road: StationRoad,
-              body_share: float, gravity: float = G) -> CornerHandles:
+    def build(self, mbs: exu.MainSystem, chassis: Body, ground_point: int, road,
+              body_share: float, gravity: float) -> CornerHandles:
         """Add the corner to ``mbs`` on ``chassis``; ``ground_point`` is a position marker on a
-        ground node at the contact patch; ``body_share`` (kg) is the sprung mass this corner
-        carries, which (with the corner's own mass) sets the tyre's static deflection."""
-        hp, r = self.hp, self.rates
+        ground node at the contact patch; ``road`` the input under the tyre (a
+        :class:`models.road.StationRoad` for the point tyre, a :class:`models.tyre.TyreOnProfile`
+        for the radial-spring tyre); ``body_share`` (kg) is the sprung mass this corner carries,
+        which (with the corner's own mass) sets the tyre's static state at the design position;
+        ``gravity`` (m/s^2) from the vehicle file."""
         hub = rigid_body(mbs, self.parts["hub"], gravity)
         upper = rigid_body(mbs, self.parts["upper_arm"], gravity)
         tie = rigid_body(mbs, self.parts["tie_rod"], gravity)
         arm = self.arm.add(mbs, gravity)
         sensors: dict[str, int] = {}
+        self._upper_arm_and_torsion_bar(mbs, chassis, upper, sensors)
+        self._ball_joints(mbs, hub, upper, tie, arm, sensors)
+        frame = self._lower_arm_bushings(mbs, chassis, arm, sensors)
+        self._damper_and_stops(mbs, chassis, arm, sensors)
+        self._tie_rod_rubber(mbs, chassis, tie)
+        static_load = (body_share + self.corner_mass) * gravity
+        tyre = self._tyre(mbs, ground_point, hub, road, static_load, sensors)
+        sensors["wheel"] = mbs.AddSensor(SensorBody(
+            bodyNumber=hub.body, localPosition=list(self.hp.wheel_centre - hub.reference),
+            storeInternal=True, writeToFile=False, outputVariableType=_OUT.Position))
+        sensors["hub_rotation"] = mbs.AddSensor(SensorNode(
+            nodeNumber=mbs.GetObject(hub.body)["nodeNumber"], storeInternal=True,
+            writeToFile=False, outputVariableType=_OUT.RotationMatrix))
+        return CornerHandles(hub, upper, tie, arm, sensors, static_load, frame, tyre,
+                             self.hp.wheel_centre, self.rates.bushings is not None)
 
-        # Upper arm: revolute joint on its pivot axis, torsion bar about the same axis.
+    # -- the parts of the build ------------------------------------------------------------------
+    def _upper_arm_and_torsion_bar(self, mbs, chassis: Body, upper: Body, sensors) -> None:
+        """Revolute joint on the upper arm's pivot axis and the torsion bar about the same axis.
+        Exudyn's torque is k (phi - offset) with phi the rotation of the upper arm relative to
+        the body about the axis; the bar is twisted by ``torsion_twist`` at the design position
+        in the sense that pushes the ball joint (and the wheel) down."""
+        hp, r = self.hp, self.rates
         mid = 0.5 * (hp.upper_front + hp.upper_rear)
         A = frame_with_z(hp.upper_axis)
         m_body = chassis.frame(mbs, mid, A)
         m_upper = upper.frame(mbs, mid, A)
         mbs.AddObject(ObjectJointGeneric(markerNumbers=[m_body, m_upper],
                                          constrainedAxes=[1, 1, 1, 1, 1, 0]))
-        # Exudyn's torque is k (phi - offset) with phi the rotation of the upper arm relative to
-        # the body about the axis; the bar is twisted by `torsion_twist` at the design position
-        # in the sense that pushes the ball joint (and the wheel) down.
-        sense = self._wheel_down_sense()
         bar = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
             markerNumbers=[m_body, m_upper], stiffness=r.torsion_rate, damping=r.torsion_damping,
-            offset=sense * r.torsion_twist))
-        sensors["torsion"] = mbs.AddSensor(SensorObject(objectNumber=bar, storeInternal=True,
-                                                        writeToFile=False,
-                                                        outputVariableType=_OUT.TorqueLocal))
-        sensors["torsion_angle"] = mbs.AddSensor(SensorObject(
-            objectNumber=bar, storeInternal=True, writeToFile=False,
-            outputVariableType=_OUT.Rotation))
+            offset=self._wheel_down_sense() * r.torsion_twist))
+        sensors["torsion"] = _sensor(mbs, bar, _OUT.TorqueLocal)
+        sensors["torsion_angle"] = _sensor(mbs, bar, _OUT.Rotation)
 
-        # Ball joints and the tie rod's outer end (spherical).
-        sensors["upper_ball_joint"] = mbs.AddSensor(SensorObject(
-            objectNumber=mbs.AddObject(ObjectJointSpherical(
-                markerNumbers=[hub.point(mbs, hp.upper_ball), upper.point(mbs, hp.upper_ball)])),
-            storeInternal=True, writeToFile=False, outputVariableType=_OUT.Force))
-        sensors["ball_joint"] = mbs.AddSensor(SensorObject(
-            objectNumber=mbs.AddObject(ObjectJointSpherical(
-                markerNumbers=[hub.point(mbs, self.arm.points["ball_joint"]),
-                               arm.markers["ball_joint"]])),
-            storeInternal=True, writeToFile=False, outputVariableType=_OUT.Force))
+    def _ball_joints(self, mbs, hub: Body, upper: Body, tie: Body, arm: ArmHandles,
+                     sensors) -> None:
+        """Both ball joints and the tie rod's outer end (spherical)."""
+        hp = self.hp
+        sensors["upper_ball_joint"] = _sensor(mbs, mbs.AddObject(ObjectJointSpherical(
+            markerNumbers=[hub.point(mbs, hp.upper_ball), upper.point(mbs, hp.upper_ball)])),
+            _OUT.Force)
+        sensors["ball_joint"] = _sensor(mbs, mbs.AddObject(ObjectJointSpherical(
+            markerNumbers=[hub.point(mbs, self.arm.points["ball_joint"]),
+                           arm.markers["ball_joint"]])), _OUT.Force)
         mbs.AddObject(ObjectJointSpherical(markerNumbers=[hub.point(mbs, hp.tie_outer),
                                                           tie.point(mbs, hp.tie_outer)]))
 
-        # Lower arm bushings: front eye spherical, rear eye radial (with the front eye: the
-        # revolute joint of the paper, statically determinate for the rigid arm). The arm's own
-        # interface points (weighted centres) place the joints, so nothing is prestressed.
+    def _lower_arm_bushings(self, mbs, chassis: Body, arm: ArmHandles, sensors) -> np.ndarray:
+        """The lower arm's eyes to the body, placed at the arm's own interface points (weighted
+        centres), so nothing is prestressed at the design position. Ideal joints (the paper):
+        front eye spherical, rear eye held radially to the pivot axis, statically determinate
+        for the rigid arm. Compliant: a six-rate rubber bushing at each eye, its z axis on the
+        pivot axis. Returns the pivot-axis frame (chassis axes) the ideal rear joint reports in
+        (the rubber bushings report in chassis axes)."""
         ap = self.arm.points
         Al = frame_with_z(unit(ap["rear_bushing"] - ap["front_bushing"]))
-        front = mbs.AddObject(ObjectJointSpherical(
-            markerNumbers=[chassis.point(mbs, ap["front_bushing"]), arm.markers["front_bushing"]]))
-        rear = mbs.AddObject(ObjectJointGeneric(
-            markerNumbers=[chassis.frame(mbs, ap["rear_bushing"], Al), arm.rear_frame],
-            constrainedAxes=[1, 1, 0, 0, 0, 0]))
-        sensors["front_bushing"] = mbs.AddSensor(SensorObject(
-            objectNumber=front, storeInternal=True, writeToFile=False, outputVariableType=_OUT.Force))
-        sensors["rear_bushing"] = mbs.AddSensor(SensorObject(
-            objectNumber=rear, storeInternal=True, writeToFile=False,
-            outputVariableType=_OUT.ForceLocal))
+        if self.rates.bushings is None:
+            front = mbs.AddObject(ObjectJointSpherical(
+                markerNumbers=[chassis.point(mbs, ap["front_bushing"]),
+                               arm.markers["front_bushing"]]))
+            rear = mbs.AddObject(ObjectJointGeneric(
+                markerNumbers=[chassis.frame(mbs, ap["rear_bushing"], Al), arm.rear_frame],
+                constrainedAxes=[1, 1, 0, 0, 0, 0]))
+            sensors["front_bushing"] = _sensor(mbs, front, _OUT.Force)
+            sensors["rear_bushing"] = _sensor(mbs, rear, _OUT.ForceLocal)
+            return Al
+        for name, marker, rates in (("front_bushing", arm.front_frame, self.rates.bushings[0]),
+                                    ("rear_bushing", arm.rear_frame, self.rates.bushings[1])):
+            sensors[name] = _sensor(mbs, _bushing(mbs, chassis.frame(mbs, ap[name]), marker,
+                                                  Al, rates), _OUT.ForceLocal)
+        return Al
 
-        # Damper (linear) and bump stop (progressive, contact only), both acting on the arm.
-        damper = mbs.AddObject(ObjectConnectorSpringDamper(
-            markerNumbers=[chassis.point(mbs, hp.damper_body), arm.markers["damper_mount"]],
-            referenceLength=float(np.linalg.norm(hp.damper_body - self.arm.points["damper_mount"])),
-            stiffness=0.0, damping=r.damper))
-        rates = r
+    def _damper_and_stops(self, mbs, chassis: Body, arm: ArmHandles, sensors) -> None:
+        """The damper (force-velocity curve) with its rebound stop on the same line, and the
+        bump stop (contact only), all acting on the arm at its own interfaces."""
+        hp, r = self.hp, self.rates
+        damper_curve, bump, rebound = r.damper, r.bump_stop, r.rebound_stop
 
-        def bump(mbs, t, item, dL, dL_t, k, d, f0):  # Exudyn's signature; tension positive
-            return -bump_stop_force(-dL, -dL_t, rates)
+        def damper_fn(mbs, t, item, dL, dL_t, k, d, f0):   # Exudyn's signature; tension positive
+            return damper_curve.force(dL_t)
 
+        def bump_fn(mbs, t, item, dL, dL_t, k, d, f0):
+            return -bump.force(-dL, -dL_t)
+
+        def rebound_fn(mbs, t, item, dL, dL_t, k, d, f0):
+            return rebound.force(dL, dL_t)
+
+        damper_length = float(np.linalg.norm(hp.damper_body - self.arm.points["damper_mount"]))
         bump_length = float(np.linalg.norm(hp.bumpstop_body - self.arm.points["bumpstop_pad"]))
-        if r.bump_gap >= bump_length:
+        if bump.gap >= bump_length:
             raise ValueError("bump-stop gap longer than the stop's line")
-        stop = mbs.AddObject(ObjectConnectorSpringDamper(
-            markerNumbers=[chassis.point(mbs, hp.bumpstop_body), arm.markers["bumpstop_pad"]],
-            referenceLength=bump_length - r.bump_gap, springForceUserFunction=bump))
-        for name, obj in (("damper", damper), ("bumpstop", stop)):
-            sensors[name] = mbs.AddSensor(SensorObject(objectNumber=obj, storeInternal=True,
-                                                       writeToFile=False,
-                                                       outputVariableType=_OUT.ForceLocal))
-            sensors[name + "_vector"] = mbs.AddSensor(SensorObject(
-                objectNumber=obj, storeInternal=True, writeToFile=False,
-                outputVariableType=_OUT.Force))
-        for name, obj in (("damper_length", damper), ("bumpstop_length", stop)):
-            sensors[name] = mbs.AddSensor(SensorObject(objectNumber=obj, storeInternal=True,
-                                                       writeToFile=False,
-                                                       outputVariableType=_OUT.Distance))
+        elements = [("damper", hp.damper_body, "damper_mount", damper_length, damper_fn),
+                    ("bumpstop", hp.bumpstop_body, "bumpstop_pad", bump_length - bump.gap, bump_fn)]
+        if rebound is not None:
+            elements.append(("reboundstop", hp.damper_body, "damper_mount",
+                             damper_length + rebound.gap, rebound_fn))
+        for name, body_point, interface, length, fn in elements:
+            obj = mbs.AddObject(ObjectConnectorSpringDamper(
+                markerNumbers=[chassis.point(mbs, body_point), arm.markers[interface]],
+                referenceLength=length, springForceUserFunction=fn))
+            sensors[name] = _sensor(mbs, obj, _OUT.ForceLocal)
+            sensors[name + "_vector"] = _sensor(mbs, obj, _OUT.Force)
+            sensors[name + "_length"] = _sensor(mbs, obj, _OUT.Distance)
 
-        # Tie-rod rubber: four linear springs at 45 deg to the rod (see mpv.toml).
-        self._tie_rod_rubber(mbs, chassis, tie)
+    def _tyre(self, mbs, ground_point: int, hub: Body, road, static_load: float,
+              sensors) -> RadialSpringTyre | None:
+        """The tyre between the ground (at the contact patch) and the wheel centre; its free
+        radius makes the design position its static state under ``static_load`` (N). Point
+        tyre: vertical, k d + c d' in contact. Radial-spring tyre: (Fx, Fz) of the fan over the
+        profile, pointing at the wheel centre (:mod:`models.tyre`)."""
+        hp, spec = self.hp, self.rates.tyre
+        height0 = float(hp.wheel_centre[2] - hp.contact_patch[2])   # m, design centre height
+        k, c = spec.stiffness, spec.damping
+        fan = None
+        if spec.model == "point":
+            deflection0 = static_load / k
 
-        # Tyre: vertical point contact at the wheel centre (the contact patch lies below it, so a
-        # vertical force there has the same line of action). Its free radius makes the design
-        # position the static state of the QVM corner (body share + corner parts).
-        static_load = (body_share + self.corner_mass) * gravity
-        deflection0 = static_load / r.tyre_stiffness
-        k, c = r.tyre_stiffness, r.tyre_damping
+            def tyre(mbs, t, item, u, v, stiffness, damping, offset):  # 3-vectors, u = p1 - p0
+                f = tyre_force(deflection0 + road.z(t) + height0 - u[2], road.rate(t) - v[2], k, c)
+                return [0.0, 0.0, -f]
+        else:
+            if not isinstance(road, TyreOnProfile):
+                raise ValueError("the radial-spring tyre needs the road as a TyreOnProfile")
+            fan = RadialSpringTyre.for_static_load(static_load, height0, k, spec.half_angle,
+                                                   spec.spacing, c)
+            road.set_tyre(fan)
 
-        height0 = float(hp.wheel_centre[2] - hp.contact_patch[2])   # m, design wheel-centre height
+            def tyre(mbs, t, item, u, v, stiffness, damping, offset):
+                fx, fz = road.force(t, u[0], u[2], v[0], v[2])
+                return [-fx, 0.0, -fz]
 
-        def tyre(mbs, t, item, u, v, stiffness, damping, offset):  # 3-vectors, u = p1 - p0
-            f = tyre_force(deflection0 + road.z(t) + height0 - u[2], road.rate(t) - v[2], k, c)
-            return [0.0, 0.0, -f]
-
-        tyre_obj = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+        obj = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
             markerNumbers=[ground_point, hub.point(mbs, hp.wheel_centre)],
-            stiffness=[0.0, 0.0, k], damping=[0.0, 0.0, c], springForceUserFunction=tyre))
-        sensors["tyre"] = mbs.AddSensor(SensorObject(objectNumber=tyre_obj, storeInternal=True,
-                                                     writeToFile=False, outputVariableType=_OUT.Force))
-        sensors["wheel"] = mbs.AddSensor(SensorBody(
-            bodyNumber=hub.body, localPosition=list(hp.wheel_centre - hub.reference),
-            storeInternal=True, writeToFile=False, outputVariableType=_OUT.Position))
-        sensors["hub_rotation"] = mbs.AddSensor(SensorNode(
-            nodeNumber=mbs.GetObject(hub.body)["nodeNumber"], storeInternal=True,
-            writeToFile=False, outputVariableType=_OUT.RotationMatrix))
-        return CornerHandles(hub, upper, tie, arm, sensors, static_load, Al)
+            stiffness=[k, 0.0, k], damping=[c, 0.0, c], springForceUserFunction=tyre))
+        sensors["tyre"] = _sensor(mbs, obj, _OUT.Force)
+        return fan
 
     def _wheel_down_sense(self) -> float:
         """+1 or -1: the sign of a rotation of the upper arm about its pivot axis (rear minus
@@ -394,3 +379,24 @@ class DoubleWishboneCorner:
             mbs.AddObject(ObjectConnectorSpringDamper(
                 markerNumbers=[chassis.point(mbs, on_body), tie.point(mbs, on_rod)],
                 referenceLength=r.rubber_length, stiffness=r.rubber_stiffness))
+
+
+def _sensor(mbs: exu.MainSystem, obj: int, output) -> int:
+    """An object sensor stored internally at every step."""
+    return mbs.AddSensor(SensorObject(objectNumber=obj, storeInternal=True, writeToFile=False,
+                                      outputVariableType=output))
+
+
+def _bushing(mbs: exu.MainSystem, body_marker: int, arm_marker: int, axes: np.ndarray,
+             rates: BushingRates) -> int:
+    """A rubber bushing: six uncoupled rates in the bushing's axes (``axes``: columns x, y
+    radial and z axial, in chassis axes), zero load at the design position. Both markers are
+    aligned with the chassis axes at design, so the rates enter as T K T^T with T = diag(A, A)
+    (the small-rotation rates rotate like the translational ones); its forces are reported in
+    chassis axes."""
+    T = np.zeros((6, 6))
+    T[:3, :3] = T[3:, 3:] = np.asarray(axes)
+    K = T @ rates.stiffness() @ T.T
+    return mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=[body_marker, arm_marker], stiffness=K.tolist(),
+        damping=(K * rates.damping_time).tolist()))

@@ -142,4 +142,8 @@ def station_channels(mbs: exu.MainSystem, s: StationSensors, c: str, road: Stati
         f"{c}.spring_force": spring,
         f"{c}.damper_force": total - spring,
         f"{c}.tyre_force": -col(s.tyre),
+        # a vertical point tyre has no longitudinal force (N, positive forward)
+        f"{c}.tyre_force_x": np.zeros(len(time)),
+        # m, jounce (spring compressed) positive, 0 at the design position
+        f"{c}.suspension_travel": s.suspension_length - col(s.spring_length),
     }

@@ -14,6 +14,7 @@ from exudyn.itemInterface import MarkerBodyPosition, ObjectGround
 from exudyn.utilities import RigidBodyInertia
 
 from models.elements import ground_coordinate, station_sensors, suspension, tyre, vertical_mass
+from models.errors import InputError
 from models.params import Params
 from models.road import STATIONS, RoadGate, StationRoad
 from models.solve import BuiltModel
@@ -40,6 +41,10 @@ def corner(vehicle: Params, c: str) -> Params:
 
 
 def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) -> BuiltModel:
+    missing = [c for c in STATIONS if c not in roads]
+    if missing:     # a bad input, not a bug: the caller gives a road per station
+        raise InputError(None, "--station", f"a road under every station {', '.join(STATIONS)}",
+                         f"none under {', '.join(missing)}")
     f = vehicle.section("fvm")
     g = vehicle.quantity("gravity", "m/s^2", positive=True)
     radius = vehicle.quantity("tyre.rolling_radius", "m", positive=True)
@@ -83,5 +88,4 @@ def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
                           preload=share + m_w * g)
         stations[c] = station_sensors(mbs, wheel, body, [x, y, 0.0], spring, tyre_force, k_s,
                                       length, share)
-    assert tuple(stations) == STATIONS
     return BuiltModel(system, mbs, gate, dict(roads), stations)

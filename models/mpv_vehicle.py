@@ -19,11 +19,11 @@ from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate, Ma
                                   NodePointGround, ObjectConnectorCoordinateSpringDamper,
                                   SensorNode)
 
-from models.corner import G, Body, CornerHandles, DoubleWishboneCorner, RigidPart, rigid_body
+from models.corner import Body, CornerHandles, DoubleWishboneCorner, RigidPart, rigid_body
 from models.elements import (StationSensors, ground_coordinate, station_channels, station_sensors,
                              suspension, vertical_mass)
 from models.params import Params
-from models.road import RoadGate, StationRoad
+from models.road import STATIONS, RoadGate, StationRoad
 from models.solve import Solution, equilibrium_then_event
 
 _OUT = exu.OutputVariableType
@@ -90,6 +90,7 @@ class CornerModel:
     body_sensor: int
     simple: dict[str, StationSensors]
     simple_tyres: dict[str, int]
+    tyre_road: object = None        # what the fr tyre rolls on (StationRoad or TyreOnProfile)
 
 
 def check_vehicle(p: Params) -> None:
@@ -108,6 +109,7 @@ def check_vehicle(p: Params) -> None:
         s.quantity(f, "N s/m", nonnegative=True)
     p.quantity("arm.damping_ratio", "1", nonnegative=True)
     p.quantity("solver.step", "s", positive=True)
+    p.quantity("gravity", "m/s^2", positive=True)
 
 
 def _lock(mbs: exu.MainSystem, node: int, coordinates: tuple[int, ...]) -> None:
@@ -120,9 +122,12 @@ def _lock(mbs: exu.MainSystem, node: int, coordinates: tuple[int, ...]) -> None:
 
 
 def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, StationRoad],
-          gate: RoadGate) -> CornerModel:
+          gate: RoadGate, tyre_road=None) -> CornerModel:
     """Assemble the QVM or the FVM around ``corner``; ``roads`` has the road of every station
-    of the model (``fr`` for the QVM)."""
+    of the model (``fr`` for the QVM); ``tyre_road`` is what the detailed corner's tyre rolls on
+    when it is not the point tyre on ``roads["fr"]`` (a :class:`models.tyre.TyreOnProfile`).
+    Gravity is the vehicle file's."""
+    G = p.quantity("gravity", "m/s^2", positive=True)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     wc = corner.hp.wheel_centre
@@ -144,7 +149,8 @@ def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, 
     _lock(mbs, chassis_node, locked)
     ground = mbs.AddNode(NodePointGround(referenceCoordinates=list(corner.hp.contact_patch)))
     ground_point = mbs.AddMarker(MarkerNodePosition(nodeNumber=ground))
-    handles = corner.build(mbs, chassis, ground_point, roads["fr"], share_fr, G)
+    fr_road = roads["fr"] if tyre_road is None else tyre_road
+    handles = corner.build(mbs, chassis, ground_point, fr_road, share_fr, G)
     body_sensor = mbs.AddSensor(exu.itemInterface.SensorBody(
         bodyNumber=chassis.body, localPosition=list(point_fr - chassis.reference),
         storeInternal=True, writeToFile=False, outputVariableType=_OUT.Position))
@@ -160,7 +166,7 @@ def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, 
         ct = s.quantity("tyre_damping", "N s/m", nonnegative=True)
         rw = s.quantity("wheel_radius", "m", positive=True)
         gc = ground_coordinate(mbs)
-        for c in ("fl", "rl", "rr"):
+        for c in (s for s in STATIONS if s != "fr"):
             top = body.point(c)
             wheel = vertical_mass(mbs, mw, [top[0], top[1], rw], G)
             bp = chassis.point(mbs, top)
@@ -174,7 +180,7 @@ def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, 
             simple[c] = station_sensors(mbs, wheel, chassis.body, list(top - chassis.reference),
                                         spring, tyre, ks, length, preload)
     return CornerModel(SC, mbs, model, gate, roads, handles, chassis, rot, point_fr, body_sensor,
-                       simple, tyres)
+                       simple, tyres, fr_road)
 
 
 def solve(m: CornerModel, step: float, duration: float, label: str = "simulate"
@@ -193,12 +199,19 @@ def channels(m: CornerModel, time: np.ndarray) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {"time": time}
     wheel = _data(mbs, s["wheel"])[:, 2]
     bodyz = _data(mbs, m.body_sensor)[:, 2]
-    out["fr.road_z"] = m.roads["fr"].sample(time)
+    out["fr.road_z"] = m.tyre_road.sample(time)
     out["fr.wheel_z"] = wheel - wheel[0]
     out["fr.body_z"] = bodyz - bodyz[0]
-    out["fr.damper_force"] = -_data(mbs, s["damper"])[:, 0]
+    # jounce positive, 0 at the design position (wheel centre relative to the body point above)
+    out["fr.suspension_travel"] = ((wheel - m.corner.wheel_centre[2])
+                                   - (bodyz - m.body_point[2]))
+    out["fr.damper_force"] = 0.0 - _data(mbs, s["damper"])[:, 0]
     out["fr.bumpstop_force"] = 0.0 - _data(mbs, s["bumpstop"])[:, 0]   # (no -0.0)
-    out["fr.tyre_force"] = -_data(mbs, s["tyre"])[:, 2]
+    if "reboundstop" in s:
+        out["fr.reboundstop_force"] = 0.0 + _data(mbs, s["reboundstop"])[:, 0]   # tension
+    tyre = _data(mbs, s["tyre"])
+    out["fr.tyre_force"] = -tyre[:, 2]
+    out["fr.tyre_force_x"] = 0.0 - tyre[:, 0]        # positive forward (N)
     out["fr.torsion_torque"] = _data(mbs, s["torsion"])[:, 0]
     for c, sens in m.simple.items():
         out.update(station_channels(mbs, sens, c, m.roads[c], time))
@@ -211,15 +224,27 @@ def arm_channels(m: CornerModel) -> dict[str, np.ndarray]:
     mbs, s, arm = m.mbs, m.corner.sensors, m.corner.arm
     R_arm = _data(mbs, arm.rotation_sensor).reshape(-1, 3, 3)        # arm frame -> global
     R_ch = _data(mbs, m.chassis_rotation).reshape(-1, 3, 3)
+
+    def in_chassis(sensor: str, frame: np.ndarray) -> np.ndarray:   # a ForceLocal in ``frame``
+        return np.einsum("tij,jk,tk->ti", R_ch, frame, _data(mbs, s[sensor]))
+
+    if m.corner.compliant_bushings:        # rubber bushings: ForceLocal in chassis axes
+        front = in_chassis("front_bushing", np.eye(3))
+        rear = in_chassis("rear_bushing", np.eye(3))
+    else:                                  # spherical joint (global) and the radial joint
+        front = _data(mbs, s["front_bushing"])
+        rear = in_chassis("rear_bushing", m.corner.rear_frame)
     forces_global = {
         # signs: the force each element exerts ON the arm (checked by the static balance test)
-        "front_bushing": -_data(mbs, s["front_bushing"]),
-        "rear_bushing": -np.einsum("tij,jk,tk->ti", R_ch, m.corner.rear_frame,
-                                  _data(mbs, s["rear_bushing"])),
+        "front_bushing": -front,
+        "rear_bushing": -rear,
         "ball_joint": -_data(mbs, s["ball_joint"]),
         "damper_mount": -_data(mbs, s["damper_vector"]),
         "bumpstop_pad": -_data(mbs, s["bumpstop_vector"]),
     }
+    if "reboundstop" in s:       # on the damper's line: the damper mount carries both
+        forces_global["damper_mount"] = (forces_global["damper_mount"]
+                                         - _data(mbs, s["reboundstop_vector"]))
     out = {f"arm.{n}.force": np.einsum("tji,tj->ti", R_arm, f) for n, f in forces_global.items()}
     if arm.modal_sensor is not None:
         out["arm.modal_q"] = _data(mbs, arm.modal_sensor)

@@ -7,13 +7,13 @@ import exudyn as exu
 
 from models.elements import ground_coordinate, station_sensors, suspension, tyre, vertical_mass
 from models.params import Params
-from models.road import RoadGate, StationRoad
+from models.road import STATIONS, RoadGate, StationRoad
 from models.solve import BuiltModel
 
 
 def qvm_station(vehicle: Params) -> str:
     """The wheel station the QVM stands for (study 1: rr)."""
-    return vehicle.section("qvm").text("station", choices=("fl", "fr", "rl", "rr"))
+    return vehicle.section("qvm").text("station", choices=STATIONS)
 
 
 def build_qvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) -> BuiltModel:

@@ -244,26 +244,27 @@ def study1_steps(a: Artifacts) -> list[Step]:
 
 def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
                  corner_args: tuple[str, ...]) -> list[Step]:
-    """The paper's study 2: its events with a rigid arm too (the flexible-arm runs of its events
-    are the durability chain's own, which must include them)."""
-    missing = sorted(set(study2.EVENTS) - set(run.events))
-    if missing:
-        raise InputError(run.mission, "events", f"the study-2 events {', '.join(study2.EVENTS)} "
-                         "among the mission's", f"missing {missing}")
-    steps = []
-    for m in study2.MODELS:
-        for e in study2.EVENTS:
-            event = run.event_file(e)
-            steps.append(Step(
-                f"simulate {a.case(m, e)} (rigid arm)", "simulate",
-                ("--vehicle", _vehicle_arg(run, a), "--model", m, "--event", display_path(event),
-                 "--arm", "rigid", *corner_args, "--out", display_path(a.rigid_sim(m, e))),
-                (event, *corner), (a.rigid_sim(m, e),), "study2"))
-    sims = [f(m, e) for f in (a.sim, a.rigid_sim) for m in study2.MODELS for e in study2.EVENTS]
+    """The paper's study 2, a calibrated reproduction: the paper's corner as printed
+    (``models/mpv-paper.toml``, with its calibrated bump-stop gap), not the realistic corner of
+    the durability runs, over its events with the flexible and the rigid arm."""
+    paper = PACKAGE_DATA / "mpv-paper.toml"
+    folders = {"flexible": a.build / "sim-paper", "rigid": a.build / "sim-paper-rigid"}
+    steps, sims = [], []
+    for arm, folder in folders.items():
+        for m in study2.MODELS:
+            for e in study2.EVENTS:
+                event = PACKAGE_DATA / "events" / f"{e}.toml"
+                out = folder / f"mpv-{m}-{e}.npz"
+                sims.append(out)
+                steps.append(Step(
+                    f"simulate mpv-paper-{m}-{e} ({arm} arm)", "simulate",
+                    ("--vehicle", "mpv-paper", "--model", m, "--event", display_path(event),
+                     "--arm", arm, *corner_args, "--out", display_path(out)),
+                    (event, paper, *corner[1:]), (out,), "study2"))
     d = a.study2_dir
     steps.append(Step("study2", "study2",
-                      ("--sim-dir", display_path(a.build / "sim"),
-                       "--rigid-dir", display_path(a.build / "sim-rigid"),
+                      ("--sim-dir", display_path(folders["flexible"]),
+                       "--rigid-dir", display_path(folders["rigid"]),
                        "--out-dir", display_path(d)),
                       (*sims, *(PACKAGE_DATA / "events" / f"{e}.toml" for e in study2.EVENTS)),
                       (d / "table.json", d / "table.md", *a.study2_figures), "study2"))

@@ -212,7 +212,8 @@ FIGURES = {  # file stem -> (event, drawing, title, end of the time axis as in t
     "fig5b-60mm": ("pothole-60mm", sprung_figure,
                    "Fig. 5b, pothole read as 60 mm long (0.06 s)", 3.0),
 }
-EVENTS = ("kerb", "pothole", "pothole-60mm")
+# the paper's events (the pothole at 10 m/s), and the pothole's two sensitivity readings at 1 m/s
+EVENTS = ("kerb", "pothole", "pothole-60mm", "pothole-1mps")
 
 
 def figures(runs: Mapping[tuple[str, str], Channels],

@@ -19,16 +19,19 @@ from scipy.spatial.transform import Rotation
 
 import exudyn as exu
 from models.arm_body import FlexibleArm, RigidArm, marker_subset
-from models.corner import (G, CornerRates, DoubleWishboneCorner, Hardpoints, RigidPart,
-                           bump_stop_force, tyre_force, unit)
+from models.corner import DoubleWishboneCorner, Hardpoints, RigidPart, unit
+from models.corner_rates import CornerRates, Table, tyre_force
 from models.flexible_body import csr_from_arrays, interface_names
 from models.mpv_vehicle import _lock, build
 from models.params import PACKAGE_DATA, Params
-from models.road import RoadGate
+from models.road import Event, RoadGate, station_roads
 from models.solve import settings
+from models.tyre import TyreOnProfile
 
 ROOT = Path(__file__).resolve().parents[1]
-MPV = PACKAGE_DATA / "mpv.toml"
+MPV = PACKAGE_DATA / "mpv.toml"              # the realistic corner of the default run
+PAPER = PACKAGE_DATA / "mpv-paper.toml"      # the paper's corner (study 2)
+G = 9.81                                     # m/s^2, both files' gravity (checked below)
 
 
 class ConstRoad:
@@ -47,6 +50,20 @@ class ConstRoad:
         return np.full(len(time), self.h)
 
 
+class RaisedFlatRoad(TyreOnProfile):
+    """Level road of adjustable height ``h`` (m) under the radial-spring tyre."""
+
+    def __init__(self) -> None:
+        super().__init__(np.linspace(-2.0, 2.0, 4001), np.zeros(4001), 1.0, RoadGate())
+        self.h = 0.0
+
+    def force(self, t, dx, zc, vx, vz):
+        return super().force(t, dx, zc - self.h, vx, vz)
+
+    def sample(self, time: np.ndarray) -> np.ndarray:
+        return np.full(len(time), self.h)
+
+
 def point_part(mass: float, points: list[np.ndarray]) -> RigidPart:
     """A part as equal point masses at its hardpoints (plus a small sphere so J > 0)."""
     P = np.asarray(points)
@@ -55,8 +72,21 @@ def point_part(mass: float, points: list[np.ndarray]) -> RigidPart:
     return RigidPart(mass, c, J + 1e-3 * np.eye(3))
 
 
+@pytest.fixture(scope="module", params=["paper", "realistic"])
+def vehicle(request) -> Params:
+    """Both corners: the paper's (ideal joints, point tyre) and the realistic one."""
+    p = Params.load(PAPER if request.param == "paper" else MPV)
+    assert p.quantity("gravity", "m/s^2") == G
+    return p
+
+
 @pytest.fixture(scope="module")
-def vehicle() -> Params:
+def paper() -> Params:
+    return Params.load(PAPER)
+
+
+@pytest.fixture(scope="module")
+def realistic() -> Params:
     return Params.load(MPV)
 
 
@@ -83,14 +113,14 @@ def hardpoint_arm(hp: Hardpoints) -> RigidArm:
 
 
 def corner_model(vehicle, hp, model="qvm", arm=None, lock_body=False, **rates):
-    road = ConstRoad()
     r = replace(CornerRates.from_params(vehicle), **rates)
+    road = ConstRoad() if r.tyre.model == "point" else RaisedFlatRoad()
     corner = DoubleWishboneCorner(hp, r, design_parts(hp), arm or hardpoint_arm(hp))
     roads = {"fr": road}
     if model == "fvm":
         roads.update({c: ConstRoad() for c in ("fl", "rl", "rr")})
     gate = RoadGate()
-    m = build(vehicle, model, corner, roads, gate)
+    m = build(vehicle, model, corner, roads, gate, None if r.tyre.model == "point" else road)
     if lock_body:
         _lock(m.mbs, m.mbs.GetObject(m.chassis.body)["nodeNumber"], (2,))
     m.mbs.Assemble()
@@ -140,8 +170,10 @@ def camber_toe(R: np.ndarray) -> tuple[float, float]:
     return np.degrees(np.arcsin(a[2])), np.degrees(np.arctan2(a[0], a[1]))
 
 
-def test_camber_and_toe_over_wheel_travel_match_loop_closure(vehicle, hp):
-    # the tie-rod rubber made rigid: the kinematic limit the loop closure describes
+def test_camber_and_toe_over_wheel_travel_match_loop_closure(paper):
+    # the paper's corner (ideal joints), the tie-rod rubber made rigid: the kinematic limit the
+    # loop closure describes
+    vehicle, hp = paper, Hardpoints.from_params(paper)
     m, road, _ = corner_model(vehicle, hp, lock_body=True, rubber_stiffness=1e9)
     static(m)
     wc0 = value(m, "wheel")
@@ -214,9 +246,10 @@ def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
     total = sum(F.values()) + weight
     scale = max(np.linalg.norm(f) for f in F.values())
     assert np.linalg.norm(total) < 1e-6 * scale
-    moment = sum(np.cross(arm.points[n] - arm.points["front_bushing"], f) for n, f in F.items())
-    moment += np.cross(arm.centre_of_mass - arm.points["front_bushing"], weight)
-    assert np.linalg.norm(moment) < 1e-5 * scale * 0.35
+    if not corner.rates.bushings:     # ideal joints transmit no moment (rubber bushings do)
+        moment = sum(np.cross(arm.points[n] - arm.points["front_bushing"], f) for n, f in F.items())
+        moment += np.cross(arm.centre_of_mass - arm.points["front_bushing"], weight)
+        assert np.linalg.norm(moment) < 1e-5 * scale * 0.35
     # Upper arm: the torsion bar's torque balances the ball-joint force's and the weight's moment
     # about the pivot axis (virtual work of the bar = that of the wheel load).
     torque = -value(m, "torsion")[0]                  # TorqueLocal is the torque on the body
@@ -277,9 +310,11 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
     return P @ x
 
 
-def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(vehicle, hp, shipped_flex):
+def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, shipped_flex):
+    # the paper's corner: its joints put only forces on the arm, which the full FE solve takes
     from stages.reduce.assembly import Material
     from stages.reduce.stress_modes import stress_modes, von_mises
+    vehicle, hp = paper, Hardpoints.from_params(paper)
     flex = shipped_flex
     arm = FlexibleArm(flex, 0.02)
     m, road, _ = corner_model(vehicle, hp, arm=arm, lock_body=True)
@@ -322,23 +357,58 @@ def test_marker_subset_reproduces_interface_centre(shipped_flex):
 
 
 # -- contact laws ---------------------------------------------------------------------------------
+def elastic(stop, d: float) -> float:
+    """The stop's elastic force at compression d (m), straight from its data."""
+    if isinstance(stop.elastic, Table):
+        return float(np.interp(d, stop.elastic.x, stop.elastic.y))
+    k1, k3 = stop.elastic
+    return k1 * d + k3 * d ** 3
+
+
 def test_bump_stop_law_and_contact_in_the_model(vehicle, hp):
-    r = CornerRates.from_params(vehicle)
-    assert bump_stop_force(-1e-3, -5.0, r) == 0.0 and bump_stop_force(0.0, 1.0, r) == 0.0
-    d = 2e-3
-    assert bump_stop_force(d, 0.0, r) == pytest.approx(r.bump_k1 * d + r.bump_k3 * d ** 3, rel=1e-14)
-    assert bump_stop_force(1e-4, -10.0, r) == 0.0     # separating fast: no tension
+    stop = CornerRates.from_params(vehicle).bump_stop
+    assert stop.force(-1e-3, -5.0) == 0.0 and stop.force(0.0, 1.0) == 0.0
+    for d in (2e-3, 7e-3, 0.02):
+        assert stop.force(d, 0.0) == pytest.approx(elastic(stop, d), rel=1e-12)
+    assert stop.force(1e-4, -10.0) == 0.0             # separating fast: no tension
     m, road, _ = corner_model(vehicle, hp, lock_body=True)
     static(m)
     assert value(m, "bumpstop")[0] == 0.0            # out of contact at ride height
-    road.h = 0.03                                     # push the wheel 30 mm up into the stop
+    road.h = 0.06                                     # push the wheel up into the stop
     static(m)
     L = value(m, "bumpstop_length")[0]
     f = -value(m, "bumpstop")[0]
-    L0 = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - r.bump_gap
+    L0 = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - stop.gap
     compression = L0 - L
     assert compression > 1e-3
-    assert f == pytest.approx(r.bump_k1 * compression + r.bump_k3 * compression ** 3, rel=1e-9)
+    assert f == pytest.approx(elastic(stop, compression), rel=1e-9)
+
+
+def test_stops_first_contact_within_their_travel_ranges(realistic):
+    """Realistic corner, static: the bump stop's first contact at 20-40 mm of wheel travel; with
+    the road gone the bar pushes the wheel down onto the rebound stop, which holds it within
+    its table (the rebound stop acts only there, beyond about 80 mm of rebound)."""
+    hp = Hardpoints.from_params(realistic)
+    m, road, corner = corner_model(realistic, hp, lock_body=True)
+    stop = corner.rates.bump_stop
+    L0 = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - stop.gap
+    travel, compression = [], []
+    for h in np.arange(0.0, 0.0501, 0.005):
+        road.h = h
+        static(m)
+        travel.append(value(m, "wheel")[2] - hp.wheel_centre[2])
+        compression.append(L0 - value(m, "bumpstop_length")[0])
+    first = float(np.interp(0.0, compression, travel))
+    assert 0.020 <= first <= 0.040, first
+    road.h = -0.3                                   # no road: the wheel hangs on the rebound stop
+    static(m)
+    rebound = corner.rates.rebound_stop
+    extension = value(m, "reboundstop_length")[0] - (
+        np.linalg.norm(hp.damper_body - hp.damper_arm) + rebound.gap)
+    hang = value(m, "wheel")[2] - hp.wheel_centre[2]
+    assert value(m, "reboundstop")[0] > 0.0 and 0.0 < extension < rebound.table_end
+    assert -0.110 < hang < -0.070, hang
+    assert value(m, "bumpstop")[0] == 0.0
 
 
 def test_tyre_lifts_off_without_pulling(vehicle, hp):
@@ -357,6 +427,42 @@ def test_tyre_lifts_off_without_pulling(vehicle, hp):
     assert wheel[-1] < wheel[0] - 0.01                # it dropped, held only by the suspension
 
 
+@pytest.mark.parametrize("model", ["qvm", "fvm"])
+def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realistic, model):
+    """Realistic corner over the mission's pave at 40 km/h (rigid arm): the bump stop is in
+    contact less than 2 % of the time, and each stop's force is non-zero only beyond its gap and
+    within its table (no extrapolation)."""
+    from models.mpv_vehicle import solve
+    from stages.simulate.corner import profile_road
+    hp = Hardpoints.from_params(realistic)
+    corner = DoubleWishboneCorner(hp, CornerRates.from_params(realistic), design_parts(hp),
+                                  hardpoint_arm(hp))
+    event = Event.load("pave")
+    gate = RoadGate()
+    stations = ("fr",) if model == "qvm" else ("fl", "fr", "rl", "rr")
+    roads = station_roads(event, stations, "fr", 0.325, 2.85, gate)
+    m = build(realistic, model, corner, roads, gate, profile_road(event, "fr", gate))
+    ch, _ = solve(m, 1e-3, event.duration, label="pave")
+    bump, rebound = corner.rates.bump_stop, corner.rates.rebound_stop
+    contact = ch["fr.bumpstop_force"] > 0.0
+    share = contact.mean()
+    travel = 1e3 * ch["fr.suspension_travel"]
+    print(f"{model}: bump stop in contact {100 * share:.2f} % of {event.duration:g} s on pave; "
+          f"peak {ch['fr.bumpstop_force'].max():.0f} N, rebound stop peak "
+          f"{ch['fr.reboundstop_force'].max():.0f} N, travel {travel.min():.1f} to "
+          f"{travel.max():.1f} mm")
+    assert share < 0.02
+    L_bump = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - bump.gap
+    stored = m.mbs.GetSensorStoredData
+    compression = L_bump - np.asarray(stored(m.corner.sensors["bumpstop_length"]))[:, 1]
+    assert np.all(compression[contact] > 0.0) and compression.max() < bump.table_end
+    L_reb = np.linalg.norm(hp.damper_body - hp.damper_arm) + rebound.gap
+    extension = np.asarray(stored(m.corner.sensors["reboundstop_length"]))[:, 1] - L_reb
+    on = ch["fr.reboundstop_force"] > 0.0
+    assert np.all(extension[on] > 0.0) and extension.max() < rebound.table_end
+    assert ch["fr.tyre_force_x"].std() > 50.0           # the tyre pushes fore-aft on the setts
+
+
 # -- bad parameter files --------------------------------------------------------------------------
 def _simulate(capsys, *args: str) -> tuple[int, str]:
     """``durability simulate ...`` in this process (the CLI's own entry): exit code, stderr."""
@@ -369,7 +475,12 @@ def _simulate(capsys, *args: str) -> tuple[int, str]:
 @pytest.mark.parametrize("edit, field", [
     (("rate = { value = 46.74, unit = \"N m/deg\"", "rate = { value = 46.74, unit = \"kg\""),
      "torsion_bar.rate"),
-    (("gap = { value = 2.5, unit = \"mm\"", "gap = { value = -2.5, unit = \"mm\""), "bump_stop.gap"),
+    (("gap = { value = 15, unit = \"mm\"", "gap = { value = -15, unit = \"mm\""), "bump_stop.gap"),
+    (("law = \"table\"\nvelocity", "law = \"tabel\"\nvelocity"), "damper.law"),
+    (("force = { value = [0, 200, 450,", "force = { value = [200, 450,"), "bump_stop.force"),
+    (("radial = { value = [4000, 1500]", "radial = { value = [4000]"), "bushings.radial"),
+    (("model = \"radial-spring\"",
+      "model = \"radial-spring\"\nstiffness = { value = 1, unit = \"N/mm\" }"), "tyre.stiffness"),
     (("rear_anchor = { value = [-1.100, -0.51230, 0.490]", "rear_anchor = { value = [-1.100, -0.45, 0.490]"),
      "hardpoints.torsion_bar.rear_anchor"),
     (("mass = { value = 535, unit = \"kg\"", "mass = { value = -535, unit = \"kg\""), "body.qvm.mass"),

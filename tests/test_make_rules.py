@@ -73,13 +73,17 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
     dry = make(tmp, run, "-n")
     assert dry.returncode == 0, dry.stderr
     every = commands(dry.stdout)
-    # the whole chain, once each: the arm and 3 rigid parts; study 1 (6 saloon runs); 2 models x
-    # 4 events with the flexible arm, and study 2's 2 x 2 with the rigid arm
+    # the whole chain, once each: the arm and 3 rigid parts; study 1 (2 models x its events);
+    # 2 models x the mission's events with the flexible arm; study 2's paper corner, 2 models x
+    # 2 events x (flexible, rigid arm)
+    from stages import study1
+    n = 2 * len(re.findall(r"^\[events\.", (tmp / "mission.toml").read_text(), flags=re.M))
     stages = [c.split()[0] for c in every]
     assert stages.count("mesh") == 4 and stages.count("reduce") == 1
     assert stages.count("study1") == 1 and stages.count("study2") == 1
-    assert stages.count("simulate") == 6 + 8 + 4 and stages.count("stress") == 8
-    assert stages.count("rainflow") == 8 and stages.count("fatigue") == 2
+    assert stages.count("simulate") == 2 * len(study1.EVENTS) + n + 8
+    assert stages.count("stress") == n
+    assert stages.count("rainflow") == n and stages.count("fatigue") == 2
     assert stages[-1] == "report"
     # the same command lines as `durability run --dry-run` of the same plan (Make orders them
     # depth first, the runner in plan order)
@@ -91,8 +95,8 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
                   if ln.strip().startswith(str(DUR)) and "--make-rules" not in ln]
     assert sorted(make_lines) == sorted(plan.stdout.splitlines())
 
-    for d in ("mesh", "flex", "sim", "sim-rigid", "study1", "study2", "stress", "cycles",
-              "damage", "report"):
+    for d in ("mesh", "flex", "sim", "sim-paper", "sim-paper-rigid", "study1", "study2", "stress",
+              "cycles", "damage", "report"):
         (tmp / "build" / d).mkdir(parents=True, exist_ok=True)     # touch makes no folders
     touched = make(tmp, run, "-t")
     assert touched.returncode == 0, touched.stderr
@@ -122,8 +126,8 @@ def make_goals(tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
 
 
 def _touch_all(tmp: Path, run: Path) -> None:
-    for d in ("mesh", "flex", "sim", "sim-rigid", "study1", "study2", "stress", "cycles",
-              "damage", "report"):
+    for d in ("mesh", "flex", "sim", "sim-paper", "sim-paper-rigid", "study1", "study2", "stress",
+              "cycles", "damage", "report"):
         (tmp / "build" / d).mkdir(parents=True, exist_ok=True)     # touch makes no folders
     touched = make(tmp, run, "-t")
     assert touched.returncode == 0, touched.stderr

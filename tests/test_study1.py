@@ -57,6 +57,23 @@ def test_pothole_descent_ratio():
     assert m["input_start_s"] == pytest.approx(0.501) and m["input_end_s"] == pytest.approx(1.099)
 
 
+def test_study1_pothole_at_road_speed_descends_a_quarter_of_its_depth():
+    """The paper: 'the sprung mass only has time to descend by approximately one quarter of the
+    pothole depth' while the input lasts: the QVM over the 50 mm x 600 mm pothole at 10 m/s."""
+    from models.params import PACKAGE_DATA, Params
+    from models.road import Event
+    from stages.study1 import input_window
+    from stages.simulate import simulate
+    event = Event.load("pothole")
+    assert event.speed == 10.0
+    ch = simulate(Params.load(PACKAGE_DATA / "saloon.toml"), "qvm", event, duration=1.5)
+    start, end = input_window(ch["time"], ch["rr.road_z"])
+    assert 0.05 < end - start < 0.08                  # about 0.06 s: "approximately an impulse"
+    during = (ch["time"] >= start) & (ch["time"] <= end)
+    descent = -ch["rr.body_z"][during].min() / 0.05
+    assert 0.15 <= descent <= 0.35, descent
+
+
 def test_study1_command_writes_figures_and_table(tmp_path, capsys):
     from pipeline.artifacts import read_json
     from pipeline.cli import main

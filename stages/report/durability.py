@@ -327,7 +327,9 @@ def write_report(data: ReportData, out_dir: Path) -> str:
             ("study1", "Study 1: saloon, QVM against FVM (paper Figs 4-5)",
              "The paper's first study reproduced in Exudyn: 12 mm kerb and 50 mm pothole at the "
              "rear-right wheel."),
-            ("study2", "Study 2: MPV corner with the flexible arm (paper Figs 7-8)",
+            ("study2", "Study 2, a calibrated reproduction: the paper's MPV corner as printed "
+                       "(models/mpv-paper.toml, its 2.5 mm bump-stop gap calibrated to the "
+                       "paper's impact counts), flexible and rigid arm (paper Figs 7-8)",
              "The detailed double-wishbone corner, QVM against the four corners of the FVM, "
              "12 mm and 3 mm steps at the front-right wheel."),
             ("arm", "The lower arm", "The flexible body's first fixed-interface mode.")):

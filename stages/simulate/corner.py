@@ -19,7 +19,8 @@ from models.errors import InputError
 from models.flexible_body import csr_from_arrays
 from models.mpv_vehicle import MODELS, build, solve
 from models.params import Params
-from models.road import Event, RoadGate, station_roads
+from models.road import STATIONS, Event, RoadGate, station_roads
+from models.tyre import TyreOnProfile
 from stages.simulate.registry import simulator
 from stages.simulate.simple import load_case_settings
 
@@ -58,6 +59,17 @@ def arm_model(vehicle: Params, arm: str, flex: Mapping[str, np.ndarray]) -> Flex
     return RigidArm(m, c, J, dict(flexible.points))
 
 
+def profile_road(event: Event, station: str, gate: RoadGate) -> TyreOnProfile:
+    """The raw profile under ``station``'s track, uniformly sampled at its finest spacing, for a
+    tyre that envelops it itself (the event's point/disc setting is for point-contact tyres)."""
+    x = event.profile.x
+    z = event.profile.track("left" if station[1] == "l" else "right")
+    steps = np.diff(x)
+    dx = float(steps[steps > 0].min())
+    xs = np.arange(x[0], x[-1] + 0.5 * dx, dx)
+    return TyreOnProfile(xs, np.interp(xs, x, z), event.speed, gate)
+
+
 @simulator("corner")
 def simulate_corner(vehicle: Params, model: str, event: Event, *, station: str | None = None,
                     duration: float | None = None, step: float | None = None,
@@ -75,12 +87,15 @@ def simulate_corner(vehicle: Params, model: str, event: Event, *, station: str |
         raise InputError(None, "--flex", "the lower arm's flex artifact")
     corner = DoubleWishboneCorner.from_params(vehicle, rigid_parts(vehicle, parts or {}),
                                               arm_model(vehicle, arm, flex))
-    stations = ("fr",) if model == "qvm" else ("fl", "fr", "rl", "rr")
+    stations = (station,) if model == "qvm" else STATIONS
     gate = RoadGate()
     radius = float(corner.hp.wheel_centre[2] - corner.hp.contact_patch[2])
     roads = station_roads(event, stations, station, radius,
                           vehicle.quantity("body.fvm.wheelbase", "m", positive=True), gate)
-    built = build(vehicle, model, corner, roads, gate)
+    tyre_road = None
+    if corner.rates.tyre.model == "radial-spring":
+        tyre_road = profile_road(event, station, gate)
+    built = build(vehicle, model, corner, roads, gate, tyre_road)
     channels, solution = solve(built, step, duration, label=f"{model} {arm} {event.name}")
     if info is not None:
         info.update(station=station, step=step, duration=duration, arm=arm,

@@ -1,0 +1,211 @@
+"""A 2-D radial-spring tyre in the wheel plane: enveloping, a finite contact patch, a vertical and a
+longitudinal force, lift-off.
+
+The tyre is a fan of radial springs from the wheel centre at fixed angles theta (rad, from the
+downward vertical, positive forward), each of free length R0 (the free radius). A spring whose ray
+meets the road at distance rho < R0 is compressed by delta = R0 - rho and pushes the wheel centre
+back along its ray with f = k_r sqrt(delta) dtheta (N). The radial-spring idea is Davis's
+(NASA TN D-7843, 1974; Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, ch. 5: the tyre as a
+filter that "envelops" short obstacles); the square-root law is chosen here because it makes the
+flat-road force nearly proportional to the deflection, as a real tyre's is (linear radial springs
+give F ~ delta^1.5). Every spring force points at the wheel centre, so the resultant has
+Fz = sum f cos(theta) and Fx = -sum f sin(theta) (an obstacle ahead pushes the wheel back) and no
+moment about the centre (rolling resistance is not modelled).
+
+Damping is Kelvin-Voigt in every spring with the same time constant tau = c / k (the vertical
+damping over the vertical rate): as the rays keep their directions, the resultant damping force
+is tau dF/dt, evaluated by a forward difference along the wheel centre's velocity. The total
+force never pulls (lift-off).
+
+The road is the event's raw profile (one track), sampled uniformly; beyond its ends it is flat at
+its end heights. The kernel is compiled (numba) and called once per force evaluation from the
+Exudyn user function: about 1-3 us a call.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True)
+def _fan_force(s: float, zc: float, x0: float, dx: float, z: np.ndarray, free_radius: float,
+               sin_t: np.ndarray, cos_t: np.ndarray, tan_t: np.ndarray, weight: np.ndarray
+               ) -> tuple[float, float]:
+    """(Fx, Fz) in N of the spring fan at wheel centre (s, zc) over the profile z(x0 + i dx).
+
+    ``sin_t``, ``cos_t``, ``tan_t`` of the rays' angles (ascending, within +-90 deg),
+    ``weight`` = k_r dtheta per spring (N / m^0.5). The profile seen from the centre is a
+    polyline; each ray's contact is its nearest meeting with a segment."""
+    n = len(z)
+    R = free_radius
+    i0 = int(math.floor((s - R - x0) / dx)) - 1
+    i1 = int(math.ceil((s + R - x0) / dx)) + 1
+    # only samples above the lowest point of the free tyre can touch: the contiguous run from the
+    # first to the last of them, with one neighbour on each side, is the part of the polyline
+    # the rays can meet (a sample test is a comparison)
+    low = zc - R
+    lo = i1 + 1
+    hi = i0 - 1
+    for i in range(i0, i1 + 1):
+        zi = z[0] if i < 0 else (z[n - 1] if i >= n else z[i])
+        if zi > low:
+            if i < lo:
+                lo = i
+            hi = i
+    if hi < lo:
+        return 0.0, 0.0
+    lo -= 1
+    hi += 1
+    m = hi - lo + 1
+    px = np.empty(m)
+    pz = np.empty(m)
+    pt = np.empty(m)
+    for k in range(m):
+        i = lo + k
+        px[k] = x0 + i * dx - s
+        pz[k] = (z[0] if i < 0 else (z[n - 1] if i >= n else z[i])) - zc
+        # tan of the sample's angle from the downward vertical (monotonic in the angle; every
+        # sample that can touch lies below the centre, pz < 0)
+        pt[k] = px[k] / -pz[k] if pz[k] < 0.0 else (1e30 if px[k] > 0.0 else -1e30)
+    # Each segment meets the rays whose angles lie between its end points' angles; a ray keeps
+    # its nearest meeting (an edge hides what lies behind it: the wall under a step's top edge
+    # seen from above the step).
+    nt = len(sin_t)
+    rho = np.full(nt, R)
+    j0 = 0
+    for k in range(m - 1):
+        a0 = pt[k]
+        a1 = pt[k + 1]
+        if a1 < a0:
+            a0, a1 = a1, a0
+        # first ray at or after a0 and first ray after a1: a pointer walk from the previous
+        # segment's (consecutive segments are neighbours in angle)
+        while j0 > 0 and tan_t[j0 - 1] >= a0:
+            j0 -= 1
+        while j0 < nt and tan_t[j0] < a0:
+            j0 += 1
+        j1 = j0
+        while j1 < nt and tan_t[j1] <= a1:
+            j1 += 1
+        Dx = px[k + 1] - px[k]
+        Dz = pz[k + 1] - pz[k]
+        for j in range(j0, j1):
+            ex = sin_t[j]
+            ez = -cos_t[j]
+            den = ex * Dz - ez * Dx
+            if den == 0.0:
+                continue
+            r = (px[k] * Dz - pz[k] * Dx) / den
+            if 0.0 < r < rho[j]:
+                rho[j] = r
+    fx = 0.0
+    fz = 0.0
+    for j in range(nt):
+        d = R - rho[j]
+        if d > 0.0:
+            f = weight[j] * math.sqrt(d)
+            fx -= f * sin_t[j]
+            fz += f * cos_t[j]
+    return fx, fz
+
+
+@dataclass(frozen=True)
+class RadialSpringTyre:
+    """Parameters of the fan (SI): free radius (m), spring density k_r (N m^-0.5 rad^-1), the
+    fan's half angle (rad) and spring spacing (rad), the damping time constant (s)."""
+
+    free_radius: float
+    spring_density: float
+    half_angle: float
+    spacing: float
+    damping_time: float
+
+    @property
+    def angles(self) -> np.ndarray:
+        n = int(round(self.half_angle / self.spacing))
+        return np.arange(-n, n + 1) * self.spacing
+
+    def _weights(self) -> np.ndarray:
+        return np.full(len(self.angles), self.spring_density * self.spacing)
+
+    def force(self, s: float, zc: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float]:
+        """Static (Fx, Fz) in N with the wheel centre at (s, zc) m over the uniformly sampled
+        profile ``x``, ``z`` (m)."""
+        a = self.angles
+        return _fan_force(float(s), float(zc), float(x[0]), float(x[1] - x[0]),
+                          np.ascontiguousarray(z, dtype=float), self.free_radius, np.sin(a),
+                          np.cos(a), np.tan(a), self._weights())
+
+    @classmethod
+    def for_static_load(cls, load: float, height: float, vertical_rate: float,
+                        half_angle: float, spacing: float, damping: float) -> "RadialSpringTyre":
+        """The tyre that carries ``load`` (N) on level road with its centre at ``height`` (m)
+        and a secant vertical rate ``vertical_rate`` (N/m) there: free radius
+        height + load / rate, spring density from the fan's own flat-road sum (so the design
+        position is its static state to rounding); ``damping`` (N s/m) gives tau = c / k."""
+        R0 = height + load / vertical_rate
+        unit = cls(R0, 1.0, half_angle, spacing, 0.0)
+        flat = np.zeros(3)
+        _, fz = unit.force(0.0, height, np.array([-1.0, 0.0, 1.0]), flat)
+        return cls(R0, load / fz, half_angle, spacing, damping / vertical_rate)
+
+
+class TyreOnProfile:
+    """The fan over one track of an event's profile, driven at ``speed``: the Exudyn user
+    function's force (Fx, Fz) from the wheel centre's displacement and velocity.
+
+    The wheel centre's travel along the profile is s = speed t + (x - x_design); before the gate
+    opens (the static solve) s stays at the start. The profile is shifted so that the road is
+    at 0 under the design wheel centre at t = 0."""
+
+    def __init__(self, x: np.ndarray, z: np.ndarray, speed: float, gate) -> None:
+        x = np.asarray(x, float)
+        dx = np.diff(x)
+        if len(x) < 3 or np.any(np.abs(dx - dx[0]) > 1e-9 * max(1.0, abs(x[-1]))):
+            raise ValueError("the radial-spring tyre needs a uniformly sampled profile")
+        self.x0, self.dx = float(x[0]), float(dx[0])
+        self.z = np.ascontiguousarray(np.asarray(z, float) - np.interp(0.0, x, z))
+        self.x = x
+        self.speed = float(speed)
+        self.gate = gate
+        self.tyre: RadialSpringTyre | None = None
+
+    def set_tyre(self, tyre: RadialSpringTyre) -> None:
+        """The fan that rolls over this profile (the corner sizes it for its static load)."""
+        self.tyre = tyre
+        a = tyre.angles
+        self._sin, self._cos, self._tan = np.sin(a), np.cos(a), np.tan(a)
+        self._w = tyre._weights()
+
+    def travel(self, t: float) -> float:
+        """Profile position of the design wheel centre at time t (m)."""
+        return self.speed * t if self.gate.open else 0.0
+
+    def sample(self, time: np.ndarray) -> np.ndarray:
+        """Profile height under the design wheel centre (m): the recorded road channel."""
+        return np.interp(self.speed * np.asarray(time), self.x, self.z)
+
+    def force(self, t: float, dx: float, zc: float, vx: float, vz: float) -> tuple[float, float]:
+        """(Fx, Fz) on the wheel centre (N, Fx positive forward, Fz up) at time t for the wheel
+        centre moved dx (m) fore-aft from design, at height zc (m) above the datum, with
+        velocity (vx, vz) relative to the ground (m/s)."""
+        T = self.tyre
+        s = self.travel(t) + dx
+        fx, fz = _fan_force(s, zc, self.x0, self.dx, self.z, T.free_radius, self._sin,
+                            self._cos, self._tan, self._w)
+        if fz <= 0.0:
+            return 0.0, 0.0
+        if T.damping_time > 0.0:
+            eps = 1e-4     # s: forward difference of F along the motion (1 mm at 10 m/s)
+            ds = (self.speed if self.gate.open else 0.0) + vx
+            gx, gz = _fan_force(s + ds * eps, zc + vz * eps, self.x0, self.dx, self.z,
+                                T.free_radius, self._sin, self._cos, self._tan, self._w)
+            k = T.damping_time / eps
+            fx += k * (gx - fx)
+            fz += k * (gz - fz)
+            if fz <= 0.0:
+                return 0.0, 0.0
+        return fx, fz
