@@ -384,6 +384,30 @@ def test_bump_stop_law_and_contact_in_the_model(vehicle, hp):
     assert f == pytest.approx(elastic(stop, compression), rel=1e-9)
 
 
+def test_qvm_body_free_decay_damping_ratio(realistic):
+    """Realistic corner, QVM, rigid arm: the body released with 0.1 m/s upward from rest decays
+    with a damping ratio in [0.2, 0.4] (passenger cars: 0.2-0.4), from the logarithmic decrement
+    of successive peaks of the same sign (Thomson, Theory of Vibration, sec. 2.6); the damper is
+    asymmetric, so each decrement spans one rebound and one bump half-cycle."""
+    hp = Hardpoints.from_params(realistic)
+    m, _, _ = corner_model(realistic, hp)
+    static(m)
+    node = m.mbs.GetObject(m.chassis.body)["nodeNumber"]
+    v0 = np.asarray(m.mbs.systemData.GetODE2Coordinates_t(exu.ConfigurationType.Initial))
+    v0[m.mbs.GetNodeODE2Index(node) + 2] = 0.1
+    m.mbs.systemData.SetODE2Coordinates_t(v0.tolist(), exu.ConfigurationType.Initial)
+    m.mbs.SolveDynamic(settings(1e-3, 3.0))
+    z = np.asarray(m.mbs.GetSensorStoredData(m.body_sensor))[:, 3]
+    x = z - z[-1]
+    k = np.flatnonzero((np.diff(x[:-1]) * np.diff(x[1:])) < 0) + 1     # extrema
+    a = np.abs(x[k])
+    assert len(a) >= 4 and a[0] > 5e-3                 # about 12 mm first swing
+    delta = np.log(a[:2] / a[2:4])                     # two decrements (up-up, down-down)
+    zeta = delta / np.sqrt(4 * np.pi ** 2 + delta ** 2)
+    print("QVM body free decay: damping ratio", zeta)
+    assert np.all((zeta >= 0.2) & (zeta <= 0.4)), zeta
+
+
 def test_stops_first_contact_within_their_travel_ranges(realistic):
     """Realistic corner, static: the bump stop's first contact at 20-40 mm of wheel travel; with
     the road gone the bar pushes the wheel down onto the rebound stop, which holds it within
