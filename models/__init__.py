@@ -3,3 +3,5 @@
 Also holds the two cross-cutting helpers every floor needs (``errors``, ``progress``), because
 imports run one way only (pipeline -> stages -> models) and these must be importable from all.
 """
+
+import models.numba_cache  # noqa: E402,F401  (numba cache keyed by all compiled sources)

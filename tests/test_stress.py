@@ -415,7 +415,7 @@ def test_stress_bad_modal_coordinates_exit_2_and_write_nothing(chain, tmp_path, 
     d, _ = chain
     t = np.arange(0, 0.1, 1e-3)
     write_npz(tmp_path / "mpv-fvm-kerb.npz", {"time": t, "arm.modal_q": np.zeros((t.size, 3))},
-              provenance("test", {}, {}))
+              provenance("test", {}, {"flex": d / "flex.npz"}))
     out = tmp_path / "out" / "s.npz"
     assert main(["--quiet", "stress", "--flex", str(d / "flex.npz"),
                  "--sim", str(tmp_path / "mpv-fvm-kerb.npz"), "--out", str(out)]) == 2
