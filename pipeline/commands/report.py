@@ -90,7 +90,7 @@ def _provenance(paths: list[Path]) -> list[tuple[str, dict]]:
 def _yield_strength(run: RunConfig) -> float:
     """Pa, of the material the fatigue stage used (the run file's fatigue option)."""
     name = run.options["fatigue"].get("material", "steel")
-    return load_material(Params.load(PACKAGE_DATA / "materials.toml"), name).yield_strength
+    return load_material(Params.load(run.materials), name).yield_strength
 
 
 def gather(run: RunConfig, build: Path) -> ReportData:
@@ -119,7 +119,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
                                     for f in (a.sim, a.stress, a.cycles)]
     artifacts += [a.damage(m) for m in run.models]
     inputs = [("run file", run.file), ("mesh", run.mesh_file), ("vehicle", run.vehicle_file),
-              ("mission", run.mission), ("materials", PACKAGE_DATA / "materials.toml")]
+              ("mission", run.mission), ("materials", run.materials)]
     inputs += [(f"event {e}", run.event_file(e)) for e in run.events]
     return ReportData(
         title="", description=run.description, vehicle=run.vehicle, part=run.part,
