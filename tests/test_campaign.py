@@ -223,6 +223,41 @@ def test_resume_after_sigkill_runs_only_missing_steps(tmp_path):
     assert len(counts) == 12 and set(counts.values()) == {1}
 
 
+def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path):
+    """SIGINT to the campaign's process group (Ctrl-C in a terminal) on a LocalCluster of two
+    workers: exit 130 with one line, no process of the group left; the rerun completes running
+    only the steps not done."""
+    study_file = saloon_study(tmp_path, "ctrlc", kerb=3.0, pothole=4.0)
+    build = tmp_path / "build"
+    argv = [str(DURABILITY), "campaign", "--study", str(study_file), "--workers", "2",
+            "--build", str(build)]
+    log = build / "store" / "executions.log"
+    p = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and p.poll() is None:
+            if log.is_file() and len(log.read_text().splitlines()) >= 2:
+                break
+            time.sleep(0.05)
+        os.killpg(p.pid, signal.SIGINT)
+        out, _ = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    assert p.returncode == 130, out.decode()[-2000:]
+    assert b"interrupted" in out
+    time.sleep(1)
+    left = subprocess.run(["ps", "-o", "pid=", "-g", str(p.pid)], capture_output=True, text=True)
+    assert left.stdout.strip() == ""
+    done = len(list((build / "store").glob("*/step.json")))
+    assert 2 <= done < 12
+    rerun = run_campaign(load_study(study_file), build, workers=0)
+    assert rerun.meta["steps_ran"] == 12 - done
+    assert set(executions(build / "store").values()) == {1}
+
+
 def test_damper_only_study_reduces_the_arm_once(tmp_path):
     """Two damper levels on the MPV corner (the smoke study's run: generated coarse arm): one
     generate, one mesh and one reduce step for both cases (the same key in each case's plan),
@@ -331,6 +366,18 @@ def test_pareto_front_of_a_known_set():
     mass = [1, 2, 3, 4, 2.5, 0.5]
     life = [10, 30, 20, 40, 30, float("inf")]
     assert pareto_front(mass, life).tolist() == [True, True, False, True, False, False]
+
+
+def test_report_quotes_the_sensitivity_range_or_says_it_is_absent():
+    from stages.report.durability import RatioRange, _ratio_range_text
+
+    class Data:
+        ratio_range = RatioRange("studies/qvm-fvm-sensitivity.toml", "")
+
+    assert "durability campaign --study studies/qvm-fvm-sensitivity.toml" in _ratio_range_text(
+        Data())
+    Data.ratio_range = RatioRange("studies/qvm-fvm-sensitivity.toml", "r.csv", [3.2, 18.8, 7.0])
+    assert "ranges from 3.2 to 18.8" in _ratio_range_text(Data())
 
 
 def test_a_worker_that_cannot_see_the_build_folder_is_refused(tmp_path):
