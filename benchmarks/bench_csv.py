@@ -2,7 +2,8 @@
 module cell by cell (the reader it replaced, kept as its fallback) and ``numpy.loadtxt``, on one
 channel of 1e7 samples (``python benchmarks/bench_csv.py [N]``).
 
-Each reader runs in a fresh process on the same file; it reports its wall time and its peak
+Each reader runs in a fresh process on the same file; it reports its wall and CPU time (the
+ratios are of CPU time: the machine is shared, so wall time measures the neighbours) and its peak
 resident memory above the process's own baseline (after imports and compilation), against the
 size of the data (N float64). Two files: values written with ``repr`` (17 significant digits,
 the exact round trip; every cell goes through strtod) and with 7 significant digits (a typical
@@ -38,12 +39,15 @@ fns = {{
 }}
 fn = fns[reader]
 fn(tiny)                                   # imports, compilation
+def cpu():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
 base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), cpu()
 x = fn(path)
-t = time.perf_counter() - t0
+t, c = time.perf_counter() - t0, cpu() - c0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(json.dumps({{"seconds": t, "extra_mb": (peak - base) / 1024, "n": int(x.size),
+print(json.dumps({{"seconds": t, "cpu": c, "extra_mb": (peak - base) / 1024, "n": int(x.size),
                   "sum": float(x.sum()), "first": float(x[0]), "last": float(x[-1])}}))
 """
 
@@ -87,24 +91,21 @@ def main() -> None:
                 f"-- {N:.0e} samples, {label}: file {os.path.getsize(path) / 2**20:.0f} MiB, "
                 f"data {data_mb:.0f} MiB"
             )
-            res = {
-                r: run(r, path, tiny) for r in ("ours", "numpy.loadtxt", "csv module")
-            }
+            res = {r: run(r, path, tiny) for r in ("ours", "numpy.loadtxt", "csv module")}
             for r, v in res.items():
                 print(
-                    f"{r:14s}: {v['seconds']:7.2f} s  {N / v['seconds'] / 1e6:6.2f} M samples/s"
+                    f"{r:14s}: {v['seconds']:7.2f} s wall, {v['cpu']:7.2f} s CPU "
+                    f"{N / v['cpu'] / 1e6:6.2f} M samples/CPU-s"
                     f"  peak memory +{v['extra_mb']:6.0f} MiB ({v['extra_mb'] / data_mb:.2f} x "
                     "the data)"
                 )
             same = all(
-                res[r][k] == res["ours"][k]
-                for r in res
-                for k in ("n", "sum", "first", "last")
+                res[r][k] == res["ours"][k] for r in res for k in ("n", "sum", "first", "last")
             )
             print(
-                f"ratio csv module / ours: {res['csv module']['seconds'] / res['ours']['seconds']:.1f}"
-                f" x; numpy.loadtxt / ours: "
-                f"{res['numpy.loadtxt']['seconds'] / res['ours']['seconds']:.1f} x; "
+                f"ratio (CPU time) csv module / ours: "
+                f"{res['csv module']['cpu'] / res['ours']['cpu']:.1f} x; numpy.loadtxt / ours: "
+                f"{res['numpy.loadtxt']['cpu'] / res['ours']['cpu']:.1f} x; "
                 f"identical values: {same}"
             )
 

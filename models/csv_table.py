@@ -119,9 +119,7 @@ def _eisel_lemire(w, q, bits):
     if power2 <= 0:
         return -1.0
     if (
-        (low <= np.uint64(1))
-        and (-4 <= q <= 23)
-        and ((mantissa & np.uint64(3)) == np.uint64(1))
+        (low <= np.uint64(1)) and (-4 <= q <= 23) and ((mantissa & np.uint64(3)) == np.uint64(1))
     ) and (mantissa << shift) == high:
         mantissa = mantissa & ~np.uint64(1)
     mantissa = mantissa + (mantissa & np.uint64(1))
@@ -138,7 +136,7 @@ def _eisel_lemire(w, q, bits):
 
 @numba.njit(cache=False)
 def _is_space(c):
-    return c == 32 or c == 9 or c == 13
+    return c == 32 or c == 9  # a CR only ends a line (CRLF); elsewhere the csv module decides
 
 
 @numba.njit(cache=False)
@@ -233,11 +231,14 @@ def _parse_block(buf, n, out, row, ncols, endp, pow10, bits):
     i = 0
     r = row
     while i < n:
-        # skip a blank line
-        j = i
-        while j < n and _is_space(buf[j]):
+        j = i  # the line's end (its newline, or the block's end)
+        while j < n and buf[j] != 10:
             j += 1
-        if j >= n or buf[j] == 10:
+        le = j - 1 if j > i and buf[j - 1] == 13 else j  # a CRLF line ends before the CR
+        a = i
+        while a < le and _is_space(buf[a]):
+            a += 1
+        if a == le:  # a blank line
             i = j + 1
             line += 1
             continue
@@ -245,7 +246,7 @@ def _parse_block(buf, n, out, row, ncols, endp, pow10, bits):
         k = i
         while True:
             e = k
-            while e < n and buf[e] != 44 and buf[e] != 10:
+            while e < le and buf[e] != 44:
                 e += 1
             if col >= ncols:
                 return r - row, _BAD_COUNT, line, col
@@ -262,14 +263,14 @@ def _parse_block(buf, n, out, row, ncols, endp, pow10, bits):
                 return r - row, _BAD_CELL, line, col
             out[r, col] = v
             col += 1
-            if e >= n or buf[e] == 10:
+            if e >= le:
                 break
             k = e + 1
         if col != ncols:
             return r - row, _BAD_COUNT, line, col
         r += 1
         line += 1
-        i = e + 1
+        i = j + 1
     return r - row, _OK, line, 0
 
 
@@ -282,9 +283,7 @@ def read_csv_table(path: str | Path) -> dict[str, np.ndarray]:
     except _NotFast:
         return _read_csv_module(path)
     except OSError as exc:
-        raise InputError(
-            path, None, "an existing, readable UTF-8 CSV file", str(exc)
-        ) from None
+        raise InputError(path, None, "an existing, readable UTF-8 CSV file", str(exc)) from None
 
 
 class _NotFast(Exception):
@@ -304,9 +303,11 @@ def _first_row(f) -> tuple[list[str], int, int]:
                 f.name, None, "an existing, readable UTF-8 CSV file", str(exc)
             ) from None
         if text.strip():
-            if '"' in text:
-                raise _NotFast
-            return [c.strip() for c in next(csv.reader([text]))], number, offset
+            if '"' in text or "\r" in text.rstrip("\r\n") or "\0" in text:
+                raise _NotFast  # quotes, a lone CR, a NUL: the csv module's reading decides
+            cells = [c.strip() for c in next(csv.reader([text]))]
+            if any(cells):  # a row of empty cells is a blank row, as for the csv module
+                return cells, number, offset
     return [], number, offset
 
 
@@ -331,9 +332,7 @@ def _read_fast(path: Path, f) -> dict[str, np.ndarray]:
         for j, c in enumerate(first):
             v = float(c)
             if not math.isfinite(v):
-                raise InputError(
-                    path, f"row {first_line}, column {names[j]}", "a finite number", c
-                )
+                raise InputError(path, f"row {first_line}, column {names[j]}", "a finite number", c)
             out[0, j] = v
         rows = 1
     f.seek(offset)
@@ -354,9 +353,7 @@ def _read_fast(path: Path, f) -> dict[str, np.ndarray]:
         n = cut
         buf[:n] = np.frombuffer(chunk, dtype=np.uint8, count=n)
         buf[n] = 0
-        got, status, line, col = _parse_block(
-            buf, n, out, rows, ncols, endp, _POW10, bits
-        )
+        got, status, line, col = _parse_block(buf, n, out, rows, ncols, endp, _POW10, bits)
         if status != _OK:
             _refuse(path, bytes(chunk[:n]), line, line0 + line, col, names)
         rows += got
@@ -366,9 +363,7 @@ def _read_fast(path: Path, f) -> dict[str, np.ndarray]:
     return {name: values[:, j] for j, name in enumerate(names)}
 
 
-def _refuse(
-    path: Path, block: bytes, index: int, number: int, col: int, names: list[str]
-) -> None:
+def _refuse(path: Path, block: bytes, index: int, number: int, col: int, names: list[str]) -> None:
     """The message for line ``index`` of ``block`` (file line ``number``), as the csv module's
     reader gives it; a line only it reads (quoted cells, empty cells) -> :class:`_NotFast`."""
     text_line = block.split(b"\n")[index]
@@ -376,20 +371,19 @@ def _refuse(
         text = text_line.decode("utf-8")
     except UnicodeDecodeError:
         raise _NotFast from None
-    cells = next(csv.reader([text]), [])
-    if '"' in text or not any(c.strip() for c in cells):
+    try:
+        cells = next(csv.reader([text]), [])
+    except csv.Error:  # a lone CR, a NUL: the csv module's reading decides
+        raise _NotFast from None
+    if '"' in text or "\r" in text.rstrip("\r") or not any(c.strip() for c in cells):
         raise _NotFast
     if len(cells) != len(names):
         raise InputError(path, f"row {number}", f"{len(names)} cells", len(cells))
     for j, cell in enumerate(cells):
         v = _number(cell.strip())
         if v is None or not math.isfinite(v):
-            raise InputError(
-                path, f"row {number}, column {names[j]}", "a finite number", cell
-            )
-    raise InputError(
-        path, f"row {number}, column {names[col]}", "a decimal number", cells[col]
-    )
+            raise InputError(path, f"row {number}, column {names[j]}", "a finite number", cell)
+    raise _NotFast  # a cell only Python's float() reads (e.g. other white space)
 
 
 def _read_csv_module(path: Path) -> dict[str, np.ndarray]:
@@ -401,10 +395,8 @@ def _read_csv_module(path: Path) -> dict[str, np.ndarray]:
                 for i, r in enumerate(csv.reader(f), start=1)
                 if r and any(c.strip() for c in r)
             ]
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(
-            path, None, "an existing, readable UTF-8 CSV file", str(exc)
-        ) from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(path, None, "an existing, readable UTF-8 CSV file", str(exc)) from None
     if not rows:
         raise InputError(path, None, "a CSV file with data rows", "an empty file")
     first = [c.strip() for c in rows[0][1]]
@@ -421,9 +413,7 @@ def _read_csv_module(path: Path) -> dict[str, np.ndarray]:
         for j, cell in enumerate(row):
             v = _number(cell.strip())
             if v is None or not math.isfinite(v):
-                raise InputError(
-                    path, f"row {number}, column {names[j]}", "a finite number", cell
-                )
+                raise InputError(path, f"row {number}, column {names[j]}", "a finite number", cell)
             values[i, j] = v
     return {name: values[:, j] for j, name in enumerate(names)}
 
@@ -433,7 +423,5 @@ def csv_text(columns: dict[str, np.ndarray]) -> str:
     names = list(columns)
     arrays = [np.asarray(columns[n]) for n in names]
     lines = [",".join(names)]
-    lines += [
-        ",".join(repr(float(a[i])) for a in arrays) for i in range(arrays[0].size)
-    ]
+    lines += [",".join(repr(float(a[i])) for a in arrays) for i in range(arrays[0].size)]
     return "\n".join(lines) + "\n"

@@ -40,12 +40,13 @@ def _indices(path, key: str, arr: np.ndarray, n: int, width: tuple[int, ...] = (
     if a.dtype.kind not in "iu":
         raise InputError(path, key, "integer indices", str(a.dtype))
     if width and (a.ndim != 2 or a.shape[1] not in width):
-        raise InputError(
-            path, key, f"an array (n, {' or '.join(map(str, width))})", tuple(a.shape)
-        )
+        raise InputError(path, key, f"an array (n, {' or '.join(map(str, width))})", tuple(a.shape))
     if a.size and (a.min() < 0 or a.max() >= n):
         raise InputError(
-            path, key, f"node indices in 0..{n - 1} (the mesh's nodes)", f"{int(a.min())}..{int(a.max())}"
+            path,
+            key,
+            f"node indices in 0..{n - 1} (the mesh's nodes)",
+            f"{int(a.min())}..{int(a.max())}",
         )
 
 
@@ -94,8 +95,10 @@ def size_warnings(nodes: np.ndarray, units: str | None, mass: float | None = Non
             "part; is the file in metres (--units m)?"
         )
     if mass is not None and not PLAUSIBLE_MASS_KG[0] <= mass <= PLAUSIBLE_MASS_KG[1]:
-        likely = "millimetres read as metres" if mass > PLAUSIBLE_MASS_KG[1] else (
-            "metres read as millimetres"
+        likely = (
+            "millimetres read as metres"
+            if mass > PLAUSIBLE_MASS_KG[1]
+            else ("metres read as millimetres")
         )
         out.append(
             f"the part weighs {mass:.4g} kg: implausible for a suspension part (likely a mesh "
@@ -127,7 +130,9 @@ def same_input(artifact: Path, role: str, given: Path, option: str) -> None:
     rec = recorded_input(artifact, role)
     if rec is None:
         raise InputError(
-            artifact, f"inputs.{role}", f"the {role} it was made from (to check {option})",
+            artifact,
+            f"inputs.{role}",
+            f"the {role} it was made from (to check {option})",
             "none recorded",
         )
     if file_sha256(given) != rec["sha256"]:
@@ -147,7 +152,9 @@ def check_offsets(path: Path | str, offsets: np.ndarray, size: int) -> None:
         raise InputError(path, "offsets", "a 1-D integer array", f"{o.dtype} {tuple(o.shape)}")
     if o[0] != 0 or o[-1] != size or np.any(np.diff(o) < 0):
         raise InputError(
-            path, "offsets", f"non-decreasing offsets from 0 to {size} (the values' count)",
+            path,
+            "offsets",
+            f"non-decreasing offsets from 0 to {size} (the values' count)",
             f"{int(o[0])}..{int(o[-1])}",
         )
 
@@ -160,7 +167,9 @@ def bounded_int(low: int, high: int, what: str):
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer ({what}), got {text!r}") from None
+            raise argparse.ArgumentTypeError(
+                f"expected an integer ({what}), got {text!r}"
+            ) from None
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(f"expected {low} to {high} {what}, got {value}")
         return value
@@ -210,7 +219,9 @@ def check_corner_flex(flex: Mapping[str, np.ndarray], path: Path, vehicle) -> No
     missing = [n for n in ARM_HARDPOINTS if n not in names]
     if missing:
         raise InputError(
-            path, "interface_names", f"the lower arm's interfaces {', '.join(ARM_HARDPOINTS)}",
+            path,
+            "interface_names",
+            f"the lower arm's interfaces {', '.join(ARM_HARDPOINTS)}",
             f"missing {', '.join(missing)} (has {', '.join(names) or 'none'})",
         )
     if names[0] != "front_bushing":
@@ -227,7 +238,8 @@ def check_corner_flex(flex: Mapping[str, np.ndarray], path: Path, vehicle) -> No
         miss = float(np.linalg.norm(centre - point)) if centre.shape == (3,) else float("inf")
         if not miss <= HARDPOINT_TOLERANCE_M:
             raise InputError(
-                path, key,
+                path,
+                key,
                 f"the centre on the vehicle's {field} {np.round(point, 4).tolist()} m (within "
                 f"{HARDPOINT_TOLERANCE_M * 1e3:g} mm): a flex of this vehicle's arm",
                 f"{miss * 1e3:.1f} mm away",
@@ -240,5 +252,7 @@ def build_folder(text: str) -> Path:
 
     path = Path(text)
     if path.exists() and not path.is_dir():
-        raise argparse.ArgumentTypeError(f"expected a folder for the artifacts, got the file {text}")
+        raise argparse.ArgumentTypeError(
+            f"expected a folder for the artifacts, got the file {text}"
+        )
     return path

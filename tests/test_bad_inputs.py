@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from fe_meshes import beam_mesh_artifact
+
 from pipeline.artifacts import provenance, read_npz, write_json, write_npz
 from pipeline.cli import main
 
@@ -66,24 +66,68 @@ def world(tmp_path_factory) -> Path:
     w = tmp_path_factory.mktemp("world")
     mesh = beam_mesh_artifact(0.2, 0.04, 0.04, 5, 1, 1, "tet4")
     write_npz(w / "mesh.npz", mesh, provenance("mesh", {}, {}))
-    assert _cli(["reduce", "--mesh", str(w / "mesh.npz"), "--material", "steel", "--modes", "2",
-                 "--out", str(w / "flex.npz")]) == 0
+    assert (
+        _cli(
+            [
+                "reduce",
+                "--mesh",
+                str(w / "mesh.npz"),
+                "--material",
+                "steel",
+                "--modes",
+                "2",
+                "--out",
+                str(w / "flex.npz"),
+            ]
+        )
+        == 0
+    )
     other = beam_mesh_artifact(0.3, 0.04, 0.04, 5, 1, 1, "tet4")
     write_npz(w / "mesh2.npz", other, provenance("mesh", {}, {}))
-    assert _cli(["reduce", "--mesh", str(w / "mesh2.npz"), "--material", "steel", "--modes", "2",
-                 "--out", str(w / "flex2.npz")]) == 0
+    assert (
+        _cli(
+            [
+                "reduce",
+                "--mesh",
+                str(w / "mesh2.npz"),
+                "--material",
+                "steel",
+                "--modes",
+                "2",
+                "--out",
+                str(w / "flex2.npz"),
+            ]
+        )
+        == 0
+    )
     flex = read_npz(w / "flex.npz")
     n_q = flex["mode_basis"].shape[1]
     t = np.linspace(0.0, 0.1, 101)
     q = 1e-5 * np.sin(2 * np.pi * 30 * t)[:, None] * np.ones(n_q)
-    write_npz(w / "mpv-fvm-kerb.npz", {"time": t, "arm.modal_q": q},
-              provenance("simulate", {"model": "fvm", "event": "kerb"},
-                         {"flex": w / "flex.npz"}))
-    write_npz(w / "mpv-fvm-huge.npz", {"time": t, "arm.modal_q": q * 1e303},
-              provenance("simulate", {"model": "fvm", "event": "huge"},
-                         {"flex": w / "flex.npz"}))
-    assert _cli(["stress", "--flex", str(w / "flex.npz"), "--sim", str(w / "mpv-fvm-kerb.npz"),
-                 "--out", str(w / "stress.npz")]) == 0
+    write_npz(
+        w / "mpv-fvm-kerb.npz",
+        {"time": t, "arm.modal_q": q},
+        provenance("simulate", {"model": "fvm", "event": "kerb"}, {"flex": w / "flex.npz"}),
+    )
+    write_npz(
+        w / "mpv-fvm-huge.npz",
+        {"time": t, "arm.modal_q": q * 1e303},
+        provenance("simulate", {"model": "fvm", "event": "huge"}, {"flex": w / "flex.npz"}),
+    )
+    assert (
+        _cli(
+            [
+                "stress",
+                "--flex",
+                str(w / "flex.npz"),
+                "--sim",
+                str(w / "mpv-fvm-kerb.npz"),
+                "--out",
+                str(w / "stress.npz"),
+            ]
+        )
+        == 0
+    )
     # a mesh artifact spoiled in three ways
     bad = dict(mesh)
     bad["nodes"] = mesh["nodes"].copy()
@@ -97,8 +141,9 @@ def world(tmp_path_factory) -> Path:
     write_npz(w / "mesh-overlap.npz", bad, provenance("mesh", {}, {}))
     # a flex artifact with the arm's interface names, nowhere near the MPV's hardpoints
     arm = dict(flex)
-    for k in [k for k in arm if k.startswith(("interface.", "interface_centre.",
-                                                 "interface_weight."))]:
+    for k in [
+        k for k in arm if k.startswith(("interface.", "interface_centre.", "interface_weight."))
+    ]:
         del arm[k]
     surface = flex["surface_nodes"]
     for i, name in enumerate(ARM):
@@ -109,11 +154,16 @@ def world(tmp_path_factory) -> Path:
     write_npz(w / "flex-arm-elsewhere.npz", arm, provenance("reduce", {}, {}))
     # a stress artifact spoiled
     s = read_npz(w / "stress.npz")
-    write_npz(w / "stress-nan.npz", dict(s, turning_points=np.full_like(s["turning_points"],
-                                                                           np.nan)),
-              provenance("stress", {}, {}))
-    write_npz(w / "stress-offsets.npz", dict(s, offsets=s["offsets"][::-1].copy()),
-              provenance("stress", {}, {}))
+    write_npz(
+        w / "stress-nan.npz",
+        dict(s, turning_points=np.full_like(s["turning_points"], np.nan)),
+        provenance("stress", {}, {}),
+    )
+    write_npz(
+        w / "stress-offsets.npz",
+        dict(s, offsets=s["offsets"][::-1].copy()),
+        provenance("stress", {}, {}),
+    )
     # files that are not what their name says
     (w / "empty.npz").write_bytes(b"")
     (w / "text.npz").write_text("time,z\n0,1\n")
@@ -132,208 +182,826 @@ def world(tmp_path_factory) -> Path:
     for arm_kind, folder in (("flexible", "rigid-runs"), ("rigid", "flex-runs")):
         for model in ("qvm", "fvm"):
             for event in ("kerb", "kerb-3mm"):
-                keys = ("time", "fr.road_z", "fr.wheel_z", "fr.body_z", "fr.tyre_force",
-                        "fr.bumpstop_force", "fr.damper_force")
-                write_npz(w / folder / f"mpv-{model}-{event}.npz", {k: t for k in keys},
-                          provenance("simulate", {"arm": arm_kind, "model": model,
-                                                  "event": event}, {}))
+                keys = (
+                    "time",
+                    "fr.road_z",
+                    "fr.wheel_z",
+                    "fr.body_z",
+                    "fr.tyre_force",
+                    "fr.bumpstop_force",
+                    "fr.damper_force",
+                )
+                write_npz(
+                    w / folder / f"mpv-{model}-{event}.npz",
+                    {k: t for k in keys},
+                    provenance("simulate", {"arm": arm_kind, "model": model, "event": event}, {}),
+                )
     return w
 
 
 def files_of(folder: Path) -> dict[str, tuple[int, int]]:
-    return {str(p.relative_to(folder)): (p.stat().st_size, p.stat().st_mtime_ns)
-            for p in folder.rglob("*")}
+    return {
+        str(p.relative_to(folder)): (p.stat().st_size, p.stat().st_mtime_ns)
+        for p in folder.rglob("*")
+    }
 
 
 # (id, files to write into the row's folder {name: text}, argv, exit, words of the message)
 # A text under "files" may use {w}; argv may use {w} (the world) and {o} (the row's folder).
 ROWS = [
     # -- parameter files: unknown keys, near misses, wrong types and shapes --------------------
-    ("event-misspelt-key", {"e.toml": variant(EVENT, "height =", "hieght =")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["profile.hieght", "did you mean 'height'"]),
-    ("event-unknown-table", {"e.toml": variant(EVENT, "[traverse]", "[travers]")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["travers", "did you mean 'traverse'"]),
-    ("event-quoted-number", {"e.toml": variant(EVENT, "speed = { value = 1,",
-                                               "speed = { value = \"1\",")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["traverse.speed.value", "a number", "'1'"]),
-    ("event-boolean-number", {"e.toml": variant(EVENT, "speed = { value = 1,",
-                                                "speed = { value = true,")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["traverse.speed.value", "a number", "True"]),
-    ("event-list-for-scalar", {"e.toml": variant(EVENT, "duration = { value = 4,",
-                                                 "duration = { value = [4, 5],")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["traverse.duration.value", "a single number"]),
-    ("event-misspelt-quantity-key", {"e.toml": variant(EVENT, "unit = \"s\", source",
-                                                       "unit = \"s\", sorce")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["traverse.duration.sorce", "did you mean 'source'"]),
-    ("event-unknown-unit", {"e.toml": variant(EVENT, "12, unit = \"mm\"", "12, unit = \"mmm\"")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["profile.height.unit", "a known unit", "did you mean 'mm'"]),
-    ("event-unit-of-wrong-kind", {"e.toml": variant(EVENT, "12, unit = \"mm\"", "12, unit = \"kg\"")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["profile.height.unit", "convertible to m"]),
-    ("event-misspelt-kind", {"e.toml": variant(EVENT, "kind = \"step\"", "kind = \"stpe\"")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["profile.kind", "did you mean 'step'"]),
-    ("event-misspelt-tyre", {"e.toml": variant(EVENT, "tyre = \"point\"", "tyre = \"piont\"")},
-     ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml", "--out",
-      "{o}/s.npz"], 2, ["traverse.tyre", "did you mean 'point'"]),
-    ("vehicle-misspelt-key", {"v.toml": variant(SALOON, "body_mass = { value = 345",
-                                                "body_mas = { value = 345")},
-     ["simulate", "--vehicle", "{o}/v.toml", "--model", "qvm", "--event", "kerb", "--out",
-      "{o}/s.npz"], 2, ["qvm.body_mas", "did you mean 'body_mass'"]),
-    ("vehicle-quoted-number", {"v.toml": variant(SALOON, "wheel_mass = { value = 45.5,",
-                                                 "wheel_mass = { value = \"45.5\",")},
-     ["simulate", "--vehicle", "{o}/v.toml", "--model", "qvm", "--event", "kerb", "--out",
-      "{o}/s.npz"], 2, ["qvm.wheel_mass.value", "'45.5'"]),
-    ("vehicle-unknown-table", {"v.toml": SALOON + "\n[qvm_extra]\nmass = { value = 1, unit = \"kg\" }\n"},
-     ["simulate", "--vehicle", "{o}/v.toml", "--model", "qvm", "--event", "kerb", "--out",
-      "{o}/s.npz"], 2, ["qvm_extra", "a key known at the top level"]),
-    ("materials-misspelt-key", {"m.toml": variant(MATERIALS, "rho = {", "rh0 = {")},
-     ["reduce", "--mesh", "{w}/mesh.npz", "--material", "steel", "--materials", "{o}/m.toml",
-      "--modes", "2", "--out", "{o}/f.npz"], 2, ["steel.rh0", "did you mean 'rho'"]),
-    ("parts-misspelt-selector-option",
-     {"parts.toml": "[beam]\ninterfaces = \"root\"\n[beam.selectors.root]\nshape = \"cylinder\"\n"
-                    "centre = { value = [0, 0, 0], unit = \"mm\" }\naxis = { value = [1, 0, 0], unit = \"1\" }\n"
-                    "radius = { value = 20, unit = \"mm\" }\ntolerence = { value = 1, unit = \"mm\" }\n"},
-     ["mesh", "--input", "{w}/garbage.vtu", "--part", "beam", "--parts", "{o}/parts.toml",
-      "--out", "{o}/m.npz"], 2, ["beam.selectors.root.tolerence", "did you mean 'tolerance'"]),
-    ("parts-selector-of-other-shape",
-     {"parts.toml": "[beam]\n[beam.selectors.root]\nshape = \"sphere\"\n"
-                    "centre = { value = [0, 0, 0], unit = \"mm\" }\nradius = { value = 20, unit = \"mm\" }\n"
-                    "axis = { value = [1, 0, 0], unit = \"1\" }\n"},
-     ["mesh", "--input", "{w}/garbage.vtu", "--part", "beam", "--parts", "{o}/parts.toml",
-      "--out", "{o}/m.npz"], 2, ["beam.selectors.root.axis", "a key known at"]),
+    (
+        "event-misspelt-key",
+        {"e.toml": variant(EVENT, "height =", "hieght =")},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["profile.hieght", "did you mean 'height'"],
+    ),
+    (
+        "event-unknown-table",
+        {"e.toml": variant(EVENT, "[traverse]", "[travers]")},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["travers", "did you mean 'traverse'"],
+    ),
+    (
+        "event-quoted-number",
+        {"e.toml": variant(EVENT, "speed = { value = 1,", 'speed = { value = "1",')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["traverse.speed.value", "a number", "'1'"],
+    ),
+    (
+        "event-boolean-number",
+        {"e.toml": variant(EVENT, "speed = { value = 1,", "speed = { value = true,")},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["traverse.speed.value", "a number", "True"],
+    ),
+    (
+        "event-list-for-scalar",
+        {"e.toml": variant(EVENT, "duration = { value = 4,", "duration = { value = [4, 5],")},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["traverse.duration.value", "a single number"],
+    ),
+    (
+        "event-misspelt-quantity-key",
+        {"e.toml": variant(EVENT, 'unit = "s", source', 'unit = "s", sorce')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["traverse.duration.sorce", "did you mean 'source'"],
+    ),
+    (
+        "event-unknown-unit",
+        {"e.toml": variant(EVENT, '12, unit = "mm"', '12, unit = "mmm"')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["profile.height.unit", "a known unit", "did you mean 'mm'"],
+    ),
+    (
+        "event-unit-of-wrong-kind",
+        {"e.toml": variant(EVENT, '12, unit = "mm"', '12, unit = "kg"')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["profile.height.unit", "convertible to m"],
+    ),
+    (
+        "event-misspelt-kind",
+        {"e.toml": variant(EVENT, 'kind = "step"', 'kind = "stpe"')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["profile.kind", "did you mean 'step'"],
+    ),
+    (
+        "event-misspelt-tyre",
+        {"e.toml": variant(EVENT, 'tyre = "point"', 'tyre = "piont"')},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["traverse.tyre", "did you mean 'point'"],
+    ),
+    (
+        "vehicle-misspelt-key",
+        {"v.toml": variant(SALOON, "body_mass = { value = 345", "body_mas = { value = 345")},
+        [
+            "simulate",
+            "--vehicle",
+            "{o}/v.toml",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["qvm.body_mas", "did you mean 'body_mass'"],
+    ),
+    (
+        "vehicle-quoted-number",
+        {
+            "v.toml": variant(
+                SALOON, "wheel_mass = { value = 45.5,", 'wheel_mass = { value = "45.5",'
+            )
+        },
+        [
+            "simulate",
+            "--vehicle",
+            "{o}/v.toml",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["qvm.wheel_mass.value", "'45.5'"],
+    ),
+    (
+        "vehicle-unknown-table",
+        {"v.toml": SALOON + '\n[qvm_extra]\nmass = { value = 1, unit = "kg" }\n'},
+        [
+            "simulate",
+            "--vehicle",
+            "{o}/v.toml",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["qvm_extra", "a key known at the top level"],
+    ),
+    (
+        "materials-misspelt-key",
+        {"m.toml": variant(MATERIALS, "rho = {", "rh0 = {")},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh.npz",
+            "--material",
+            "steel",
+            "--materials",
+            "{o}/m.toml",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["steel.rh0", "did you mean 'rho'"],
+    ),
+    (
+        "parts-misspelt-selector-option",
+        {
+            "parts.toml": '[beam]\ninterfaces = "root"\n[beam.selectors.root]\nshape = "cylinder"\n'
+            'centre = { value = [0, 0, 0], unit = "mm" }\naxis = { value = [1, 0, 0], unit = "1" }\n'
+            'radius = { value = 20, unit = "mm" }\ntolerence = { value = 1, unit = "mm" }\n'
+        },
+        [
+            "mesh",
+            "--input",
+            "{w}/garbage.vtu",
+            "--part",
+            "beam",
+            "--parts",
+            "{o}/parts.toml",
+            "--out",
+            "{o}/m.npz",
+        ],
+        2,
+        ["beam.selectors.root.tolerence", "did you mean 'tolerance'"],
+    ),
+    (
+        "parts-selector-of-other-shape",
+        {
+            "parts.toml": '[beam]\n[beam.selectors.root]\nshape = "sphere"\n'
+            'centre = { value = [0, 0, 0], unit = "mm" }\nradius = { value = 20, unit = "mm" }\n'
+            'axis = { value = [1, 0, 0], unit = "1" }\n'
+        },
+        [
+            "mesh",
+            "--input",
+            "{w}/garbage.vtu",
+            "--part",
+            "beam",
+            "--parts",
+            "{o}/parts.toml",
+            "--out",
+            "{o}/m.npz",
+        ],
+        2,
+        ["beam.selectors.root.axis", "a key known at"],
+    ),
     # -- run files: every option checked against its stage's arguments before the first step --
-    ("run-misspelt-option", {"r.toml": variant(RUN, "modes = 20", "modse = 20")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["reduce.options.modse", "did you mean 'modes'"]),
-    ("run-option-wrong-type", {"r.toml": variant(RUN, "modes = 20", "modes = \"many\"")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["reduce.options.modes", "an integer (fixed-interface modes)"]),
-    ("run-option-out-of-range", {"r.toml": variant(RUN, "modes = 20", "modes = 3000")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["reduce.options.modes"]),
-    ("run-option-bad-choice", {"r.toml": variant(RUN, "[stress.options]\n",
-                                                 "[stress.options]\nequivalent = \"von-mises\"\n")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["stress.options.equivalent", "did you mean 'signed-von-mises'"]),
-    ("run-option-newline", {"r.toml": variant(RUN, "[stress.options]\n",
-                                              "[stress.options]\ngate = \"1e6\\nDUR = touch INJECTED; true\\nX =\"\n")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2, ["stress.options.gate"]),
-    ("run-option-set-by-plan", {"r.toml": variant(RUN, "[stress.options]\n",
-                                                  "[stress.options]\nout = \"elsewhere.npz\"\n")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["stress.options.out", "the plan gives --out itself"]),
-    ("run-misspelt-key", {"r.toml": variant(RUN, "vehicle = \"mpv\"", "vehicel = \"mpv\"")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["vehicel", "did you mean 'vehicle'"]),
-    ("run-options-list", {"r.toml": variant(RUN, "modes = 20", "modes = [20, 30]")},
-     ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"], 2,
-     ["reduce.options.modes"]),
-    ("build-is-a-file", {}, ["run", "--build", "{w}/a-file", "--dry-run"], 2,
-     ["--build", "a folder"]),
+    (
+        "run-misspelt-option",
+        {"r.toml": variant(RUN, "modes = 20", "modse = 20")},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["reduce.options.modse", "did you mean 'modes'"],
+    ),
+    (
+        "run-option-wrong-type",
+        {"r.toml": variant(RUN, "modes = 20", 'modes = "many"')},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["reduce.options.modes", "an integer (fixed-interface modes)"],
+    ),
+    (
+        "run-option-out-of-range",
+        {"r.toml": variant(RUN, "modes = 20", "modes = 3000")},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["reduce.options.modes"],
+    ),
+    (
+        "run-option-bad-choice",
+        {
+            "r.toml": variant(
+                RUN, "[stress.options]\n", '[stress.options]\nequivalent = "von-mises"\n'
+            )
+        },
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["stress.options.equivalent", "did you mean 'signed-von-mises'"],
+    ),
+    (
+        "run-option-newline",
+        {
+            "r.toml": variant(
+                RUN,
+                "[stress.options]\n",
+                '[stress.options]\ngate = "1e6\\nDUR = touch INJECTED; true\\nX ="\n',
+            )
+        },
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["stress.options.gate"],
+    ),
+    (
+        "run-option-set-by-plan",
+        {"r.toml": variant(RUN, "[stress.options]\n", '[stress.options]\nout = "elsewhere.npz"\n')},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["stress.options.out", "the plan gives --out itself"],
+    ),
+    (
+        "run-misspelt-key",
+        {"r.toml": variant(RUN, 'vehicle = "mpv"', 'vehicel = "mpv"')},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["vehicel", "did you mean 'vehicle'"],
+    ),
+    (
+        "run-options-list",
+        {"r.toml": variant(RUN, "modes = 20", "modes = [20, 30]")},
+        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
+        2,
+        ["reduce.options.modes"],
+    ),
+    (
+        "build-is-a-file",
+        {},
+        ["run", "--build", "{w}/a-file", "--dry-run"],
+        2,
+        ["--build", "a folder"],
+    ),
     # -- artifacts that are not what they should be ----------------------------------------
-    ("empty-npz", {}, ["reduce", "--mesh", "{w}/empty.npz", "--material", "steel", "--modes",
-                       "2", "--out", "{o}/f.npz"], 2, ["empty.npz", "a .npz artifact",
-                                                       "an empty file"]),
-    ("text-named-npz", {}, ["reduce", "--mesh", "{w}/text.npz", "--material", "steel",
-                            "--modes", "2", "--out", "{o}/f.npz"], 2,
-     ["text.npz", "a .npz artifact", "another format"]),
-    ("mesh-nan-nodes", {}, ["reduce", "--mesh", "{w}/mesh-nan.npz", "--material", "steel",
-                            "--modes", "2", "--out", "{o}/f.npz"], 2, ["nodes", "finite"]),
-    ("mesh-element-index-out-of-range", {}, ["reduce", "--mesh", "{w}/mesh-index.npz",
-                                             "--material", "steel", "--modes", "2", "--out",
-                                             "{o}/f.npz"], 2, ["elements", "node indices"]),
-    ("mesh-overlapping-interfaces", {}, ["reduce", "--mesh", "{w}/mesh-overlap.npz",
-                                         "--material", "steel", "--modes", "2", "--out",
-                                         "{o}/f.npz"], 2, ["interface", "overlap"]),
-    ("reduce-modes-3000", {}, ["reduce", "--mesh", "{w}/mesh.npz", "--material", "steel",
-                               "--modes", "3000", "--out", "{o}/f.npz"], 2,
-     ["--modes", "1 to 500 fixed-interface modes"]),
-    ("reduce-out-is-json", {}, ["reduce", "--mesh", "{w}/mesh.npz", "--material", "steel",
-                                "--modes", "2", "--out", "{o}/f.json"], 2,
-     ["f.json", "ending in .npz"]),
-    ("reduce-out-is-a-folder", {}, ["reduce", "--mesh", "{w}/mesh.npz", "--material", "steel",
-                                    "--modes", "2", "--out", "{w}/folder.npz"], 2,
-     ["folder.npz", "not a folder"]),
+    (
+        "empty-npz",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/empty.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["empty.npz", "a .npz artifact", "an empty file"],
+    ),
+    (
+        "text-named-npz",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/text.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["text.npz", "a .npz artifact", "another format"],
+    ),
+    (
+        "mesh-nan-nodes",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh-nan.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["nodes", "finite"],
+    ),
+    (
+        "mesh-element-index-out-of-range",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh-index.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["elements", "node indices"],
+    ),
+    (
+        "mesh-overlapping-interfaces",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh-overlap.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["interface", "overlap"],
+    ),
+    (
+        "reduce-modes-3000",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "3000",
+            "--out",
+            "{o}/f.npz",
+        ],
+        2,
+        ["--modes", "1 to 500 fixed-interface modes"],
+    ),
+    (
+        "reduce-out-is-json",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{o}/f.json",
+        ],
+        2,
+        ["f.json", "ending in .npz"],
+    ),
+    (
+        "reduce-out-is-a-folder",
+        {},
+        [
+            "reduce",
+            "--mesh",
+            "{w}/mesh.npz",
+            "--material",
+            "steel",
+            "--modes",
+            "2",
+            "--out",
+            "{w}/folder.npz",
+        ],
+        2,
+        ["folder.npz", "not a folder"],
+    ),
     # -- mesh files ----------------------------------------------------------------------------
-    ("msh-that-is-nastran", {}, ["mesh", "--input", "{w}/nastran.msh", "--out", "{o}/m.npz"], 2,
-     ["nastran.msh", "$MeshFormat", "Nastran deck"]),
-    ("vtu-garbage-one-line", {}, ["mesh", "--input", "{w}/garbage.vtu", "--out", "{o}/m.npz"],
-     2, ["garbage.vtu", "a readable VTK XML", "Couldn't read file"]),
+    (
+        "msh-that-is-nastran",
+        {},
+        ["mesh", "--input", "{w}/nastran.msh", "--out", "{o}/m.npz"],
+        2,
+        ["nastran.msh", "$MeshFormat", "Nastran deck"],
+    ),
+    (
+        "vtu-garbage-one-line",
+        {},
+        ["mesh", "--input", "{w}/garbage.vtu", "--out", "{o}/m.npz"],
+        2,
+        ["garbage.vtu", "a readable VTK XML", "Couldn't read file"],
+    ),
     # -- simulate: bounds and the flex the corner is given -------------------------------------
-    ("simulate-duration-inf", {}, ["simulate", "--vehicle", "saloon", "--model", "qvm",
-                                   "--event", "kerb", "--duration", "inf", "--out", "{o}/s.npz"],
-     2, ["--duration", "finite positive"]),
-    ("simulate-duration-1e9", {}, ["simulate", "--vehicle", "saloon", "--model", "qvm",
-                                   "--event", "kerb", "--duration", "1e9", "--out", "{o}/s.npz"],
-     2, ["--duration", "solver steps", "--force"]),
-    ("simulate-seed-negative", {}, ["simulate", "--vehicle", "saloon", "--model", "qvm",
-                                    "--event", "kerb", "--seed", "-1", "--out", "{o}/s.npz"], 2,
-     ["--seed"]),
-    ("simulate-step-zero", {}, ["simulate", "--vehicle", "saloon", "--model", "qvm",
-                                "--event", "kerb", "--step", "0", "--out", "{o}/s.npz"], 2,
-     ["--step", "positive"]),
-    ("simulate-flex-without-arm-interfaces", {},
-     ["simulate", "--vehicle", "mpv", "--model", "qvm", "--event", "kerb", "--flex",
-      "{w}/flex.npz", "--rigid", "hub={w}/x.npz", "--rigid", "upper_arm={w}/x.npz",
-      "--rigid", "tie_rod={w}/x.npz", "--out", "{o}/s.npz"], 2,
-     ["flex.npz", "interface_names", "missing front_bushing"]),
-    ("simulate-flex-hardpoints-mismatch", {},
-     ["simulate", "--vehicle", "mpv", "--model", "qvm", "--event", "kerb", "--flex",
-      "{w}/flex-arm-elsewhere.npz", "--rigid", "hub={w}/x.npz", "--rigid",
-      "upper_arm={w}/x.npz", "--rigid", "tie_rod={w}/x.npz", "--out", "{o}/s.npz"], 2,
-     ["interface_centre.front_bushing", "hardpoints.lower_arm.front_pivot", "mm away"]),
+    (
+        "simulate-duration-inf",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--duration",
+            "inf",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--duration", "finite positive"],
+    ),
+    (
+        "simulate-duration-1e9",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--duration",
+            "1e9",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--duration", "solver steps", "--force"],
+    ),
+    (
+        "simulate-seed-negative",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--seed",
+            "-1",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--seed"],
+    ),
+    (
+        "simulate-step-zero",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--step",
+            "0",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--step", "positive"],
+    ),
+    (
+        "simulate-flex-without-arm-interfaces",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "mpv",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--flex",
+            "{w}/flex.npz",
+            "--rigid",
+            "hub={w}/x.npz",
+            "--rigid",
+            "upper_arm={w}/x.npz",
+            "--rigid",
+            "tie_rod={w}/x.npz",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["flex.npz", "interface_names", "missing front_bushing"],
+    ),
+    (
+        "simulate-flex-hardpoints-mismatch",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "mpv",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--flex",
+            "{w}/flex-arm-elsewhere.npz",
+            "--rigid",
+            "hub={w}/x.npz",
+            "--rigid",
+            "upper_arm={w}/x.npz",
+            "--rigid",
+            "tie_rod={w}/x.npz",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["interface_centre.front_bushing", "hardpoints.lower_arm.front_pivot", "mm away"],
+    ),
     # -- stress: the provenance chain, bounds, overflow ------------------------------------------
-    ("stress-other-flex", {}, ["stress", "--flex", "{w}/flex2.npz", "--sim",
-                               "{w}/mpv-fvm-kerb.npz", "--out", "{o}/s.npz"], 2,
-     ["flex2.npz", "--flex", "was made from", "another file"]),
-    ("stress-planes-100000", {}, ["stress", "--flex", "{w}/flex.npz", "--sim",
-                                  "{w}/mpv-fvm-kerb.npz", "--equivalent", "critical-plane",
-                                  "--planes", "100000", "--out", "{o}/s.npz"], 2,
-     ["--planes", "1 to 180"]),
-    ("stress-huge-modal-coordinates", {}, ["stress", "--flex", "{w}/flex.npz", "--sim",
-                                           "{w}/mpv-fvm-huge.npz", "--out", "{o}/s.npz"], 2,
-     ["arm.modal_q", "finite", "overflow"]),
-    ("stress-out-is-json", {}, ["stress", "--flex", "{w}/flex.npz", "--sim",
-                                "{w}/mpv-fvm-kerb.npz", "--out", "{o}/mpv-fvm-kerb.json"], 2,
-     ["ending in .npz"]),
+    (
+        "stress-other-flex",
+        {},
+        [
+            "stress",
+            "--flex",
+            "{w}/flex2.npz",
+            "--sim",
+            "{w}/mpv-fvm-kerb.npz",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["flex2.npz", "--flex", "was made from", "another file"],
+    ),
+    (
+        "stress-planes-100000",
+        {},
+        [
+            "stress",
+            "--flex",
+            "{w}/flex.npz",
+            "--sim",
+            "{w}/mpv-fvm-kerb.npz",
+            "--equivalent",
+            "critical-plane",
+            "--planes",
+            "100000",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--planes", "1 to 180"],
+    ),
+    (
+        "stress-huge-modal-coordinates",
+        {},
+        ["stress", "--flex", "{w}/flex.npz", "--sim", "{w}/mpv-fvm-huge.npz", "--out", "{o}/s.npz"],
+        2,
+        ["arm.modal_q", "finite", "overflow"],
+    ),
+    (
+        "stress-out-is-json",
+        {},
+        [
+            "stress",
+            "--flex",
+            "{w}/flex.npz",
+            "--sim",
+            "{w}/mpv-fvm-kerb.npz",
+            "--out",
+            "{o}/mpv-fvm-kerb.json",
+        ],
+        2,
+        ["ending in .npz"],
+    ),
     # -- rainflow and damage -------------------------------------------------------------------
-    ("rainflow-bins-100000", {}, ["rainflow", "--stress", "{w}/stress.npz", "--bins", "100000",
-                                  "--out", "{o}/c.npz"], 2, ["--bins", "1 to 1000"]),
-    ("rainflow-signal-1e308", {}, ["rainflow", "--signal", "{w}/huge.csv", "--out",
-                                   "{o}/c.csv"], 2, ["huge.csv", "finite", "overflow"]),
-    ("rainflow-signal-nan-cell", {}, ["rainflow", "--signal", "{w}/nan.csv", "--out",
-                                      "{o}/c.csv"], 2, ["row 4, column stress",
-                                                        "a finite number", "'nan'"]),
-    ("rainflow-signal-ragged-row", {}, ["rainflow", "--signal", "{w}/ragged.csv:a", "--out",
-                                        "{o}/c.csv"], 2, ["row 3", "2 cells", "got 1"]),
-    ("rainflow-stress-nan", {}, ["rainflow", "--stress", "{w}/stress-nan.npz", "--out",
-                                 "{o}/c.npz"], 2, ["turning_points", "finite"]),
-    ("rainflow-stress-bad-offsets", {}, ["rainflow", "--stress", "{w}/stress-offsets.npz",
-                                         "--out", "{o}/c.npz"], 2, ["offsets"]),
-    ("rainflow-out-is-a-folder", {}, ["rainflow", "--signal", "{w}/ok.csv", "--out",
-                                      "{w}/folder.csv"], 2,
-     ["not a folder"]),
-    ("damage-text-cell", {}, ["damage", "--cycles", "{w}/text-cell.csv", "--material", "steel",
-                              "--out", "{o}/d.json"], 2, ["row 3, column mean", "'zero'"]),
-    ("fatigue-bins-negative", {}, ["fatigue", "--cycles", "{w}/c.npz", "--flex", "{w}/flex.npz",
-                                   "--bins", "-5", "--out", "{o}/d.npz"], 2, ["--bins"]),
+    (
+        "rainflow-bins-100000",
+        {},
+        ["rainflow", "--stress", "{w}/stress.npz", "--bins", "100000", "--out", "{o}/c.npz"],
+        2,
+        ["--bins", "1 to 1000"],
+    ),
+    (
+        "rainflow-signal-1e308",
+        {},
+        ["rainflow", "--signal", "{w}/huge.csv", "--out", "{o}/c.csv"],
+        2,
+        ["huge.csv", "finite", "overflow"],
+    ),
+    (
+        "rainflow-signal-nan-cell",
+        {},
+        ["rainflow", "--signal", "{w}/nan.csv", "--out", "{o}/c.csv"],
+        2,
+        ["row 4, column stress", "a finite number", "'nan'"],
+    ),
+    (
+        "rainflow-signal-ragged-row",
+        {},
+        ["rainflow", "--signal", "{w}/ragged.csv:a", "--out", "{o}/c.csv"],
+        2,
+        ["row 3", "2 cells", "got 1"],
+    ),
+    (
+        "rainflow-stress-nan",
+        {},
+        ["rainflow", "--stress", "{w}/stress-nan.npz", "--out", "{o}/c.npz"],
+        2,
+        ["turning_points", "finite"],
+    ),
+    (
+        "rainflow-stress-bad-offsets",
+        {},
+        ["rainflow", "--stress", "{w}/stress-offsets.npz", "--out", "{o}/c.npz"],
+        2,
+        ["offsets"],
+    ),
+    (
+        "rainflow-out-is-a-folder",
+        {},
+        ["rainflow", "--signal", "{w}/ok.csv", "--out", "{w}/folder.csv"],
+        2,
+        ["not a folder"],
+    ),
+    (
+        "damage-text-cell",
+        {},
+        ["damage", "--cycles", "{w}/text-cell.csv", "--material", "steel", "--out", "{o}/d.json"],
+        2,
+        ["row 3, column mean", "'zero'"],
+    ),
+    (
+        "fatigue-bins-negative",
+        {},
+        [
+            "fatigue",
+            "--cycles",
+            "{w}/c.npz",
+            "--flex",
+            "{w}/flex.npz",
+            "--bins",
+            "-5",
+            "--out",
+            "{o}/d.npz",
+        ],
+        2,
+        ["--bins"],
+    ),
     # -- study 2: labels from the artifacts ----------------------------------------------------
-    ("study2-swapped-folders", {}, ["study2", "--sim-dir", "{w}/flex-runs", "--rigid-dir",
-                                    "{w}/rigid-runs", "--out-dir", "{o}/study2"], 2,
-     ["swapped", "provenance of arm rigid"]),
+    (
+        "study2-swapped-folders",
+        {},
+        [
+            "study2",
+            "--sim-dir",
+            "{w}/flex-runs",
+            "--rigid-dir",
+            "{w}/rigid-runs",
+            "--out-dir",
+            "{o}/study2",
+        ],
+        2,
+        ["swapped", "provenance of arm rigid"],
+    ),
 ]
 
 
-@pytest.mark.parametrize("files, argv, code, words", [r[1:] for r in ROWS],
-                         ids=[r[0] for r in ROWS])
+@pytest.mark.parametrize(
+    "files, argv, code, words", [r[1:] for r in ROWS], ids=[r[0] for r in ROWS]
+)
 def test_bad_input(world, tmp_path, capfd, files, argv, code, words):
     out = tmp_path / "out"
     out.mkdir()
@@ -343,14 +1011,16 @@ def test_bad_input(world, tmp_path, capfd, files, argv, code, words):
     args = [a.replace("{w}", str(world)).replace("{o}", str(out)) for a in argv]
     assert run_main(args) == code
     captured = capfd.readouterr()
-    assert captured.out == "", captured.out      # nothing on stdout (no solver chatter)
+    assert captured.out == "", captured.out  # nothing on stdout (no solver chatter)
     err = captured.err
     assert err.count("\n") == 1 and err.startswith(f"durability {args[0]}: error: "), err
     assert "Traceback" not in err
     for word in words:
         assert word in err, (word, err)
     assert files_of(world) == before_world, "the world changed"
-    assert files_of(out) == before_out, f"something was written: {set(files_of(out)) - set(before_out)}"
+    assert files_of(out) == before_out, (
+        f"something was written: {set(files_of(out)) - set(before_out)}"
+    )
 
 
 def test_catalogue_ids_unique():
@@ -374,7 +1044,8 @@ def test_millimetre_mesh_declared_in_metres_warns(world, tmp_path, capfd):
     mesh = read_npz(world / "mesh.npz")
     path = tmp_path / "beam-mm.vtu"
     meshio.write(path, meshio.Mesh(mesh["nodes"] * 1e3, [("tetra", mesh["elements"])]))
-    assert main(["mesh", "--input", str(path), "--units", "m", "--out",
-                 str(tmp_path / "m.npz")]) == 0
+    assert (
+        main(["mesh", "--input", str(path), "--units", "m", "--out", str(tmp_path / "m.npz")]) == 0
+    )
     err = capfd.readouterr().err
     assert "implausible" in err and "millimetres (--units mm)" in err, err
