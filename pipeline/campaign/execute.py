@@ -27,6 +27,10 @@ class StepFailed(RuntimeError):
     """A step exited non-zero or raised (its message names the step and the cause)."""
 
 
+class StepBadInput(StepFailed):
+    """A step refused its input (a case's value the stage cannot take): exit 2 on the client."""
+
+
 def run_step(spec: dict, *upstream: object) -> dict:
     """Run one step (on a worker or here); returns ``{"key", "ran", "seconds", "host"}``.
 
@@ -54,7 +58,7 @@ def run_step(spec: dict, *upstream: object) -> dict:
         try:    # the command module's own parser and code, as `durability run` calls it
             code = run_command(spec["command"], spec["argv"], spec["name"])
         except InputError as exc:
-            raise StepFailed(f"step '{spec['name']}': bad input: {exc}") from None
+            raise StepBadInput(f"step '{spec['name']}': {exc}") from None
         if code != 0:
             raise StepFailed(f"step '{spec['name']}' exited with status {code}")
         seconds = time.perf_counter() - t0
@@ -127,7 +131,11 @@ def run_here(specs: list[dict], deps: dict[str, tuple[str, ...]],
              on_done: Callable[[dict], None]) -> None:
     """The tasks in this process, in their (topological) order."""
     for spec in specs:
-        on_done(run_step(spec))
+        try:
+            on_done(run_step(spec))
+        except StepBadInput as exc:
+            raise InputError(None, "campaign", "case inputs every step accepts",
+                             str(exc)) from None
 
 
 def run_dask(client, specs: list[dict], deps: dict[str, tuple[str, ...]],
@@ -143,7 +151,11 @@ def run_dask(client, specs: list[dict], deps: dict[str, tuple[str, ...]],
                                              pure=False)
     try:
         for fut in as_completed(list(futures.values())):
-            on_done(fut.result())
+            try:
+                on_done(fut.result())
+            except StepBadInput as exc:
+                raise InputError(None, "campaign", "case inputs every step accepts",
+                                 str(exc)) from None
     finally:
         for f in futures.values():
             if not f.done():
