@@ -55,12 +55,12 @@ def pareto_figure(mass: Sequence[float], life: Sequence[float], front: np.ndarra
                   xlabel: str, ylabel: str) -> Figure:
     """Every case in (minimised, maximised) objectives, the Pareto front marked and joined."""
     fig, ax = _axes(xlabel, ylabel)
-    m, l = np.asarray(mass, dtype=float), np.asarray(life, dtype=float)
-    ax.plot(m[~front], l[~front], "o", color="#999999", label="dominated")
+    m, y = np.asarray(mass, dtype=float), np.asarray(life, dtype=float)
+    ax.plot(m[~front], y[~front], "o", color="#999999", label="dominated")
     order = np.argsort(m[front])
-    ax.plot(m[front][order], l[front][order], "o-", color="#c23a3a", label="Pareto front")
-    ok = np.isfinite(l) & (l > 0)
-    if ok.any() and l[ok].max() / l[ok].min() > 20:
+    ax.plot(m[front][order], y[front][order], "o-", color="#c23a3a", label="Pareto front")
+    ok = np.isfinite(y) & (y > 0)
+    if ok.any() and y[ok].max() / y[ok].min() > 20:
         ax.set_yscale("log")
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -28,7 +28,7 @@ from pipeline.plan import Artifacts
 def case_summary(plan: CasePlan) -> dict | None:
     """The case's ``summary.json`` (written into its folder), or None for a run without the
     fatigue chain."""
-    from pipeline.commands.report import _fatigue       # the report's reader of the artifacts
+    from pipeline.commands.report import _fatigue  # the report's reader of the artifacts
     from stages.report.durability import ReportData, summary_json
 
     run = plan.run

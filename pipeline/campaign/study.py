@@ -350,9 +350,9 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
         raise InputError(path, "axes", "at least one axis ([axes.<name>])")
     axes = [_axis(n, s, path, design) for n, s in axes_t.items()]
     fixed = [_fixed(n, s, path) for n, s in _table(raw, "fixed", path).items()]
-    for o, field in ([(o, f"fixed.{n}") for o, n in zip(fixed, _table(raw, "fixed", path))]
+    for o, where in ([(o, f"fixed.{n}") for o, n in zip(fixed, _table(raw, "fixed", path))]
                      + [(o, f"axes.{a.name}") for a in axes for o in a.overrides(a.bounds[0])]):
-        check_override(path, field, run, o)
+        check_override(path, where, run, o)
     seen = {}
     for a in axes:
         for k in a.keys:
