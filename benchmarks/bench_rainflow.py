@@ -7,6 +7,7 @@ one core). pyLife is a benchmark-only peer (the ``bench`` extra); without it the
 """
 from __future__ import annotations
 
+import os
 
 import numba
 import numpy as np
@@ -15,8 +16,6 @@ from stages.rainflow import count_cycles
 from timing import best  # benchmarks/timing.py (scripts run from benchmarks/)
 
 N = 1_000_000
-
-
 
 
 def main() -> None:
@@ -49,20 +48,26 @@ def main() -> None:
     print(f"rainflow package (3.x)    : {t_rf * 1e3:8.2f} ms  {N / t_rf / 1e6:7.1f} M samples/s"
           f"  speed-up ours vs rainflow = {t_rf / t_ours:.1f}x (timed on 1e5, scaled)")
 
-    # many channels (surface nodes): one thread against all threads
+    # many channels (surface nodes): one thread against all threads, interleaved (one run of
+    # each in turn, best of each) so that other jobs on a shared machine weigh on both alike
     n_ch, n_s = 4000, 2500
     values = rng.standard_normal(n_ch * n_s)
     offsets = np.arange(0, n_ch * n_s + 1, n_s, dtype=np.int64)
     count_cycles(values[:2 * n_s], offsets[:3])
     threads = numba.config.NUMBA_NUM_THREADS
-    numba.set_num_threads(1)
-    t1 = best(lambda: count_cycles(values, offsets), 5)
-    numba.set_num_threads(threads)
-    tn = best(lambda: count_cycles(values, offsets), 5)
+    load0 = os.getloadavg()
+    t1 = tn = float("inf")
+    for _ in range(7):
+        numba.set_num_threads(1)
+        t1 = min(t1, best(lambda: count_cycles(values, offsets), 1))
+        numba.set_num_threads(threads)
+        tn = min(tn, best(lambda: count_cycles(values, offsets), 1))
+    load1 = os.getloadavg()
     print(f"{n_ch} channels x {n_s} samples: 1 thread {t1 * 1e3:.1f} ms, {threads} threads "
           f"{tn * 1e3:.1f} ms: parallel speed-up {t1 / tn:.2f}x on {threads} threads "
-          f"({values.size / tn / 1e6:.1f} M samples/s)")
-
+          f"({values.size / tn / 1e6:.1f} M samples/s; aim >= 1.7x on 2)")
+    print(f"load average (1 min) before {load0[0]:.2f}, after {load1[0]:.2f} on "
+          f"{os.cpu_count()} cores")
 
 if __name__ == "__main__":
     main()
