@@ -36,6 +36,10 @@ def case_summary(plan: CasePlan) -> dict | None:
         return None
     a = Artifacts(plan.folder, run)
     fatigue = {m: _fatigue(a, m, run.events) for m in run.models}
+    for f in fatigue.values():      # JSON's null is a non-finite value: a life of no damage
+        for k in ("life_km", "life_missions"):
+            if f.summary.get(k) is None:
+                f.summary[k] = math.inf
     mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
     data = ReportData(title="", description=run.description, vehicle=run.vehicle, part=run.part,
                       events=list(run.events), models=list(run.models), mission=mission,
