@@ -113,3 +113,37 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, beam, argv, words):
     for w in words:
         assert w in err, err
     assert not out.exists()
+
+
+# -- a stress concentration through the whole chain: gmsh -> mesh -> reduce -> static ----------
+W, D, T_PLATE, L_PLATE = 0.040, 0.008, 0.004, 0.160     # m; d / W = 0.2, t / d = 0.5
+
+
+def test_plate_with_hole_kt_matches_heywood(tmp_path):
+    """Net-section Kt of a finite-width plate with a central hole in tension: Heywood's
+    2 + (1 - d/W)^3 = 2.512 for d/W = 0.2 (Peterson, 3rd ed., eq. 4.4; Howland's exact plane-
+    stress value 2.51). The plate is meshed by the project's generator code (meshes/specimens.py,
+    the arm's hot-spot refinement: 1/3 of the hole radius on its wall), imported by durability
+    mesh, assembled by durability reduce and solved by durability static; the peak sigma_xx on
+    the hole's wall over the net-section stress F / ((W - d) t) is within 5 % (3-D plate with
+    t/d = 0.5: the mid-plane peak is about 1-2 % above the plane-stress value)."""
+    from meshes.specimens import plate_with_hole
+
+    msh = tmp_path / "plate.msh"
+    plate_with_hole(msh, L_PLATE, W, T_PLATE, D, size=0.004, hole_size=D / 6)
+    mesh, flex, static = tmp_path / "plate.npz", tmp_path / "flex.npz", tmp_path / "static.npz"
+    assert main(["--quiet", "mesh", "--input", str(msh), "--out", str(mesh)]) == 0
+    assert main(["--quiet", "reduce", "--mesh", str(mesh), "--material", "steel", "--modes", "1",
+                 "--frame", "root", "--out", str(flex)]) == 0
+    force = 10e3
+    assert main(["--quiet", "static", "--flex", str(flex), "--fix", "root",
+                 "--load", f"tip:{force},0,0", "--out", str(static)]) == 0
+    art = read_npz(static)
+    nodes = art["nodes"]
+    wall = np.flatnonzero(np.abs(np.hypot(nodes[:, 0], nodes[:, 1]) - D / 2) < 1e-6)
+    assert len(wall) > 50
+    kt = art["stress"][wall, 0].max() / (force / ((W - D) * T_PLATE))
+    heywood = 2 + (1 - D / W) ** 3
+    assert abs(kt / heywood - 1) < 0.05, (kt, heywood)
+    # the reaction at the clamped end balances the pull
+    np.testing.assert_allclose(art["reaction.root"][:3], [-force, 0, 0], atol=1e-6 * force)
