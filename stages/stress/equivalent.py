@@ -1,7 +1,7 @@
 """Equivalent stresses of a stress tensor (Pa), components in the order xx, yy, zz, yz, xz, xy.
 
-Each criterion is a scalar numba function of the six components, used inside the compiled
-recovery loop and, vectorised, by :func:`equivalent_stress`:
+Each criterion is a compiled loop over a channel's history (:func:`equivalent_rows`), used by
+the recovery block by block and by :func:`equivalent_stress` for any array of tensors:
 
 - ``signed-von-mises``: the von Mises stress sqrt(0.5 [(sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2]
   + 3 (syz^2 + sxz^2 + sxy^2)) with a sign, from the hydrostatic stress (``sign="hydrostatic"``:
@@ -31,6 +31,8 @@ import math
 
 import numba
 import numpy as np
+
+from models.stress_tensor import von_mises_scalar
 
 EQUIVALENTS = ("abs-max-principal", "signed-von-mises", "max-principal", "tresca",
                "critical-plane")
@@ -122,19 +124,6 @@ def extremes_from_invariants(q, p, r):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def principal_extremes(xx, yy, zz, yz, xz, xy):
-    """(s1, s3): the largest and the smallest principal stress (branch-free)."""
-    q, p, r = invariants(xx, yy, zz, yz, xz, xy)
-    return extremes_from_invariants(q, p, r)
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def von_mises(xx, yy, zz, yz, xz, xy):
-    return math.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-                     + 3.0 * (yz * yz + xz * xz + xy * xy))
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
 def equivalent_from_extremes(code, s1, s3, vm):
     """The equivalent stress of principal-stress method ``code`` (1 to 4) from the principal
     extremes and the von Mises stress (used by code 1 only)."""
@@ -148,17 +137,10 @@ def equivalent_from_extremes(code, s1, s3, vm):
     return vm if absmax >= 0.0 else -vm
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def equivalent_scalar(code, xx, yy, zz, yz, xz, xy):
-    """The equivalent stress of method ``code`` (see :data:`CODES`)."""
-    vm = von_mises(xx, yy, zz, yz, xz, xy)
-    if code == 0:
-        return vm if xx + yy + zz >= 0.0 else -vm
-    s1, s3 = principal_extremes(xx, yy, zz, yz, xz, xy)
-    return equivalent_from_extremes(code, s1, s3, vm)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+# contract: a * b + c as one fused multiply-add (one rounding instead of two; the cube root's
+# polynomials and Newton steps are most of the loop: 4.7 -> 3.4 ns a sample). The invariants,
+# whose r decides the near-repeated roots, keep the plain arithmetic.
+@numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def _extremes_loop(code, qpr, out):
     for t in range(out.shape[0]):
         s1, s3 = extremes_from_invariants(qpr[0, t], qpr[1, t], qpr[2, t])
@@ -167,8 +149,9 @@ def _extremes_loop(code, qpr, out):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def equivalent_rows(code, rows, r, out, qpr):
-    """Equivalent stress of one channel into ``out`` (n_t,): ``rows[r:r + 6]`` (6, n_t) are its
-    tensor components against time; ``qpr`` (4, >= n_t) scratch.
+    """Equivalent stress of method ``code`` (:data:`CODES`) of one channel into ``out``
+    (n_t,): ``rows[r:r + 6]`` (6, n_t) are its tensor components against time; ``qpr``
+    (4, >= n_t) scratch.
 
     Straight loops the compiler vectorises (SIMD lanes over time). The principal-stress methods
     run in two loops, the invariants (and von Mises) into ``qpr`` first, then the roots: two
@@ -179,7 +162,8 @@ def equivalent_rows(code, rows, r, out, qpr):
     nt = out.shape[0]
     if code == 0:
         for t in range(nt):
-            out[t] = equivalent_scalar(0, xx[t], yy[t], zz[t], yz[t], xz[t], xy[t])
+            vm = von_mises_scalar(xx[t], yy[t], zz[t], yz[t], xz[t], xy[t])
+            out[t] = vm if xx[t] + yy[t] + zz[t] >= 0.0 else -vm
         return
     for t in range(nt):
         q, p, rr = invariants(xx[t], yy[t], zz[t], yz[t], xz[t], xy[t])
@@ -188,7 +172,7 @@ def equivalent_rows(code, rows, r, out, qpr):
         qpr[2, t] = rr
     if code == 1:
         for t in range(nt):
-            qpr[3, t] = von_mises(xx[t], yy[t], zz[t], yz[t], xz[t], xy[t])
+            qpr[3, t] = von_mises_scalar(xx[t], yy[t], zz[t], yz[t], xz[t], xy[t])
     # one compiled loop per method (the method a compile-time constant inside each)
     if code == 1:
         _extremes_loop(1, qpr, out)
@@ -200,22 +184,18 @@ def equivalent_rows(code, rows, r, out, qpr):
         _extremes_loop(4, qpr, out)
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def _equivalent_many(t, code):
-    out = np.empty(t.shape[0])
-    for i in numba.prange(t.shape[0]):
-        out[i] = equivalent_scalar(code, t[i, 0], t[i, 1], t[i, 2], t[i, 3], t[i, 4], t[i, 5])
-    return out
-
-
 def equivalent_stress(tensors: np.ndarray, equivalent: str, sign: str = "hydrostatic"
                       ) -> np.ndarray:
-    """Equivalent stress (Pa) of tensors (..., 6) in Voigt order xx, yy, zz, yz, xz, xy."""
+    """Equivalent stress (Pa) of tensors (..., 6) in Voigt order xx, yy, zz, yz, xz, xy (the
+    recovery's own compiled loops, so the values are the stage's to the last bit)."""
     code = method_code(equivalent, sign)
     if code < 0:
         raise ValueError("critical-plane is a set of normal stresses, not a tensor reduction")
-    t = np.ascontiguousarray(np.asarray(tensors, dtype=float).reshape(-1, 6))
-    return _equivalent_many(t, code).reshape(np.shape(tensors)[:-1])
+    t = np.asarray(tensors, dtype=float)
+    rows = np.ascontiguousarray(t.reshape(-1, 6).T)
+    out = np.empty(rows.shape[1])
+    equivalent_rows(code, rows, 0, out, np.empty((4, rows.shape[1])))
+    return out.reshape(t.shape[:-1])
 
 
 def normal_stress_coefficients(normals: np.ndarray) -> np.ndarray:

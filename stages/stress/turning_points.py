@@ -20,7 +20,7 @@ def feed_block(rows, code, ncomp, t_start, gate, cand, direction, last, cnt, buf
     """Feed a block of histories: ``rows`` (n_channels * ncomp, n_t), time along axis 1.
 
     ``ncomp`` = 6: each channel's rows are the tensor components, reduced by ``code``
-    (:func:`~stages.stress.equivalent.equivalent_scalar`); ``ncomp`` = 1: the rows are the
+    (:func:`~stages.stress.equivalent.equivalent_rows`); ``ncomp`` = 1: the rows are the
     channels' histories already (normal stresses on planes). ``t_start`` = 0 marks the
     history's first sample, which is always a turning point. ``buf`` (n_channels, capacity)
     needs room for ``cnt + n_t + 1`` points per channel. Sequential and without the GIL: the
