@@ -125,8 +125,37 @@ def provenance(stage: str, options: Mapping[str, Any], inputs: Mapping[str, str 
     }
 
 
+_PROJECT_ROOT = Path(__file__).resolve().parent.parent
+
+
+def portable_path(p: str | Path, artifact: str | Path) -> str:
+    """How an artifact's provenance names its input ``p``, the same in any build folder and any
+    checkout: relative to the artifact's own folder when ``p`` lies in the artifact's build
+    folder (the one above its own, as in ``<build>/flex/x.npz``), else relative to the project's
+    root when inside it, else absolute (a file of the user's elsewhere)."""
+    p = Path(os.path.abspath(p))
+    here = Path(os.path.abspath(artifact)).parent
+    if p.is_relative_to(here.parent):
+        return os.path.relpath(p, here)
+    if p.is_relative_to(_PROJECT_ROOT):
+        return p.relative_to(_PROJECT_ROOT).as_posix()
+    return str(p)
+
+
+def portable_provenance(prov: Mapping[str, Any], artifact: str | Path) -> dict:
+    """``prov`` with each input's path made :func:`portable_path` for ``artifact``."""
+    out = dict(prov)
+    if isinstance(prov.get("inputs"), Mapping):
+        out["inputs"] = {k: ({**v, "path": portable_path(v["path"], artifact)}
+                             if isinstance(v, Mapping) and "path" in v else v)
+                         for k, v in prov["inputs"].items()}
+    return out
+
+
 def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray], prov: Mapping[str, Any]) -> None:
-    """Write ``path`` (.npz) and its provenance beside it (.json), each atomically.
+    """Write ``path`` (.npz) and its provenance beside it (.json), each atomically; the inputs'
+    paths in the provenance are portable (:func:`portable_path`), so the same run in another
+    folder writes the same bytes.
 
     The JSON goes first so that the ``.npz``, the file Make rules look at, exists only once both do.
     """
@@ -136,7 +165,7 @@ def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray], prov: Mapping[
     for p in (path, path.with_suffix(".json")):   # both refused before either is written
         if p.is_dir():
             raise InputError(p, None, "an output file path, not a folder")
-    write_json(path.with_suffix(".json"), prov)
+    write_json(path.with_suffix(".json"), portable_provenance(prov, path))
     write_bytes(path, npz_bytes(arrays))
 
 

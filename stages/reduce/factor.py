@@ -13,7 +13,9 @@ scipy's SuperLU (COLAMD ordering, unsymmetric pivoting), which is the wall on la
 """
 from __future__ import annotations
 
+import ctypes
 import importlib.util
+import os
 
 import numpy as np
 import scipy.sparse as sp
@@ -24,6 +26,26 @@ SOLVERS = ("auto", "pardiso", "superlu")
 
 def pardiso_available() -> bool:
     return importlib.util.find_spec("pypardiso") is not None
+
+
+# MKL's conditional numerical reproducibility (mkl_service.h: MKL_CBWR_AUTO 2, MKL_CBWR_STRICT
+# 0x10000): without it the multithreaded PARDISO factorisation sums in a different order on each
+# run, and the flex artifact and everything after it differ in the last bits (measured on the
+# shipped arm, 4 modes: 3 runs, 3 different artifacts, stress modes 1e-13 apart); with it, the
+# same bytes on every run, at the same speed on 2 threads. Set once per process, before the
+# first factorisation (MKL takes the mode at its first call); MKL_CBWR in the environment wins.
+_MKL_CBWR_AUTO_STRICT = 2 | 0x10000
+_cbwr_done = False
+
+
+def _reproducible_mkl(libmkl) -> None:
+    global _cbwr_done
+    if _cbwr_done or "MKL_CBWR" in os.environ:
+        return
+    status = libmkl.MKL_CBWR_Set(ctypes.c_int(_MKL_CBWR_AUTO_STRICT))
+    if status != 0:   # MKL_CBWR_SUCCESS; anything else means the results may differ per run
+        raise RuntimeError(f"MKL refused its reproducible mode (MKL_CBWR_Set returned {status})")
+    _cbwr_done = True
 
 
 class SPDFactor:
@@ -42,6 +64,7 @@ class SPDFactor:
             self._upper = sp.triu(A, format="csr")
             self._upper.sort_indices()
             self._pardiso = pypardiso.PyPardisoSolver(mtype=2)
+            _reproducible_mkl(self._pardiso.libmkl)
             self._pardiso.factorize(self._upper)
             # PARDISO then reports iparm(8) = 2: two steps of iterative refinement on EVERY
             # solve (three triangular solve pairs instead of one). A Cholesky of an SPD matrix
