@@ -19,7 +19,7 @@ from pathlib import Path
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params, file_sha256
 from models.progress import say
-from pipeline.artifacts import read_json, read_npz, write_bytes, write_json
+from pipeline.artifacts import portable_path, read_json, read_npz, write_bytes, write_json
 from pipeline.plan import add_run_arguments, Artifacts, RunConfig, default_plan, load_run
 from stages import study1, study2
 from stages.fatigue import load_material
@@ -83,7 +83,9 @@ def _provenance(paths: list[Path]) -> list[tuple[str, dict]]:
     for p in paths:
         j = p.with_suffix(".json")
         if j.exists():
-            out.append((str(p), read_json(j)))
+            # as the report (build/report/) sees it: the same in any build folder
+            seen_from = p.parent.parent / "report" / "index.html"
+            out.append((portable_path(p, seen_from), read_json(j)))
     return out
 
 
@@ -127,7 +129,8 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         nodes=flex["nodes"], surface_triangles=flex["surface_triangles"], fatigue=fatigue,
         loads=loads, extra_figures=extra, extra_markdown=text,
         yield_strength=_yield_strength(run),
-        inputs=[(role, str(p), file_sha256(p)) for role, p in inputs],
+        inputs=[(role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
+                for role, p in inputs],
         provenance=_provenance(artifacts), options=run.options,
         ratio_range=_ratio_range(build))
 
