@@ -34,6 +34,7 @@ $(STAMP): pyproject.toml
 
 # The suite runs the lint first (layers, cycles, ruff), then pytest on both cores.
 test: $(STAMP)
+	@$(MAKE) --no-print-directory --jobs=1 lint
 	$(PY) -m pytest -n 2
 
 # Layers (pipeline -> stages -> models, stages independent: import-linter, [tool.importlinter]),

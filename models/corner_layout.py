@@ -3,6 +3,7 @@
 Light on purpose (no Exudyn): the plan, the mesh generator, the simulate stage and the corner
 model all read these names, and the plan must be cheap to build.
 """
+
 from __future__ import annotations
 
 # The rigid parts of the double-wishbone corner (models/corner.py), each a mesh artifact of its

@@ -2,6 +2,7 @@
 an FE body from its consistent mass matrix. One copy for the reduce stage (RBE2 interfaces, the
 flex artifact's mass), the FFRF body (its inertia invariants) and the corner's rigid arm.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,16 +13,17 @@ def skew(p: np.ndarray) -> np.ndarray:
     p = np.asarray(p, float)
     x, y, z = p[..., 0], p[..., 1], p[..., 2]
     o = np.zeros_like(x)
-    return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1),
-                     np.stack([-y, x, o], -1)], axis=-2)
+    return np.stack(
+        [np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], axis=-2
+    )
 
 
 def skew_columns(v: np.ndarray) -> np.ndarray:
     """Exudyn's ``ComputeSkewMatrix`` vectorised: (3n,) -> (3n, 3); (3n, m) -> (3n, 3m), the
     3x3 block of node i and column j being skew(v[3i:3i+3, j])."""
     vec = v.ndim == 1
-    w = v.reshape(-1, 3, 1) if vec else v.reshape(-1, 3, v.shape[1])   # (n, 3, m)
-    S = skew(w.transpose(0, 2, 1))                                       # (n, m, 3 rows, 3 cols)
+    w = v.reshape(-1, 3, 1) if vec else v.reshape(-1, 3, v.shape[1])  # (n, 3, m)
+    S = skew(w.transpose(0, 2, 1))  # (n, m, 3 rows, 3 cols)
     return S.transpose(0, 2, 1, 3).reshape(3 * len(w), 3 * w.shape[2])
 
 
@@ -47,7 +49,7 @@ def rigid_properties(mass_matrix, nodes: np.ndarray) -> tuple[float, np.ndarray,
     Mr = phi.T @ (mass_matrix @ phi)
     m = Mr[0, 0]
     # Mr[0:3, 3:6] = m [c]x^T: the coupling of translation and rotation gives the centre of mass
-    S = Mr[3:6, 0:3] / m          # = [c]x
+    S = Mr[3:6, 0:3] / m  # = [c]x
     c = np.array([S[2, 1], S[0, 2], S[1, 0]])
     J0 = Mr[3:6, 3:6]
     Jc = J0 - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))

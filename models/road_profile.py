@@ -4,6 +4,7 @@ The bottom of the road models: :mod:`models.road` (events, the tyre's envelope) 
 that adds a profile kind (:mod:`models.road_random`, ...) import from here, so the kinds' modules
 never import :mod:`models.road`, which imports them to register their kinds.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -36,9 +37,11 @@ PROFILE_KINDS: dict[str, ProfileBuilder] = {}
 
 def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
     """Register a profile builder under ``name`` (the ``kind`` of an event's [profile] table)."""
+
     def register(builder: ProfileBuilder) -> ProfileBuilder:
         PROFILE_KINDS[name] = builder
         return builder
+
     return register
 
 
@@ -48,6 +51,7 @@ def check_profile(profile: SampledProfile, file: str | Path, prefix: str) -> Sam
     if x.ndim != 1 or len(x) < 2 or np.any(np.diff(x) < 0):
         raise InputError(file, f"{prefix}.x", "at least two non-decreasing abscissae")
     if not (z.shape == x.shape or z.shape == (2, len(x))):
-        raise InputError(file, f"{prefix}.z", f"{len(x)} heights or two tracks of {len(x)}",
-                         f"shape {z.shape}")
+        raise InputError(
+            file, f"{prefix}.z", f"{len(x)} heights or two tracks of {len(x)}", f"shape {z.shape}"
+        )
     return profile

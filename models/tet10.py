@@ -10,6 +10,7 @@ nodes of edges 01, 12, 20, 03, 13, 23 (:data:`EDGES`). Shape functions: corners
 N_i = L_i (2 L_i - 1), mid-edge N_ab = 4 L_a L_b (Zienkiewicz & Taylor, *The Finite Element
 Method*, vol. 1, sec. 6.6); Tet4: N_i = L_i.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -99,10 +100,16 @@ def rule_degree5() -> tuple[np.ndarray, np.ndarray]:
 
     Used for the Tet10 consistent mass (integrand N_a N_b of degree 4).
     """
-    points = np.vstack([_orbit_1(0.0927352503108912), _orbit_1(0.3108859192633006),
-                        _orbit_2(0.0455037041256496)])
-    weights = np.concatenate([np.full(4, 0.01224884051939366), np.full(4, 0.01878132095300264),
-                              np.full(6, 0.007091003462846911)])
+    points = np.vstack(
+        [_orbit_1(0.0927352503108912), _orbit_1(0.3108859192633006), _orbit_2(0.0455037041256496)]
+    )
+    weights = np.concatenate(
+        [
+            np.full(4, 0.01224884051939366),
+            np.full(4, 0.01878132095300264),
+            np.full(6, 0.007091003462846911),
+        ]
+    )
     return points, weights
 
 
@@ -119,8 +126,9 @@ def validity_points() -> np.ndarray:
     return np.vstack([rule_degree2()[0], rule_degree5()[0], tet10_node_points()])
 
 
-def jacobian_determinants(nodes: np.ndarray, elements: np.ndarray, points: np.ndarray,
-                          element_type: str = "tet10") -> np.ndarray:
+def jacobian_determinants(
+    nodes: np.ndarray, elements: np.ndarray, points: np.ndarray, element_type: str = "tet10"
+) -> np.ndarray:
     """det(dx/dxi) (ne, q) of each element at reference points (q, 3); 6 V for a straight one."""
     _, dN = shape(element_type)(points)
     return np.linalg.det(np.einsum("eai,qaj->eqij", nodes[elements], dN))
@@ -129,8 +137,10 @@ def jacobian_determinants(nodes: np.ndarray, elements: np.ndarray, points: np.nd
 def corner_volumes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     """Signed volume of each element's corner tetrahedron: det[x1-x0, x2-x0, x3-x0] / 6 (m^3)."""
     x = nodes[elements[:, :4]]
-    return np.einsum("ij,ij->i", x[:, 1] - x[:, 0],
-                     np.cross(x[:, 2] - x[:, 0], x[:, 3] - x[:, 0])) / 6.0
+    return (
+        np.einsum("ij,ij->i", x[:, 1] - x[:, 0], np.cross(x[:, 2] - x[:, 0], x[:, 3] - x[:, 0]))
+        / 6.0
+    )
 
 
 def tet10_volumes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
@@ -139,8 +149,12 @@ def tet10_volumes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     return jacobian_determinants(nodes, elements, points) @ weights
 
 
-def straighten_folded(nodes: np.ndarray, elements: np.ndarray, points: np.ndarray | None = None,
-                      max_rounds: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+def straighten_folded(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    points: np.ndarray | None = None,
+    max_rounds: int | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Move the mid-edge nodes of folded curved Tet10 onto their chords' midpoints.
 
     A curved Tet10 whose mid-edge node sits far off the chord (gmsh's high-order curving of an
@@ -164,8 +178,9 @@ def straighten_folded(nodes: np.ndarray, elements: np.ndarray, points: np.ndarra
         if not bad.any() or not (bad & ~done).any() and rounds > 0:
             break
         e = elements[bad]
-        nodes[e[:, 4:].ravel()] = (0.5 * (nodes[e[:, EDGES[:, 0]]] + nodes[e[:, EDGES[:, 1]]])
-                                   ).reshape(-1, 3)
+        nodes[e[:, 4:].ravel()] = (
+            0.5 * (nodes[e[:, EDGES[:, 0]]] + nodes[e[:, EDGES[:, 1]]])
+        ).reshape(-1, 3)
         done |= bad
         rounds += 1
     return nodes, done
@@ -178,5 +193,23 @@ def linear_subtriangles(triangles: np.ndarray) -> np.ndarray:
     if triangles.shape[1] == 3:
         return triangles
     c0, c1, c2, m01, m12, m20 = triangles.T
-    return np.concatenate([np.column_stack(t) for t in
-                           ((c0, m01, m20), (m01, c1, m12), (m20, m12, c2), (m01, m12, m20))])
+    return np.concatenate(
+        [
+            np.column_stack(t)
+            for t in ((c0, m01, m20), (m01, c1, m12), (m20, m12, c2), (m01, m12, m20))
+        ]
+    )
+
+
+def vertex_normals(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Area-weighted outward unit normals (n_nodes, 3) at the nodes of outward surface
+    triangles (3- or 6-node; a 6-node triangle through its four sub-triangles, so mid nodes on
+    a curved face get their own normal); zero at nodes on no triangle."""
+    tri = linear_subtriangles(np.asarray(triangles))
+    x = nodes[tri]
+    face = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])  # twice the area, outward
+    acc = np.zeros((len(nodes), 3))
+    for col in range(3):
+        np.add.at(acc, tri[:, col], face)
+    norm = np.linalg.norm(acc, axis=1, keepdims=True)
+    return np.divide(acc, norm, out=np.zeros_like(acc), where=norm > 0)

@@ -3,14 +3,15 @@ default solver, stress, rainflow, fatigue) run twice in this process, in two bui
 runs in MKL's reproducible mode (without it the shipped arm's flex artifact differed on every run:
 3 runs, 3 artifacts, stress modes 1e-13 apart; with it 3 runs gave one artifact).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 import pytest
-
 from fe_meshes import beam_mesh_artifact
+
 from pipeline.artifacts import provenance, write_npz
 from pipeline.cli import main
 
@@ -19,25 +20,44 @@ EVENTS = ("kerb", "pothole")
 
 def _chain(build: Path, mesh: Path, mission: Path) -> None:
     """The chain's commands, each as a user would type them, into ``build``."""
+
     def dur(*args: str | Path) -> None:
         assert main(["--quiet", *map(str, args)]) == 0
+
     flex = build / "flex" / "beam.npz"
     dur("reduce", "--mesh", mesh, "--material", "steel", "--modes", "4", "--out", flex)
     from pipeline.artifacts import read_npz
+
     n_modes = read_npz(flex)["mode_basis"].shape[1]
     rng = np.random.default_rng(7)
     t = np.arange(0, 0.5, 1e-3)
     for e in EVENTS:
         q = np.cumsum(rng.standard_normal((t.size, n_modes)), axis=0) * 1e-6
         sim = build / "sim" / f"mpv-fvm-{e}.npz"
-        write_npz(sim, {"time": t, "arm.modal_q": q}, provenance("simulate", {"event": e},
-                                                                 {"flex": flex}))
+        write_npz(
+            sim, {"time": t, "arm.modal_q": q}, provenance("simulate", {"event": e}, {"flex": flex})
+        )
         dur("stress", "--sim", sim, "--flex", flex, "--out", build / "stress" / f"beam-{e}.npz")
-        dur("rainflow", "--stress", build / "stress" / f"beam-{e}.npz",
-            "--out", build / "cycles" / f"beam-{e}.npz")
-    dur("fatigue", "--cycles", *(build / "cycles" / f"beam-{e}.npz" for e in EVENTS),
-        "--stress", *(build / "stress" / f"beam-{e}.npz" for e in EVENTS), "--flex", flex,
-        "--mission", mission, "--out", build / "damage" / "beam.npz")
+        dur(
+            "rainflow",
+            "--stress",
+            build / "stress" / f"beam-{e}.npz",
+            "--out",
+            build / "cycles" / f"beam-{e}.npz",
+        )
+    dur(
+        "fatigue",
+        "--cycles",
+        *(build / "cycles" / f"beam-{e}.npz" for e in EVENTS),
+        "--stress",
+        *(build / "stress" / f"beam-{e}.npz" for e in EVENTS),
+        "--flex",
+        flex,
+        "--mission",
+        mission,
+        "--out",
+        build / "damage" / "beam.npz",
+    )
 
 
 def test_same_bytes_in_two_build_folders(tmp_path):
@@ -48,13 +68,15 @@ def test_same_bytes_in_two_build_folders(tmp_path):
         'description = "test mission"\n'
         'distance = { value = 100, unit = "km", source = "test" }\n'
         '[events.kerb]\ncount = { value = 10, unit = "1", source = "test" }\n'
-        '[events.pothole]\ncount = { value = 2, unit = "1", source = "test" }\n')
+        '[events.pothole]\ncount = { value = 2, unit = "1", source = "test" }\n'
+    )
     a, b = tmp_path / "one" / "build", tmp_path / "two" / "deeper" / "build"
     _chain(a, mesh, mission)
     _chain(b, mesh, mission)
     files = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
-    assert len(files) >= 14 and files == sorted(p.relative_to(b) for p in b.rglob("*")
-                                                if p.is_file())
+    assert len(files) >= 14 and files == sorted(
+        p.relative_to(b) for p in b.rglob("*") if p.is_file()
+    )
     differ = [str(f) for f in files if (a / f).read_bytes() != (b / f).read_bytes()]
     assert differ == [], differ
     # provenance names inputs inside the build folder relative to the artifact, not absolutely
@@ -67,6 +89,7 @@ def test_pardiso_factorisation_in_reproducible_mode():
     import scipy.sparse as sp
 
     from stages.reduce.factor import SPDFactor
+
     n = 50
     A = sp.diags([-np.ones(n - 1), 4 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csr")
     f = SPDFactor(A, "pardiso")

@@ -5,6 +5,7 @@ coloured by the von Mises stress of the first fixed-interface mode at 1 mm peak 
 displacement (a readable scale). A report step of the plan, so that an edit of the renderer
 reruns the picture and the report, never the reduction.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,8 +21,14 @@ from stages.report.render import render_surface_field
 
 HELP = "picture of a flex artifact: its first fixed-interface mode's von Mises stress (PNG)"
 ORDER = 75
-FLEX_REQUIRED = ("nodes", "surface_triangles", "mode_basis", "stress_modes", "n_static_modes",
-                 "fixed_interface_hz")
+FLEX_REQUIRED = (
+    "nodes",
+    "surface_triangles",
+    "mode_basis",
+    "stress_modes",
+    "n_static_modes",
+    "fixed_interface_hz",
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -40,9 +47,14 @@ def run(args: argparse.Namespace) -> int:
     scale = 1e-3 / np.abs(flex["mode_basis"][:, first]).max()
     vm = von_mises(flex["stress_modes"][:, :, first], axis=1) * scale / 1e6
     with atomic_path(args.out) as tmp:
-        render_surface_field(flex["nodes"], flex["surface_triangles"], vm, tmp,
-                             f"{args.flex.stem}: fixed-interface mode 1, "
-                             f"{float(flex['fixed_interface_hz'][0]):.1f} Hz",
-                             "von Mises stress at 1 mm peak modal displacement (MPa)")
+        render_surface_field(
+            flex["nodes"],
+            flex["surface_triangles"],
+            vm,
+            tmp,
+            f"{args.flex.stem}: fixed-interface mode 1, "
+            f"{float(flex['fixed_interface_hz'][0]):.1f} Hz",
+            "von Mises stress at 1 mm peak modal displacement (MPa)",
+        )
     say(f"render: wrote {args.out}")
     return 0

@@ -3,6 +3,7 @@
 Apart from the package's ``__init__`` (which imports the kinds' modules so that they register),
 so that a kind's module never imports the package that imports it.
 """
+
 from __future__ import annotations
 
 from typing import Callable, Protocol
@@ -14,8 +15,9 @@ from models.road import Event
 
 
 class Simulator(Protocol):
-    def __call__(self, vehicle: Params, model: str, event: Event,
-                 **options: object) -> dict[str, np.ndarray]: ...
+    def __call__(
+        self, vehicle: Params, model: str, event: Event, **options: object
+    ) -> dict[str, np.ndarray]: ...
 
 
 SIMULATORS: dict[str, Simulator] = {}
@@ -23,7 +25,9 @@ SIMULATORS: dict[str, Simulator] = {}
 
 def simulator(kind: str) -> Callable[[Simulator], Simulator]:
     """Register the simulator of vehicle files whose ``kind`` is ``kind``."""
+
     def register(fn: Simulator) -> Simulator:
         SIMULATORS[kind] = fn
         return fn
+
     return register
