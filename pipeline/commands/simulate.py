@@ -15,7 +15,7 @@ from models.params import PACKAGE_DATA, Params
 from models.schemas import VEHICLE
 from models.progress import say
 from models.road import Event
-from pipeline.checks import bounded_int, check_corner_flex, positive_float
+from pipeline.checks import bounded_int, check_corner_flex, finite, positive_float
 from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.simulate import simulate
 
@@ -128,6 +128,9 @@ def run(args: argparse.Namespace) -> int:
         extra, inputs = corner_inputs(vehicle, args.arm, args.flex, args.rigid)
     channels = simulate(vehicle, args.model, event, station=args.station,
                         duration=args.duration, step=args.step, info=info, **extra)
+    for key, values in channels.items():   # a diverged solve is not a result
+        finite(vpath, key, values, f"of the simulated channel: the solve of {event.name} "
+               "diverged (try a smaller --step)")
     options = {"vehicle": args.vehicle, "model": args.model, "event": args.event,
                "station": info["station"], "duration": info["duration"], "step": info["step"],
                "seed": args.seed} | ({"arm": extra["arm"]} if extra else {})
