@@ -24,7 +24,7 @@ PARTS = HERE / "parts.toml"
 RIGID_PARAMS = HERE / "rigid_parts.toml"
 
 # Physical-group order of the arm's interfaces: the FIRST becomes the flexible body's floating
-# frame (contracts.md). The front bushing eye is the natural reference: it is fixed to the body.
+# frame (models/corner_layout.py). The front bushing eye is the natural reference: it is fixed to the body.
 INTERFACE_ORDER = ARM_INTERFACES
 
 

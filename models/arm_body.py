@@ -4,7 +4,7 @@ same for both (only the arm's deformation differs).
 
 Interfaces (names as in the arm mesh): ``front_bushing`` (the floating frame), ``rear_bushing``,
 ``ball_joint``, ``damper_mount``, ``bumpstop_pad``. Each connector sits at its interface's weighted
-centre (the flex artifact's ``interface_centre``): meshing-notes "Exudyn flexible-body paths".
+centre (the flex artifact's ``interface_centre``): docs/meshing-notes.md, "Exudyn flexible-body paths".
 """
 from __future__ import annotations
 
@@ -109,7 +109,7 @@ class FlexibleArm:
 
     The mesh is shifted so that the body frame's origin lies at the floating-frame interface's
     weighted centre (the front eye): its joint then uses a marker on the frame node, the cheap
-    marker (exudyn-notes); the other interfaces use super-element markers with the artifact's
+    marker (docs/exudyn-notes.md); the other interfaces use super-element markers with the artifact's
     weights (exact for the RBE2 interfaces of the Craig-Bampton basis).
     """
 

@@ -64,7 +64,7 @@ def tyre(mbs: exu.MainSystem, ground: int, wheel: VerticalMass, stiffness: float
     positive) on the wheel, ``preload`` being its static load at the design position.
 
     The road enters here, in a force element, not as a prescribed coordinate: explicit solvers
-    ignore a prescribed ground motion (exudyn-notes), a force works with every solver. Linear
+    ignore a prescribed ground motion (docs/exudyn-notes.md), a force works with every solver. Linear
     (the tyre may pull) as the paper's linear models; the channel shows when it would lift off.
     """
     def force(mbs, t, item, u, v, k, d, offset):  # Exudyn's 8-argument signature

@@ -1,6 +1,6 @@
 """The one error type for bad input: it names the file, the field and what was expected.
 
-The CLI turns it into a single line on stderr and exit status 2 (design note, CLI convention):
+The CLI turns it into a single line on stderr and exit status 2 (docs/design.md, CLI convention):
 the message is always one line (a library's multi-line text is joined with "; ") and a long
 ``got`` is shortened, so a user sees file, field and expectation at once.
 """

@@ -10,7 +10,7 @@ Flex-artifact keys used here (written by ``durability reduce``, see README "redu
   ``interface.<name>`` node indices, ``interface_weight.<name>`` weights (sum 1),
   ``interface_centre.<name>`` (3,) the weighted centre (m) in the body frame.
 
-Trap (meshing-notes "Exudyn flexible-body paths"): a joint on an interface must sit at the
+Trap (docs/meshing-notes.md, "Exudyn flexible-body paths"): a joint on an interface must sit at the
 weighted centre of its nodes (``interface_centre``), not at their plain mean; with the plain mean
 the joint prestresses the body (displacement 20x too large, stress 2x).
 """

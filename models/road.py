@@ -195,7 +195,7 @@ class StationRoad:
 
     Evaluated inside Exudyn user functions, so it is plain float arithmetic on a uniform time
     grid (linear interpolation), and it reads 0 while :attr:`gate` is closed (the static solve:
-    Exudyn runs time-dependent user functions at t = 1 s there, see exudyn-notes).
+    Exudyn runs time-dependent user functions at t = 1 s there, see docs/exudyn-notes.md).
     """
 
     def __init__(self, t0: float, dt: float, values: np.ndarray, gate: "RoadGate"):

@@ -1,6 +1,6 @@
 """Static equilibrium under gravity, then the event: the one way every vehicle model is solved.
 
-Exudyn facts this relies on (shared/exudyn-notes.md): sensors store every 10 ms unless told
+Exudyn facts this relies on (docs/exudyn-notes.md): sensors store every 10 ms unless told
 otherwise, so the write period is set to the solver step; ``SolveStatic`` needs
 ``updateInitialValues=True`` or the dynamic run restarts from the undeformed state; and
 time-dependent user functions run during the static solve (at t = 1 s), so the road is gated shut

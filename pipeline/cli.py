@@ -1,6 +1,6 @@
 """``durability <stage> [options]``: exit 0 on success, 2 on bad input, 1 on internal failure.
 
-Errors are one line on stderr with no traceback unless ``--debug`` (design note, CLI).
+Errors are one line on stderr with no traceback unless ``--debug`` (docs/design.md, CLI).
 """
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ study 1 (the saloon's QVM and FVM, the paper's figures); then
 mesh -> reduce -> simulate {models} x {the mission's events} for the vehicle with the flexible
 arm -> stress -> rainflow (per simulation) -> fatigue over the mission (per model) -> report.
 The run file names the vehicle, the models, the part's mesh, the mission (whose events are the
-events of the run) and each stage's options. Artifact names follow the design note's data flow:
+events of the run) and each stage's options. Artifact names follow the data flow of docs/design.md:
 ``build/mesh/<part>.npz``, ``build/flex/<part>.npz``, ``build/sim/<vehicle>-<model>-<event>.npz``,
 ``build/stress/...``, ``build/cycles/...``, ``build/damage/<vehicle>-<model>.npz`` (with its
 ``.vtu`` and ``.summary.json``), ``build/damage/summary.json`` and ``build/report/index.html``.

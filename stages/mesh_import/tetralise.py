@@ -3,7 +3,7 @@
 gmsh rebuilds a geometry from the triangles (``classifySurfaces`` splits the surface at sharp
 edges into patches it can reparametrise, ``createGeometry`` makes them CAD-like surfaces), then
 meshes the enclosed volume afresh: the STL's own triangles, often slivers, are not kept. One
-thread makes the result deterministic (meshing-notes.md).
+thread makes the result deterministic (docs/meshing-notes.md).
 """
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 A suspension part spans well under 20 m, and the same part in millimetres spans more than 20
 units, so a bounding box over 20 units without ``--units`` is taken as a sign of millimetres
-and refused rather than guessed (design note: "a mesh in mm is converted on import, and says so").
+and refused rather than guessed (docs/design.md: "a mesh in mm is converted on import, and says so").
 """
 from __future__ import annotations
 

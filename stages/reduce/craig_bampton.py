@@ -53,7 +53,7 @@ def interface_weights(nodes: np.ndarray, surface_triangles: np.ndarray,
     The surface triangles whose nodes all lie in the set form the interface's surface. A 6-node
     triangle is split into its four linear sub-triangles, so corner AND mid-edge nodes get area:
     Exudyn's ``GetNodeWeightsFromSurfaceAreas`` uses the corner triangle only and leaves Tet10
-    mid-edge nodes with weight 0, which moves the weighted centre (meshing-notes). A set that
+    mid-edge nodes with weight 0, which moves the weighted centre (docs/meshing-notes.md). A set that
     covers no whole triangle (a line or a point cloud) gets equal weights.
     """
     node_set = np.asarray(node_set)

@@ -3,11 +3,11 @@
 Craig-Bampton needs K_ii^-1 twice: inside the shift-invert eigen solution (sigma = 0) and for the
 static constraint modes. Exudyn's ``ComputeHurtyCraigBamptonModes`` factorises K_ii twice with
 scipy's SuperLU (COLAMD ordering, unsymmetric pivoting), which is the wall on large meshes
-(exudyn-notes: 124 s at 74k DoF). Here K_ii is factorised once:
+(docs/exudyn-notes.md: 124 s at 74k DoF). Here K_ii is factorised once:
 
 * ``pardiso``: Intel MKL PARDISO through pypardiso, real symmetric positive definite (mtype 2,
   a supernodal Cholesky with METIS nested-dissection ordering), given the upper triangle;
-  meshing-notes measured 10x over SuperLU on a static solve at 110k DoF.
+  docs/meshing-notes.md measured 10x over SuperLU on a static solve at 110k DoF.
 * ``superlu``: scipy's SuperLU, the same factorisation Exudyn uses; the fallback where pypardiso
   (a dependency on x86_64 only) is not installed.
 """

@@ -15,7 +15,7 @@ from stages.simulate.registry import SIMULATORS, Simulator, simulator  # noqa: F
 
 
 def simulate(vehicle: Params, model: str, event: Event, **options: object) -> dict[str, np.ndarray]:
-    """Channels of ``model`` of ``vehicle`` driven over ``event`` (keys: design note contract).
+    """Channels of ``model`` of ``vehicle`` driven over ``event`` (keys: docs/design.md, simulation channels).
 
     Common options: ``station`` (where the event is applied, or ``"all"``; default the vehicle
     file's ``event_station``), ``duration`` and ``step`` (s; defaults from the event and the

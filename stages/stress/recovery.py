@@ -2,7 +2,7 @@
 
 sigma(node, t) = sum_j X[node, :, j] q_j(t) (Pa): the stress modes X (n_nodes, 6, n_modes; Pa per
 unit modal coordinate, body frame) times the modal coordinates q (n_t, n_modes) of the
-simulation (exudyn-notes, "Stress from modes": only the modal coordinates enter). The product is
+simulation (docs/exudyn-notes.md, "Stress from modes": only the modal coordinates enter). The product is
 done block by block, a block of nodes times a block of time, so the memory is bounded by the
 block size whatever the mesh and the length of the run (never n_nodes x n_t x 6 at once); each
 block is reduced at once to the equivalent stress and its turning points (compiled); blocks of
