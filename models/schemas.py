@@ -38,6 +38,23 @@ PROFILE_KINDS: dict[str, dict] = {
         "track_spacing": "Q:m",
         "seed": "Q:1",
     },
+    # measured roads (models/road_opencrg.py, models/road_rpc3.py)
+    "opencrg": {
+        "file": "str",
+        "left_offset": "Q:m",
+        "right_offset": "Q:m",
+        "start": "Q:m",
+        "position": "Q:m",
+        "length": "Q:m",
+        "spacing": "Q:m",
+    },
+    "rpc3": {
+        "file": "str",
+        "channel": "str",
+        "left_channel": "str",
+        "right_channel": "str",
+        "position": "Q:m",
+    },
     "pave": {
         **_GRID,
         "course_min": "Q:m",
@@ -51,8 +68,13 @@ PROFILE_KINDS: dict[str, dict] = {
         "seed": "Q:1",
     },
     # models/road_rpc3.py
-    "rpc3": {"file": "str", "channel": "str", "left_channel": "str", "right_channel": "str",
-             "position": "Q:m"},
+    "rpc3": {
+        "file": "str",
+        "channel": "str",
+        "left_channel": "str",
+        "right_channel": "str",
+        "position": "Q:m",
+    },
     # models/road_opencrg.py
     "opencrg": {
         "file": "str",
@@ -116,8 +138,12 @@ RUN = {
     # a user's arm (pipeline/plan.py, stages/place.py): the parts file of its mesh step (its
     # interface selectors), and how its interfaces map onto the lower-arm hardpoints
     "parts_file": "str",
-    "arm_placement": {"interfaces": {"*": "str"}, "transform": "str:none|best-fit",
-                      "tolerance": "Q:m", "overlay": "bool"},
+    "arm_placement": {
+        "interfaces": {"*": "str"},
+        "transform": "str:none|best-fit",
+        "tolerance": "Q:m",
+        "overlay": "bool",
+    },
     **{stage: {"options": {"*": "scalar"}} for stage in RUN_STAGES},
 }
 
@@ -248,6 +274,7 @@ LOWER_ARM_GEOMETRY = {
     "damper_mount": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
     "bumpstop_pad": {"diameter": "Q:m"},
     "mesh": {"size": "Q:m"},
+    "refinement": {"spots": "Q:m:n,3", "radius": "Q:m", "grow": "Q:m", "size_ratio": "Q:1"},
 }
 _RIGID = {"stl_size": "Q:m", "mass": "Q:kg"}
 RIGID_PARTS_GEOMETRY = {
