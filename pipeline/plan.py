@@ -271,6 +271,29 @@ def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
     return steps
 
 
+def shipped_arm_steps(a: Artifacts, corner: tuple[Path, ...], corner_args: tuple[str, ...]
+                      ) -> tuple[list[Step], tuple[Path, ...], tuple[str, ...]]:
+    """Mesh and reduce of the shipped arm (``models/mpv.toml [arm]``) for study 2, which
+    reproduces the paper with the paper's arm whatever arm the run puts in the corner; returns
+    the steps and study 2's corner inputs and arguments."""
+    arm = Params.load(PACKAGE_DATA / "mpv.toml").section("arm")
+    msh = PROJECT_ROOT / arm.text("mesh")
+    mesh, flex = a.build / "mesh" / "lower_arm.npz", a.build / "flex" / "lower_arm.npz"
+    steps = [
+        Step("mesh lower_arm (study 2)", "mesh",
+             ("--input", display_path(msh), "--units", "m", "--part", "lower_arm",
+              "--parts", display_path(PARTS_FILE), "--out", display_path(mesh)),
+             (msh, PARTS_FILE), (mesh,), "study2"),
+        Step("reduce lower_arm (study 2)", "reduce",
+             ("--mesh", display_path(mesh), "--material", arm.text("material"),
+              "--modes", str(int(arm.quantity("modes", "1", positive=True))),
+              "--out", display_path(flex)),
+             (mesh, PACKAGE_DATA / "mpv.toml", PACKAGE_DATA / "materials.toml"), (flex,), "study2"),
+    ]
+    return (steps, (corner[0], flex, *corner[2:]),
+            ("--flex", display_path(flex), *corner_args[2:]))
+
+
 def _vehicle_arg(run: RunConfig, a: Artifacts) -> str:
     """The vehicle by name when its file is the shipped one, else the file's path (the placed
     arm's overlay when the run writes one)."""
@@ -368,7 +391,11 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
                  *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
                 (run.event_file(e), *corner), (a.sim(m, e),), "simulate"))
     if full:
-        steps += study2_steps(run, a, corner, corner_args)
+        corner2, args2 = corner, corner_args
+        if run.placement:   # a user's arm: the paper's study 2 keeps the paper's (shipped) arm
+            arm_steps, corner2, args2 = shipped_arm_steps(a, corner, corner_args)
+            steps += arm_steps
+        steps += study2_steps(run, a, corner2, args2)
     for m in run.models:
         for e in run.events:
             steps.append(Step(
