@@ -800,6 +800,34 @@ ROWS = [
         ["--step", "positive"],
     ),
     (
+        "simulate-corner-without-flex",  # no hidden build: the corner's artifacts are named
+        {},
+        ["simulate", "--vehicle", "mpv", "--model", "qvm", "--event", "kerb", "--out", "{o}/s.npz"],
+        2,
+        ["--flex", "flex artifact"],
+    ),
+    (
+        "simulate-corner-rigid-part-missing",
+        {},
+        [
+            "simulate",
+            "--vehicle",
+            "mpv",
+            "--model",
+            "qvm",
+            "--event",
+            "kerb",
+            "--flex",
+            "{w}/flex.npz",
+            "--rigid",
+            "hub={w}/x.npz",
+            "--out",
+            "{o}/s.npz",
+        ],
+        2,
+        ["--rigid", "none for upper_arm, tie_rod"],
+    ),
+    (
         "simulate-flex-without-arm-interfaces",
         {},
         [
