@@ -30,9 +30,10 @@ def cycle_damage(cycle_range: np.ndarray, cycle_mean: np.ndarray, count: np.ndar
 
 
 # Cycle entries per chunk of the Miner sum: the chunk's temporaries (a dozen arrays of it) stay
-# in the core's cache instead of paging in arrays of the whole run's cycles (35 M entries
-# = 280 MB each); chunks end at channel boundaries.
-CHUNK_CYCLES = 1 << 15
+# in the core's cache (16 k entries: 128 KiB an array) instead of paging in arrays of the whole
+# run's cycles (35 M entries = 280 MB each): 33 against 57 ns an entry on one thread; chunks
+# end at channel boundaries.
+CHUNK_CYCLES = 1 << 14
 
 
 @numba.njit(cache=True, nogil=True)
@@ -92,4 +93,3 @@ def life(damage: np.ndarray) -> np.ndarray:
     damage = np.asarray(damage, dtype=float)
     with np.errstate(divide="ignore"):
         return np.where(damage > 0.0, 1.0 / damage, np.inf)
-
