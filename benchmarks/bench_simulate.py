@@ -49,7 +49,7 @@ def main() -> None:
     kerb = Event.load("kerb")
     simulate(v, "fvm", kerb)                                   # warm-up (imports, numba cache)
     for model in ("qvm", "fvm"):
-        t_exu = best(lambda: simulate(v, model, kerb), REPEAT)
+        t_exu = best(lambda model=model: simulate(v, model, kerb), REPEAT)
         print(f"{model}: Exudyn {t_exu / kerb.duration * 1e3:.1f} ms per simulated s")
     ch = simulate(v, "fvm", kerb)
     u = np.stack([ch[f"{c}.road_z"] for c in STATIONS], axis=1)

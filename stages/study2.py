@@ -77,8 +77,8 @@ def measures(runs: Mapping[tuple[str, str, str], Channels]) -> dict:
     out: dict = {}
     for (arm, model, event), ch in runs.items():
         out.setdefault(event, {}).setdefault(arm, {})[model] = run_measures(ch)
-    for event, by_arm in out.items():
-        for arm, m in by_arm.items():
+    for by_arm in out.values():
+        for m in by_arm.values():
             if "qvm" in m and "fvm" in m:
                 q, f = m["qvm"], m["fvm"]
                 m["fvm_over_qvm"] = {

@@ -12,14 +12,19 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
+from fe_meshes import beam_mesh_artifact
 
-from fe_meshes import beam_mesh_artifact, nodes_where
 from models.flexible_body import fem_from_arrays, interface_centres
 from pipeline.artifacts import read_npz
 from stages.reduce import reduce_body
 from stages.reduce.assembly import Material
-from stages.reduce.craig_bampton import (hcb_modes, hcb_modes_exudyn, interface_weights,
-                                         make_interface, rigid_mapping)
+from stages.reduce.craig_bampton import (
+    hcb_modes,
+    hcb_modes_exudyn,
+    interface_weights,
+    make_interface,
+    rigid_mapping,
+)
 from stages.reduce.factor import pardiso_available
 from stages.reduce.stress_modes import stress_modes
 
@@ -133,8 +138,13 @@ def test_exudyn_ffrf_body_from_arrays_static_load_and_stress_sensor(flex10):
     centres; frame held at the root, a force on the tip marker: Exudyn's static solution and its
     StressLocal sensor equal the full FE solve (1e-6)."""
     import exudyn as exu
-    from exudyn.itemInterface import (LoadForceVector, MarkerBodyRigid, ObjectGround,
-                                      ObjectJointGeneric, SensorSuperElement)
+    from exudyn.itemInterface import (
+        LoadForceVector,
+        MarkerBodyRigid,
+        ObjectGround,
+        ObjectJointGeneric,
+        SensorSuperElement,
+    )
 
     from models.flexible_body import add_interface_markers, ffrf_interface_from_arrays
 

@@ -76,7 +76,10 @@ def test_isotropic_coherence_against_its_integral(w):
     2-D spectrum falls as k^-(w+1): int S cos(ky B) dky / int S dky (quad), to 1e-6."""
     for n in (0.01, 0.05, 0.1, 0.3, 1.0):
         k = 2 * math.pi * n
-        f = lambda ky: (k * k + ky * ky) ** (-(w + 1) / 2)
+
+        def f(ky, k=k):
+            return (k * k + ky * ky) ** (-(w + 1) / 2)
+
         num = integrate.quad(f, 0, np.inf, weight="cos", wvar=SPACING)[0]
         den = integrate.quad(f, 0, np.inf)[0]
         assert isotropic_coherence(np.array([n]), SPACING, w)[0] == pytest.approx(num / den,
