@@ -170,6 +170,9 @@ def world(tmp_path_factory) -> Path:
     (w / "nastran.msh").write_text("$ a Nastran deck\nBEGIN BULK\nGRID,1,,0.,0.,0.\nENDDATA\n")
     (w / "garbage.vtu").write_text("<VTKFile>\n<broken\n")
     (w / "a-file").write_text("not a folder\n")
+    import meshio
+
+    meshio.write(w / "beam.vtu", meshio.Mesh(mesh["nodes"], [("tetra", mesh["elements"])]))
     (w / "folder.npz").mkdir()
     (w / "folder.csv").mkdir()
     # signals and cycle tables
@@ -1024,6 +1027,21 @@ ROWS = [
         2,
         ["swapped", "provenance of arm rigid"],
     ),
+    # -- the mesh stage refuses what reduce would fail on ----------------------------------------
+    (
+        "mesh-overlapping-selectors",
+        {
+            "parts.toml": "[beam]\ninterfaces = \"root, near\"\n"
+            "[beam.selectors.root]\nshape = \"sphere\"\n"
+            "centre = { value = [0, 20, 20], unit = \"mm\" }\nradius = { value = 40, unit = \"mm\" }\n"
+            "[beam.selectors.near]\nshape = \"sphere\"\n"
+            "centre = { value = [10, 20, 20], unit = \"mm\" }\nradius = { value = 40, unit = \"mm\" }\n"
+        },
+        ["mesh", "--input", "{w}/beam.vtu", "--units", "m", "--part", "beam", "--parts",
+         "{o}/parts.toml", "--out", "{o}/m.npz"],
+        2,
+        ["beam.vtu", "interface.root", "do not overlap", "shared with interface.near"],
+    ),
 ]
 
 
@@ -1077,3 +1095,19 @@ def test_millimetre_mesh_declared_in_metres_warns(world, tmp_path, capfd):
     )
     err = capfd.readouterr().err
     assert "implausible" in err and "millimetres (--units mm)" in err, err
+
+
+def test_metre_mesh_declared_in_millimetres_warns(world, tmp_path, capfd):
+    """1000x too small (0.2 mm across): the warning names metres; reduce names the mass."""
+    out = tmp_path / "m.npz"
+    assert main(["mesh", "--input", str(world / "beam.vtu"), "--units", "mm", "--out",
+                 str(out)]) == 0
+    err = capfd.readouterr().err
+    assert "implausible" in err and "in metres (--units m)" in err, err
+    small = {k: v for k, v in read_npz(world / "mesh.npz").items()}
+    small["nodes"] = small["nodes"] * 1e-3
+    write_npz(tmp_path / "small.npz", small, provenance("mesh", {}, {}))
+    assert main(["reduce", "--mesh", str(tmp_path / "small.npz"), "--material", "steel",
+                 "--modes", "1", "--out", str(tmp_path / "f.npz")]) == 0
+    err = capfd.readouterr().err
+    assert "kg: implausible" in err and "metres read as millimetres" in err, err
