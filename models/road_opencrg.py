@@ -14,6 +14,7 @@ wheel tracks, m, v positive to the left), ``start`` (u from the file's first cro
 ``position`` (level lead-in before the road, m), ``length`` (end of the profile, m: the road runs
 from ``position`` to ``length``), ``spacing`` (samples along x, m; default the file's u step).
 """
+
 from __future__ import annotations
 
 from functools import lru_cache
@@ -34,8 +35,12 @@ def crg_path(p: Params) -> Path:
     for path in (name, Path(p.file).parent / name, CRG_DIR / name):
         if path.is_file():
             return path
-    raise InputError(p.file, f"{p.prefix}.file", "an OpenCRG file (absolute, beside the event "
-                     f"file or in {CRG_DIR})", str(name))
+    raise InputError(
+        p.file,
+        f"{p.prefix}.file",
+        f"an OpenCRG file (absolute, beside the event file or in {CRG_DIR})",
+        str(name),
+    )
 
 
 @lru_cache(maxsize=8)
@@ -44,7 +49,7 @@ def _road(path: str, mtime: float):
 
     try:
         return pyopencrg.read(path, apply_mods=True, check=True)
-    except Exception as exc:   # CrgFormatError, CrgCheckError, OSError
+    except Exception as exc:  # CrgFormatError, CrgCheckError, OSError
         detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputError(path, None, "a readable OpenCRG file", detail) from None
 
@@ -69,22 +74,36 @@ def opencrg_profile(p: Params, seed: int) -> SampledProfile:
     right = p.quantity("right_offset", "m")
     for key, v in (("left_offset", left), ("right_offset", right)):
         if not road.v_min <= v <= road.v_max:
-            raise InputError(p.file, f"{p.prefix}.{key}", f"a v inside the road's width "
-                             f"[{road.v_min:g}, {road.v_max:g}] m", v)
+            raise InputError(
+                p.file,
+                f"{p.prefix}.{key}",
+                f"a v inside the road's width [{road.v_min:g}, {road.v_max:g}] m",
+                v,
+            )
     start = p.quantity("start", "m", nonnegative=True) if p.has("start") else 0.0
     position = p.quantity("position", "m", nonnegative=True) if p.has("position") else 0.0
     u0 = road.u_start + start
     available = road.u_end - u0
     length = p.quantity("length", "m", positive=True) if p.has("length") else position + available
     if length - position > available + 1e-9 or length <= position:
-        raise InputError(p.file, f"{p.prefix}.length", f"an end after position and at most "
-                         f"{position + available:.6g} m (the file's road from start)", length)
+        raise InputError(
+            p.file,
+            f"{p.prefix}.length",
+            f"an end after position and at most "
+            f"{position + available:.6g} m (the file's road from start)",
+            length,
+        )
     dx = p.quantity("spacing", "m", positive=True) if p.has("spacing") else float(road.u_inc)
     x = np.arange(0.0, length + 0.5 * dx, dx)
     x = x[x <= length + 1e-12]
-    u = u0 + np.clip(x - position, 0.0, None)     # the lead-in sits at the first cross section
+    u = u0 + np.clip(x - position, 0.0, None)  # the lead-in sits at the first cross section
     z = np.vstack([surface_heights(road, u, np.full_like(u, v)) for v in (left, right)])
     if not np.all(np.isfinite(z)):
-        raise InputError(p.file, f"{p.prefix}.file", "finite heights along both tracks (the "
-                         "file's NaN mode and border options leave NaN here)", "NaN")
+        raise InputError(
+            p.file,
+            f"{p.prefix}.file",
+            "finite heights along both tracks (the "
+            "file's NaN mode and border options leave NaN here)",
+            "NaN",
+        )
     return SampledProfile(x, z)

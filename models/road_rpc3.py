@@ -12,6 +12,7 @@ models have no force input at the wheel centre yet.
 ``models/data/rpc3/``), ``channel`` (name or 1-based number, both tracks) or ``left_channel`` and
 ``right_channel``, ``position`` (level lead-in before the first sample, m; default 0).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -21,7 +22,8 @@ import numpy as np
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
 from models.road_profile import SampledProfile, profile_kind
-from models.rpc3_file import channel as pick, read_rpc3
+from models.rpc3_file import channel as pick
+from models.rpc3_file import read_rpc3
 from models.units import UNITS
 
 RPC3_DIR = PACKAGE_DATA / "data" / "rpc3"
@@ -32,8 +34,12 @@ def _file(p: Params) -> Path:
     for path in (name, Path(p.file).parent / name, RPC3_DIR / name):
         if path.is_file():
             return path
-    raise InputError(p.file, f"{p.prefix}.file", "an RPC-III file (absolute, beside the event "
-                     f"file or in {RPC3_DIR})", str(name))
+    raise InputError(
+        p.file,
+        f"{p.prefix}.file",
+        f"an RPC-III file (absolute, beside the event file or in {RPC3_DIR})",
+        str(name),
+    )
 
 
 def displacement(path: Path, spec: str, p: Params, field: str) -> tuple[np.ndarray, float]:
@@ -42,9 +48,13 @@ def displacement(path: Path, spec: str, p: Params, field: str) -> tuple[np.ndarr
     c = pick(channels, spec, path)
     unit = c.unit.strip()
     if unit not in UNITS or UNITS[unit][1] != "m":
-        raise InputError(p.file, f"{p.prefix}.{field}", "a displacement channel (unit m or mm; "
-                         "force channels cannot drive the vehicle models yet)",
-                         f"{c.name} in {unit or 'no unit'}")
+        raise InputError(
+            p.file,
+            f"{p.prefix}.{field}",
+            "a displacement channel (unit m or mm; "
+            "force channels cannot drive the vehicle models yet)",
+            f"{c.name} in {unit or 'no unit'}",
+        )
     if not np.all(np.isfinite(c.values)) or len(c.values) < 2:
         raise InputError(path, c.name, "at least two finite samples")
     return c.values * UNITS[unit][0], c.dt
@@ -55,10 +65,10 @@ def rpc3_profile(p: Params, seed: int) -> SampledProfile:
     """Two tracks from displacement channels (module doc); ``seed`` is unused (measured)."""
     path = _file(p)
     if p.has("channel") == (p.has("left_channel") or p.has("right_channel")):
-        raise InputError(p.file, f"{p.prefix}.channel", "channel, or left_channel and "
-                         "right_channel")
-    fields = (("channel", "channel") if p.has("channel")
-              else ("left_channel", "right_channel"))
+        raise InputError(
+            p.file, f"{p.prefix}.channel", "channel, or left_channel and right_channel"
+        )
+    fields = ("channel", "channel") if p.has("channel") else ("left_channel", "right_channel")
     tracks = [displacement(path, p.text(f), p, f) for f in fields]
     if len({len(z) for z, _ in tracks}) != 1 or len({dt for _, dt in tracks}) != 1:
         raise InputError(path, "channels", "left and right channels of one length and step")
@@ -67,6 +77,6 @@ def rpc3_profile(p: Params, seed: int) -> SampledProfile:
     position = p.quantity("position", "m", nonnegative=True) if p.has("position") else 0.0
     z = np.vstack([t for t, _ in tracks])
     x = position + speed * tracks[0][1] * np.arange(z.shape[1])
-    if position > 0:      # level lead-in at the first sample's height
+    if position > 0:  # level lead-in at the first sample's height
         x, z = np.concatenate([[0.0], x]), np.hstack([z[:, :1], z])
     return SampledProfile(x, z)

@@ -9,6 +9,7 @@ padded; ``DATA_TYPE`` ``SHORT_INTEGER`` (int16 x ``SCALE.CHAN_n``, the default w
 absent) or ``FLOATING_POINT`` (IEEE float32). Channel n is described by ``DESC.CHAN_n`` (its
 name) and ``UNITS.CHAN_n``; ``DELTA_T`` is the sample step (s).
 """
+
 from __future__ import annotations
 
 import tempfile
@@ -29,8 +30,8 @@ FIXED_DATE = "1970-01-01T00:00:00"
 class Rpc3Channel:
     name: str
     unit: str
-    values: np.ndarray   # (n,) float64, in the channel's unit
-    dt: float            # s
+    values: np.ndarray  # (n,) float64, in the channel's unit
+    dt: float  # s
 
 
 def read_rpc3(path: str | Path) -> tuple[list[Rpc3Channel], dict[str, object]]:
@@ -43,7 +44,7 @@ def read_rpc3(path: str | Path) -> tuple[list[Rpc3Channel], dict[str, object]]:
         raise InputError(path, None, "an existing RPC-III file")
     try:
         channels, params = rpc3.read(str(path))
-    except Exception as exc:   # FileFormatError, struct/ValueError on a damaged file
+    except Exception as exc:  # FileFormatError, struct/ValueError on a damaged file
         detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputError(path, "header", "an RPC-III time-history file", detail) from None
     params = dict(params)
@@ -60,8 +61,13 @@ def read_rpc3(path: str | Path) -> tuple[list[Rpc3Channel], dict[str, object]]:
     return out, params
 
 
-def encode_rpc3(names: list[str], units: list[str], values: np.ndarray, dt: float,
-                data_type: str = "floating_point") -> bytes:
+def encode_rpc3(
+    names: list[str],
+    units: list[str],
+    values: np.ndarray,
+    dt: float,
+    data_type: str = "floating_point",
+) -> bytes:
     """The bytes of an RPC-III file of channels ``values`` (n_channels, n_samples), step dt (s).
 
     ``short_integer``: int16 with a per-channel scale of max|x| / 32752 (the format's full scale;
@@ -73,12 +79,17 @@ def encode_rpc3(names: list[str], units: list[str], values: np.ndarray, dt: floa
         raise InputError(None, "--data-type", " or ".join(DATA_TYPES), data_type)
     rpc3.rpc3.progressbar = False
     values = np.atleast_2d(np.asarray(values, dtype=np.float64))
-    channels = [rpc3.Channel(name=n, unit=u, dt=float(dt), data=v)
-                for n, u, v in zip(names, units, values)]
+    channels = [
+        rpc3.Channel(name=n, unit=u, dt=float(dt), data=v) for n, u, v in zip(names, units, values)
+    ]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "out.rsp"
-        rpc3.write(str(path), channels, datatype=int if data_type == "short_integer" else float,
-                   extra_params={"DATE": FIXED_DATE, "OPERATION": "suspension-durability export"})
+        rpc3.write(
+            str(path),
+            channels,
+            datatype=int if data_type == "short_integer" else float,
+            extra_params={"DATE": FIXED_DATE, "OPERATION": "suspension-durability export"},
+        )
         return path.read_bytes()
 
 
@@ -87,8 +98,12 @@ def channel(channels: list[Rpc3Channel], spec: str | None, path: Path) -> Rpc3Ch
     names = [c.name for c in channels]
     if spec is None:
         if len(channels) != 1:
-            raise InputError(path, "channel", "FILE.rsp:CHANNEL (a name or 1-based number) for "
-                             f"a file of {len(channels)} channels ({', '.join(names)})")
+            raise InputError(
+                path,
+                "channel",
+                "FILE.rsp:CHANNEL (a name or 1-based number) for "
+                f"a file of {len(channels)} channels ({', '.join(names)})",
+            )
         return channels[0]
     if spec in names:
         if names.count(spec) > 1:
@@ -96,5 +111,6 @@ def channel(channels: list[Rpc3Channel], spec: str | None, path: Path) -> Rpc3Ch
         return channels[names.index(spec)]
     if spec.isdigit() and 1 <= int(spec) <= len(channels):
         return channels[int(spec) - 1]
-    raise InputError(path, "channel", f"a name ({', '.join(names)}) or a number 1-"
-                     f"{len(channels)}", spec)
+    raise InputError(
+        path, "channel", f"a name ({', '.join(names)}) or a number 1-{len(channels)}", spec
+    )

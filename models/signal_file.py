@@ -6,6 +6,7 @@ column by header name or 0-based index (:mod:`models.csv_table`); ``.rsp``/``.rp
 (RPC-III): a channel by name or 1-based number (:mod:`models.rpc3_file`). Further formats
 register a reader with :func:`signal_format`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from models.errors import InputError
 class Signal:
     """One channel: ``values`` (n,) in the file's unit, ``name`` the channel it came from,
     ``dt`` the sample step in s where the file gives it (else None), ``unit`` where known."""
+
     path: Path
     name: str
     values: np.ndarray
@@ -34,10 +36,12 @@ SIGNAL_FORMATS: dict[str, Callable[[Path, str | None], Signal]] = {}
 
 def signal_format(*extensions: str):
     """Register a reader ``f(path, channel) -> Signal`` for the given extensions."""
+
     def register(f):
         for ext in extensions:
             SIGNAL_FORMATS[ext.lower()] = f
         return f
+
     return register
 
 
@@ -58,8 +62,9 @@ def read_signal(spec: str) -> Signal:
     path, channel = split_spec(spec)
     reader = SIGNAL_FORMATS.get(path.suffix.lower())
     if reader is None:
-        raise InputError(path, "extension", f"one of {', '.join(sorted(SIGNAL_FORMATS))}",
-                         path.suffix or "none")
+        raise InputError(
+            path, "extension", f"one of {', '.join(sorted(SIGNAL_FORMATS))}", path.suffix or "none"
+        )
     sig = reader(path, channel)
     if sig.values.size < 2:
         raise InputError(path, sig.name, "at least two samples", sig.values.size)
@@ -71,11 +76,15 @@ def read_signal(spec: str) -> Signal:
 @signal_format(".csv")
 def _read_csv(path: Path, channel: str | None) -> Signal:
     from models.csv_table import read_csv_table
+
     table = read_csv_table(path)
     if channel is None:
         if len(table) != 1:
-            raise InputError(path, "column", "FILE.csv:COLUMN for a file with several columns "
-                             f"({', '.join(table)})")
+            raise InputError(
+                path,
+                "column",
+                f"FILE.csv:COLUMN for a file with several columns ({', '.join(table)})",
+            )
         channel = next(iter(table))
     if channel not in table:
         raise InputError(path, "column", f"one of {', '.join(table)}", channel)
@@ -84,6 +93,8 @@ def _read_csv(path: Path, channel: str | None) -> Signal:
 
 @signal_format(".rsp", ".rpc", ".tim")
 def _read_rpc3(path: Path, channel: str | None) -> Signal:
-    from models.rpc3_file import channel as pick, read_rpc3
+    from models.rpc3_file import channel as pick
+    from models.rpc3_file import read_rpc3
+
     c = pick(read_rpc3(path)[0], channel, path)
     return Signal(path, c.name, c.values, c.dt, c.unit)

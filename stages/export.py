@@ -7,6 +7,7 @@ or of several (``arm.<interface>.force`` (t, 3) in the arm's frame -> ``.x .y .z
 simulate stage's contract, README "Channels"); a channel the rules do not know is refused rather
 than exported without a unit.
 """
+
 from __future__ import annotations
 
 import fnmatch
@@ -32,8 +33,12 @@ def channel_unit(name: str) -> str:
     for test, unit in UNIT_RULES:
         if test(name):
             return unit
-    raise InputError(None, name, "a channel of known unit (force, torque, displacement, modal "
-                     "coordinate)", "no unit rule")
+    raise InputError(
+        None,
+        name,
+        "a channel of known unit (force, torque, displacement, modal coordinate)",
+        "no unit rule",
+    )
 
 
 def flat_channels(sim: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -43,19 +48,23 @@ def flat_channels(sim: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     for key in sorted(k for k in sim if k != "time"):
         a = np.asarray(sim[key])
         if a.ndim == 0 or a.shape[0] != n or not np.issubdtype(a.dtype, np.number):
-            continue   # per-run scalars and metadata, not histories
+            continue  # per-run scalars and metadata, not histories
         if a.ndim == 1:
             out[key] = a.astype(float)
         elif a.ndim == 2:
-            labels = AXES if a.shape[1] == 3 and key.endswith("force") else [
-                str(i + 1) for i in range(a.shape[1])]
+            labels = (
+                AXES
+                if a.shape[1] == 3 and key.endswith("force")
+                else [str(i + 1) for i in range(a.shape[1])]
+            )
             for j, lab in enumerate(labels):
                 out[f"{key}.{lab}"] = a[:, j].astype(float)
     return out
 
 
-def select_channels(sim: Mapping[str, np.ndarray], patterns: str | None
-                    ) -> tuple[list[str], list[str], np.ndarray, float]:
+def select_channels(
+    sim: Mapping[str, np.ndarray], patterns: str | None
+) -> tuple[list[str], list[str], np.ndarray, float]:
     """(names, units, values (k, n), dt s) of the channels matching the comma-separated shell
     patterns (``arm.*.force.*,fr.tyre_force``; default every channel), in the artifact's order.
     The time must be uniformly sampled (RPC-III has one DELTA_T)."""
@@ -74,8 +83,13 @@ def select_channels(sim: Mapping[str, np.ndarray], patterns: str | None
         names = [n for n in channels if any(fnmatch.fnmatchcase(n, p) for p in wanted)]
         for p in wanted:
             if not any(fnmatch.fnmatchcase(n, p) for n in channels):
-                raise InputError(None, "--channels", "patterns matching channels of the "
-                                 "simulation (" + ", ".join(list(channels)[:6]) + ", ...)", p)
+                raise InputError(
+                    None,
+                    "--channels",
+                    "patterns matching channels of the "
+                    "simulation (" + ", ".join(list(channels)[:6]) + ", ...)",
+                    p,
+                )
     else:
         names = list(channels)
     if not names:
@@ -95,8 +109,9 @@ def encode_csv(names: list[str], time: np.ndarray, values: np.ndarray) -> bytes:
     return buf.getvalue().encode()
 
 
-def export(sim: Mapping[str, np.ndarray], patterns: str | None, fmt: str,
-           data_type: str = "floating_point") -> tuple[bytes, dict]:
+def export(
+    sim: Mapping[str, np.ndarray], patterns: str | None, fmt: str, data_type: str = "floating_point"
+) -> tuple[bytes, dict]:
     """The exported file's bytes and a summary (channels with units, dt, samples)."""
     names, units, values, dt = select_channels(sim, patterns)
     if fmt == "rpc3":
@@ -105,5 +120,10 @@ def export(sim: Mapping[str, np.ndarray], patterns: str | None, fmt: str,
         data = encode_csv(names, np.asarray(sim["time"], float), values)
     else:
         raise InputError(None, "--format", "rpc3 or csv", fmt)
-    return data, {"channels": dict(zip(names, units)), "dt": dt, "samples": values.shape[1],
-                  "format": fmt, "data_type": data_type if fmt == "rpc3" else None}
+    return data, {
+        "channels": dict(zip(names, units)),
+        "dt": dt,
+        "samples": values.shape[1],
+        "format": fmt,
+        "data_type": data_type if fmt == "rpc3" else None,
+    }

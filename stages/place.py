@@ -17,6 +17,7 @@ where the file has one, else the mean of its nodes) is then compared with its ha
   placed part's interface points (a new arm design moves its hardpoints); the residuals are
   reported as the hardpoint moves.
 """
+
 from __future__ import annotations
 
 import re
@@ -27,9 +28,13 @@ import numpy as np
 from models.errors import InputError
 
 # the corner's arm interfaces (models/corner_layout.py ARM_INTERFACES) -> [hardpoints.lower_arm]
-HARDPOINT_OF = {"front_bushing": "front_pivot", "rear_bushing": "rear_pivot",
-                "ball_joint": "ball_joint", "damper_mount": "damper_mount",
-                "bumpstop_pad": "bumpstop_pad"}
+HARDPOINT_OF = {
+    "front_bushing": "front_pivot",
+    "rear_bushing": "rear_pivot",
+    "ball_joint": "ball_joint",
+    "damper_mount": "damper_mount",
+    "bumpstop_pad": "bumpstop_pad",
+}
 TRANSFORMS = ("none", "best-fit")
 
 
@@ -50,9 +55,14 @@ def interface_point(mesh: Mapping[str, np.ndarray], name: str) -> np.ndarray:
     return np.asarray(mesh["nodes"], float)[np.asarray(mesh[f"interface.{name}"])].mean(axis=0)
 
 
-def place_part(mesh: Mapping[str, np.ndarray], mapping: Mapping[str, str],
-               hardpoints: Mapping[str, np.ndarray], transform: str, tolerance: float,
-               overlay: bool) -> tuple[dict[str, np.ndarray], dict]:
+def place_part(
+    mesh: Mapping[str, np.ndarray],
+    mapping: Mapping[str, str],
+    hardpoints: Mapping[str, np.ndarray],
+    transform: str,
+    tolerance: float,
+    overlay: bool,
+) -> tuple[dict[str, np.ndarray], dict]:
     """The placed mesh artifact (vehicle axes, the corner's interface names in its order) and a
     report: the transform, each interface's hardpoint, placed point and distance (m).
 
@@ -64,17 +74,28 @@ def place_part(mesh: Mapping[str, np.ndarray], mapping: Mapping[str, str],
     missing = [n for n in HARDPOINT_OF if n not in mapping]
     unknown = [n for n in mapping if n not in HARDPOINT_OF]
     if missing or unknown:
-        raise InputError(None, "arm_placement.interfaces", "one mesh interface for each of "
-                         + ", ".join(HARDPOINT_OF), f"missing {missing}" if missing
-                         else f"unknown {unknown}")
+        raise InputError(
+            None,
+            "arm_placement.interfaces",
+            "one mesh interface for each of " + ", ".join(HARDPOINT_OF),
+            f"missing {missing}" if missing else f"unknown {unknown}",
+        )
     have = [str(n) for n in np.atleast_1d(mesh["interface_names"])]
     for arm, name in mapping.items():
         if name not in have:
-            raise InputError(None, f"arm_placement.interfaces.{arm}",
-                             f"an interface of the mesh ({', '.join(have)})", name)
+            raise InputError(
+                None,
+                f"arm_placement.interfaces.{arm}",
+                f"an interface of the mesh ({', '.join(have)})",
+                name,
+            )
     if len(set(mapping.values())) != len(mapping):
-        raise InputError(None, "arm_placement.interfaces", "a different mesh interface for "
-                         "each arm interface", sorted(mapping.values()))
+        raise InputError(
+            None,
+            "arm_placement.interfaces",
+            "a different mesh interface for each arm interface",
+            sorted(mapping.values()),
+        )
     order = list(HARDPOINT_OF)
     p = np.array([interface_point(mesh, mapping[n]) for n in order])
     h = np.array([hardpoints[HARDPOINT_OF[n]] for n in order], float)
@@ -86,9 +107,13 @@ def place_part(mesh: Mapping[str, np.ndarray], mapping: Mapping[str, str],
     dist = np.linalg.norm(placed - h, axis=1)
     if not overlay and dist.max() > tolerance:
         k = int(np.argmax(dist))
-        raise InputError(None, f"interface {order[k]} ({mapping[order[k]]})",
-                         f"its point within {tolerance * 1e3:g} mm of hardpoint "
-                         f"lower_arm.{HARDPOINT_OF[order[k]]}", f"{dist[k] * 1e3:.2f} mm away")
+        raise InputError(
+            None,
+            f"interface {order[k]} ({mapping[order[k]]})",
+            f"its point within {tolerance * 1e3:g} mm of hardpoint "
+            f"lower_arm.{HARDPOINT_OF[order[k]]}",
+            f"{dist[k] * 1e3:.2f} mm away",
+        )
     out: dict[str, np.ndarray] = {}
     for k, v in mesh.items():
         if k.startswith(("interface.", "interface_point.")) or k == "interface_names":
@@ -102,14 +127,22 @@ def place_part(mesh: Mapping[str, np.ndarray], mapping: Mapping[str, str],
     out["placement.rotation"] = R
     out["placement.translation"] = t
     report = {
-        "transform": transform, "overlay": overlay, "tolerance_m": tolerance,
-        "rotation": R.tolist(), "translation_m": t.tolist(),
+        "transform": transform,
+        "overlay": overlay,
+        "tolerance_m": tolerance,
+        "rotation": R.tolist(),
+        "translation_m": t.tolist(),
         "unmapped_interfaces": [n for n in have if n not in mapping.values()],
-        "interfaces": {arm: {"mesh_interface": mapping[arm],
-                             "hardpoint": f"lower_arm.{HARDPOINT_OF[arm]}",
-                             "hardpoint_m": hp.tolist(), "placed_point_m": pt.tolist(),
-                             "distance_m": float(d)}
-                       for arm, hp, pt, d in zip(order, h, placed, dist)},
+        "interfaces": {
+            arm: {
+                "mesh_interface": mapping[arm],
+                "hardpoint": f"lower_arm.{HARDPOINT_OF[arm]}",
+                "hardpoint_m": hp.tolist(),
+                "placed_point_m": pt.tolist(),
+                "distance_m": float(d),
+            }
+            for arm, hp, pt, d in zip(order, h, placed, dist)
+        },
         "rms_residual_m": float(np.sqrt(np.mean(dist**2))),
     }
     return out, report
@@ -123,8 +156,9 @@ def overlay_text(vehicle_text: str, report: dict, mesh_name: str) -> str:
         start = next(i for i, ln in enumerate(lines) if ln.strip() == "[hardpoints.lower_arm]")
     except StopIteration:
         raise InputError(None, "hardpoints.lower_arm", "a vehicle file with that table") from None
-    end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")),
-               len(lines))
+    end = next(
+        (i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines)
+    )
     done = set()
     for arm, info in report["interfaces"].items():
         key = HARDPOINT_OF[arm]
@@ -132,14 +166,22 @@ def overlay_text(vehicle_text: str, report: dict, mesh_name: str) -> str:
         for i in range(start + 1, end):
             if pattern.match(lines[i]):
                 x = ", ".join(f"{v:.6f}" for v in info["placed_point_m"])
-                lines[i] = (f'{key} = {{ value = [{x}], unit = "m", source = "overlay: '
-                            f'interface {info["mesh_interface"]} of {mesh_name}, placed by a '
-                            f'{report["transform"]} rigid transform, moved '
-                            f'{info["distance_m"] * 1e3:.2f} mm from the vehicle\'s hardpoint" }}')
+                lines[i] = (
+                    f'{key} = {{ value = [{x}], unit = "m", source = "overlay: '
+                    f"interface {info['mesh_interface']} of {mesh_name}, placed by a "
+                    f"{report['transform']} rigid transform, moved "
+                    f"{info['distance_m'] * 1e3:.2f} mm from the vehicle's hardpoint\" }}"
+                )
                 done.add(arm)
     if len(done) != len(report["interfaces"]):
-        raise InputError(None, "hardpoints.lower_arm", "every lower-arm hardpoint",
-                         sorted(set(report["interfaces"]) - done))
-    head = ("# Vehicle overlay written by `durability place`: the lower-arm hardpoints are the "
-            "placed part's\n# interface points; everything else is the vehicle file's.\n")
+        raise InputError(
+            None,
+            "hardpoints.lower_arm",
+            "every lower-arm hardpoint",
+            sorted(set(report["interfaces"]) - done),
+        )
+    head = (
+        "# Vehicle overlay written by `durability place`: the lower-arm hardpoints are the "
+        "placed part's\n# interface points; everything else is the vehicle file's.\n"
+    )
     return head + "\n".join(lines) + "\n"

@@ -6,6 +6,7 @@ References: the LCA's facts measured from the deck (volume, RBE2 independent gri
 README), the coordinate transforms written out by hand from the MSC Nastran Quick Reference
 Guide (CORD2R/C/S: A origin, B on the z axis, C in the xz plane), Euler-free closed forms.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -21,9 +22,15 @@ from tests.fe_meshes import box_tet4, box_tet10
 ROOT = Path(__file__).resolve().parent.parent
 LCA = ROOT / "models" / "data" / "nastran" / "lca.nas.gz"
 # the RBE2 independent grids of the LCA, basic system, m (models/data/README.md)
-LCA_POINTS = np.array([[-0.05812, 0.03883, 0.07982], [0.00603, -0.07978, 0.08261],
-                       [-0.00002, -0.16000, 0.08700], [0.17168, 0.03883, 0.07982]])
-ALUMINIUM = {"E": 70e9, "nu": 0.289999992, "rho": 2700.0}   # the deck's MAT1 21
+LCA_POINTS = np.array(
+    [
+        [-0.05812, 0.03883, 0.07982],
+        [0.00603, -0.07978, 0.08261],
+        [-0.00002, -0.16000, 0.08700],
+        [0.17168, 0.03883, 0.07982],
+    ]
+)
+ALUMINIUM = {"E": 70e9, "nu": 0.289999992, "rho": 2700.0}  # the deck's MAT1 21
 
 
 def run(*argv) -> int:
@@ -32,6 +39,7 @@ def run(*argv) -> int:
 
 # ---------------------------------------------------------------------------------------------
 # the shared LCA
+
 
 @pytest.fixture(scope="module")
 def lca(tmp_path_factory):
@@ -55,7 +63,7 @@ def test_lca_volume_interfaces_material(lca):
     # every spider's dependent grids lie on the part near their independent grid (bore radius)
     for n, p in zip(names, points):
         d = np.linalg.norm(art["nodes"][art[f"interface.{n}"]] - p, axis=1)
-        assert d.max() < 0.025          # bores of 21 mm radius at most
+        assert d.max() < 0.025  # bores of 21 mm radius at most
 
 
 def test_lca_reduces_in_its_own_aluminium(lca, tmp_path):
@@ -67,11 +75,12 @@ def test_lca_reduces_in_its_own_aluminium(lca, tmp_path):
     assert float(f["mass"]) == pytest.approx(2700.0 * 1.99965e-4, rel=1e-5)
     assert float(f["material.E"]) == 70e9 and float(f["material.rho"]) == 2700.0
     assert int(f["n_static_modes"]) == 18 and np.all(np.diff(f["fixed_interface_hz"]) >= 0)
-    assert f["fixed_interface_hz"][0] > 100.0     # a stiff forged arm held at four bores
+    assert f["fixed_interface_hz"][0] > 100.0  # a stiff forged arm held at four bores
 
 
 # ---------------------------------------------------------------------------------------------
 # one small part, three field formats
+
 
 def cord2r(origin, z_axis, xz):
     """Rotation (columns = local unit axes in basic) of a CORD2R from its three points."""
@@ -95,7 +104,7 @@ def _num(x: float) -> str:
 
 def _small(name: str, fields: list[str]) -> str:
     """Small field: 8-character fields, 8 per line, '+' continuation markers."""
-    rows = [fields[:8]] + [fields[8 + 8 * k:16 + 8 * k] for k in range((len(fields) - 1) // 8)]
+    rows = [fields[:8]] + [fields[8 + 8 * k : 16 + 8 * k] for k in range((len(fields) - 1) // 8)]
     lines = []
     for k, row in enumerate(rows):
         head = f"{name:<8}" if k == 0 else f"+C{k:<6}"
@@ -106,7 +115,7 @@ def _small(name: str, fields: list[str]) -> str:
 
 def _large(name: str, fields: list[str]) -> str:
     """Large field: 'NAME*', 16-character fields, 4 per line, '*' continuations."""
-    rows = [fields[k:k + 4] for k in range(0, len(fields), 4)] or [[]]
+    rows = [fields[k : k + 4] for k in range(0, len(fields), 4)] or [[]]
     lines = []
     for k, row in enumerate(rows):
         head = f"{name + '*':<8}" if k == 0 else f"{'*':<8}"
@@ -116,20 +125,26 @@ def _large(name: str, fields: list[str]) -> str:
 
 def _free(name: str, fields: list[str]) -> str:
     """Free field: commas, a continuation line starting with a comma after 8 fields."""
-    rows = [fields[:8]] + [fields[8 + 8 * k:16 + 8 * k] for k in range((len(fields) - 1) // 8)]
+    rows = [fields[:8]] + [fields[8 + 8 * k : 16 + 8 * k] for k in range((len(fields) - 1) // 8)]
     return "\n".join((name if k == 0 else "") + "," + ",".join(row) for k, row in enumerate(rows))
 
 
 WRITERS = {"small": _small, "large": _large, "free": _free}
 
 
-def part_deck(kind: str, style: str, tet10: bool = False, case_control: bool = False,
-              solid_extra: str = "", rbe3_comment: str = "") -> tuple[str, dict]:
+def part_deck(
+    kind: str,
+    style: str,
+    tet10: bool = False,
+    case_control: bool = False,
+    solid_extra: str = "",
+    rbe3_comment: str = "",
+) -> tuple[str, dict]:
     """A 0.3 x 0.2 x 0.1 m box, its grids in a rotated, shifted CORD2R 5; an RBE2 spider on the
     face x = 0 (independent grid at the face centre), an RBE3 on the face x = 0.3; MAT1 steel."""
     nodes, elements = (box_tet10 if tet10 else box_tet4)(0.3, 0.2, 0.1, 3, 2, 2)
     write = WRITERS[style]
-    local = np.array([[float(_num(v)) for v in p] for p in nodes])   # as written
+    local = np.array([[float(_num(v)) for v in p] for p in nodes])  # as written
     cards = [write("CORD2R", ["5", "0"] + [_num(v) for v in np.concatenate([ORIGIN, ZPT, XZPT])])]
     for i, p in enumerate(local):
         cards.append(write("GRID", [str(i + 1), "5"] + [_num(v) for v in p]))
@@ -142,19 +157,28 @@ def part_deck(kind: str, style: str, tet10: bool = False, case_control: bool = F
     root = np.flatnonzero(np.abs(nodes[:, 0]) < 1e-9)
     tip = np.flatnonzero(np.abs(nodes[:, 0] - 0.3) < 1e-9)
     cards.append(write("RBE2", ["9001", str(n + 1), "123456"] + [str(g + 1) for g in root]))
-    rbe3 = write("RBE3", ["9002", "", str(n + 2), "123456", "1.0", "123"]
-                 + [str(g + 1) for g in tip])
+    rbe3 = write(
+        "RBE3", ["9002", "", str(n + 2), "123456", "1.0", "123"] + [str(g + 1) for g in tip]
+    )
     cards.append((rbe3_comment + "\n" if rbe3_comment else "") + rbe3)
     cards.append(write("PSOLID", ["1", "7"]))
     cards.append(write("MAT1", ["7", "2.1+11", "", "0.3", "7850."]))
     if solid_extra:
         cards.append(solid_extra)
-    head = "SOL 103\nCEND\nTITLE = box\nBEGIN BULK\n" if case_control else (
-        "$ a bulk-only deck\nBEGIN BULK\n" if style == "large" else "")
+    head = (
+        "SOL 103\nCEND\nTITLE = box\nBEGIN BULK\n"
+        if case_control
+        else ("$ a bulk-only deck\nBEGIN BULK\n" if style == "large" else "")
+    )
     text = head + "\n".join(cards) + "\nENDDATA\n"
     basic = ORIGIN + local @ R5.T
-    return text, {"basic": basic, "root": root, "tip": tip, "elements": elements,
-                  "points": {k: ORIGIN + R5 @ c for k, c in centres.items()}}
+    return text, {
+        "basic": basic,
+        "root": root,
+        "tip": tip,
+        "elements": elements,
+        "points": {k: ORIGIN + R5 @ c for k, c in centres.items()},
+    }
 
 
 def artifact(path: Path) -> dict[str, np.ndarray]:
@@ -183,7 +207,7 @@ def test_small_large_free_field_identical_artifacts(tmp_path, tet10):
     np.testing.assert_array_equal(a["interface.rbe3_9002"], ref["tip"])
     np.testing.assert_allclose(a["interface_point.rbe2_9001"], ref["points"]["root"], atol=1e-12)
     np.testing.assert_allclose(a["interface_point.rbe3_9002"], ref["points"]["tip"], atol=1e-12)
-    assert float(a["volume"]) == pytest.approx(0.3 * 0.2 * 0.1, rel=1e-3)   # 5-digit grids
+    assert float(a["volume"]) == pytest.approx(0.3 * 0.2 * 0.1, rel=1e-3)  # 5-digit grids
     assert float(a["material.E"]) == 2.1e11 and float(a["material.nu"]) == 0.3
     assert float(a["material.rho"]) == 7850.0
 
@@ -218,13 +242,16 @@ def test_comment_names_the_interface(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # coordinate systems against the hand transform
 
+
 @pytest.mark.parametrize("system", ["CORD2R", "CORD2C", "CORD2S"])
 def test_grid_in_rotated_shifted_system_lands_where_the_hand_transform_puts_it(tmp_path, system):
     from stages.mesh_import.nastran_bdf import load_model
 
-    local = {"CORD2R": [[0.12, 0.03, 0.05], [0.3, -0.07, 0.2], [0.07, 0.14, 0.01]],
-             "CORD2C": [[0.12, 30.0, 0.05], [0.3, -75.0, 0.2], [0.07, 140.0, 0.01]],   # R, th, z
-             "CORD2S": [[0.12, 30.0, 20.0], [0.3, 95.0, -75.0], [0.07, 140.0, 200.0]]}[system]
+    local = {
+        "CORD2R": [[0.12, 0.03, 0.05], [0.3, -0.07, 0.2], [0.07, 0.14, 0.01]],
+        "CORD2C": [[0.12, 30.0, 0.05], [0.3, -75.0, 0.2], [0.07, 140.0, 0.01]],  # R, th, z
+        "CORD2S": [[0.12, 30.0, 20.0], [0.3, 95.0, -75.0], [0.07, 140.0, 200.0]],
+    }[system]
     local = np.array(local)
     lines = [_free(system, ["5", "0"] + [repr(v) for v in np.concatenate([ORIGIN, ZPT, XZPT])])]
     # and a CORD2R 6 defined in system 5 (RID = 5): chains resolve too
@@ -241,15 +268,16 @@ def test_grid_in_rotated_shifted_system_lands_where_the_hand_transform_puts_it(t
     r, t = local[:, 0], np.radians(local[:, 1])
     if system == "CORD2R":
         rect = local
-    elif system == "CORD2C":      # (R, theta deg, z)
+    elif system == "CORD2C":  # (R, theta deg, z)
         rect = np.column_stack([r * np.cos(t), r * np.sin(t), local[:, 2]])
-    else:                         # (R, theta deg, phi deg): theta from the z axis
+    else:  # (R, theta deg, phi deg): theta from the z axis
         ph = np.radians(local[:, 2])
-        rect = np.column_stack([r * np.sin(t) * np.cos(ph), r * np.sin(t) * np.sin(ph),
-                                r * np.cos(t)])
+        rect = np.column_stack(
+            [r * np.sin(t) * np.cos(ph), r * np.sin(t) * np.sin(ph), r * np.cos(t)]
+        )
     expected = ORIGIN + rect @ R5.T
     np.testing.assert_allclose(xyz[:3], expected, atol=1e-12)
-    if system == "CORD2R":        # a chain: system 6's points are given in system 5's frame
+    if system == "CORD2R":  # a chain: system 6's points are given in system 5's frame
         r6 = cord2r(o6, z6, x6)
         in5 = o6 + r6 @ np.array([0.2, 0.1, 0.3])
         np.testing.assert_allclose(xyz[3], ORIGIN + R5 @ in5, atol=1e-12)
@@ -258,9 +286,14 @@ def test_grid_in_rotated_shifted_system_lands_where_the_hand_transform_puts_it(t
 # ---------------------------------------------------------------------------------------------
 # refusals and warnings
 
+
 def test_other_solid_card_exit_2_naming_card_and_count(tmp_path, capsys):
-    text, _ = part_deck("box", "free", solid_extra="CHEXA,1001,1,1,2,3,4,5,6\n,7,8\n"
-                        "CPENTA,1002,1,1,2,3,4,5,6\nCPENTA,1003,1,1,2,3,4,5,6")
+    text, _ = part_deck(
+        "box",
+        "free",
+        solid_extra="CHEXA,1001,1,1,2,3,4,5,6\n,7,8\n"
+        "CPENTA,1002,1,1,2,3,4,5,6\nCPENTA,1003,1,1,2,3,4,5,6",
+    )
     path = tmp_path / "hex.bdf"
     path.write_text(text)
     out = tmp_path / "o" / "m.npz"
@@ -297,7 +330,9 @@ def test_tet10_inverted_only_at_a_node_warns_with_the_count(tmp_path, capsys):
         for sign in (1, -1):
             for frac in np.linspace(0.05, 0.3, 26):
                 pts = base.points.copy()
-                pts[e[4]] += np.linalg.norm(b - a) * (-frac * t + 0.1 * sign * s / np.linalg.norm(s))
+                pts[e[4]] += np.linalg.norm(b - a) * (
+                    -frac * t + 0.1 * sign * s / np.linalg.norm(s)
+                )
                 node = quality.tet10_jacobians_at_nodes(pts, base.elements).min()
                 gauss = quality.tet10_jacobians_at_integration_points(pts, base.elements).min()
                 if node < 0 < gauss and quality.midnode_order_ok(pts, base.elements).all():
@@ -328,8 +363,13 @@ def test_reduce_without_material_and_none_in_mesh_exit_2(tmp_path, capsys):
 # ---------------------------------------------------------------------------------------------
 # the user's arm in the corner (stages/place.py, durability place)
 
-LCA_MAP = {"front_bushing": "rbe2_44212", "rear_bushing": "rbe2_44209",
-           "ball_joint": "rbe2_44211", "damper_mount": "rbe2_44210", "bumpstop_pad": "rbe2_44210"}
+LCA_MAP = {
+    "front_bushing": "rbe2_44212",
+    "rear_bushing": "rbe2_44209",
+    "ball_joint": "rbe2_44211",
+    "damper_mount": "rbe2_44210",
+    "bumpstop_pad": "rbe2_44210",
+}
 
 
 def test_best_fit_rigid_recovers_a_known_motion():
@@ -365,13 +405,15 @@ def _place_args(mesh, out, *extra, vehicle="mpv"):
 def lca_with_pad(tmp_path_factory):
     out = tmp_path_factory.mktemp("pad") / "lca.npz"
     parts = ROOT / "models" / "data" / "nastran" / "lca_parts.toml"
-    assert run("mesh", "--input", LCA, "--part", "openfedem_lca", "--parts", parts,
-               "--out", out) == 0
+    assert (
+        run("mesh", "--input", LCA, "--part", "openfedem_lca", "--parts", parts, "--out", out) == 0
+    )
     return out
 
 
-def test_lca_refused_in_the_mpv_corner_naming_interface_and_distance(lca_with_pad, tmp_path,
-                                                                    capsys):
+def test_lca_refused_in_the_mpv_corner_naming_interface_and_distance(
+    lca_with_pad, tmp_path, capsys
+):
     out = tmp_path / "placed.npz"
     assert run(*_place_args(lca_with_pad, out, "--transform", "best-fit")) == 2
     err = capsys.readouterr().err.strip()
@@ -387,8 +429,9 @@ def test_lca_overlay_moves_the_hardpoints_onto_its_points(lca_with_pad, tmp_path
     from models.schemas import VEHICLE
 
     out, overlay = tmp_path / "placed.npz", tmp_path / "vehicle.toml"
-    assert run(*_place_args(lca_with_pad, out, "--transform", "best-fit",
-                            "--overlay", overlay)) == 0
+    assert (
+        run(*_place_args(lca_with_pad, out, "--transform", "best-fit", "--overlay", overlay)) == 0
+    )
     placed, original = read_npz(out), read_npz(lca_with_pad)
     report = json.loads(out.with_suffix(".placement.json").read_text())["placement"]
     R, t = placed["placement.rotation"], placed["placement.translation"]
@@ -399,15 +442,20 @@ def test_lca_overlay_moves_the_hardpoints_onto_its_points(lca_with_pad, tmp_path
     vehicle = Params.load(overlay, VEHICLE)
     mpv = Params.load(ROOT / "models" / "mpv.toml")
     from stages.place import HARDPOINT_OF
+
     for arm, hp in HARDPOINT_OF.items():
         moved = np.asarray(vehicle.quantity(f"hardpoints.lower_arm.{hp}", "m"))
         np.testing.assert_allclose(moved, placed[f"interface_point.{arm}"], atol=1e-6)
-        d = np.linalg.norm(placed[f"interface_point.{arm}"]
-                           - np.asarray(mpv.quantity(f"hardpoints.lower_arm.{hp}", "m")))
+        d = np.linalg.norm(
+            placed[f"interface_point.{arm}"]
+            - np.asarray(mpv.quantity(f"hardpoints.lower_arm.{hp}", "m"))
+        )
         assert report["interfaces"][arm]["distance_m"] == pytest.approx(d, abs=1e-12)
     # the rest of the vehicle is the vehicle's
-    np.testing.assert_array_equal(vehicle.quantity("hardpoints.hub.wheel_centre", "m"),
-                                  mpv.quantity("hardpoints.hub.wheel_centre", "m"))
+    np.testing.assert_array_equal(
+        vehicle.quantity("hardpoints.hub.wheel_centre", "m"),
+        mpv.quantity("hardpoints.hub.wheel_centre", "m"),
+    )
 
 
 def test_arm_in_vehicle_axes_passes_the_tolerance(lca_with_pad, tmp_path):
@@ -422,11 +470,17 @@ def test_arm_in_vehicle_axes_passes_the_tolerance(lca_with_pad, tmp_path):
     t = np.array([0.1, -0.45, 0.12])
     text = (ROOT / "models" / "mpv.toml").read_text()
     import re
+
     for arm, hp in HARDPOINT_OF.items():
         name = {**LCA_MAP, "bumpstop_pad": "bumpstop_pad"}[arm]
         p = R @ interface_point(mesh, name) + t
-        text = re.sub(rf"^{hp} = {{ value = \[[^\]]*\]", f"{hp} = {{ value = [{p[0]!r}, {p[1]!r}, "
-                      f"{p[2]!r}]", text, count=1, flags=re.M)
+        text = re.sub(
+            rf"^{hp} = {{ value = \[[^\]]*\]",
+            f"{hp} = {{ value = [{p[0]!r}, {p[1]!r}, {p[2]!r}]",
+            text,
+            count=1,
+            flags=re.M,
+        )
     vfile = tmp_path / "exact.toml"
     vfile.write_text(text)
     moved = dict(mesh)
@@ -434,10 +488,28 @@ def test_arm_in_vehicle_axes_passes_the_tolerance(lca_with_pad, tmp_path):
     for k in [k for k in mesh if k.startswith("interface_point.")]:
         moved[k] = R @ mesh[k] + t
     np.savez(tmp_path / "moved.npz", **moved)
-    assert run(*_place_args(tmp_path / "moved.npz", tmp_path / "p.npz", "--tolerance", "0.001",
-                            vehicle=vfile)) == 0
-    assert run(*_place_args(lca_with_pad, tmp_path / "q.npz", "--transform", "best-fit",
-                            "--tolerance", "0.001", vehicle=vfile)) == 0
+    assert (
+        run(
+            *_place_args(
+                tmp_path / "moved.npz", tmp_path / "p.npz", "--tolerance", "0.001", vehicle=vfile
+            )
+        )
+        == 0
+    )
+    assert (
+        run(
+            *_place_args(
+                lca_with_pad,
+                tmp_path / "q.npz",
+                "--transform",
+                "best-fit",
+                "--tolerance",
+                "0.001",
+                vehicle=vfile,
+            )
+        )
+        == 0
+    )
     q = read_npz(tmp_path / "q.npz")
     np.testing.assert_allclose(q["placement.rotation"], R, atol=1e-9)
 

@@ -6,6 +6,7 @@ References: readers of the two files written here from the format description (O
 data after the ``$$$$`` separator; LRFI 10-character fields, ``*`` for NaN; KRBI big-endian
 float32, records filled successively), and the bilinear formula.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -28,7 +29,7 @@ def read_lrfi(path: Path, n_v: int) -> np.ndarray:
     values = []
     for ln in lines[start:]:
         for k in range(0, len(ln.rstrip()), 10):
-            f = ln[k:k + 10].strip()
+            f = ln[k : k + 10].strip()
             values.append(np.nan if f.startswith("*") else float(f))
     return np.array(values).reshape(-1, n_v)
 
@@ -40,7 +41,7 @@ def read_krbi(path: Path, n_channels: int) -> np.ndarray:
     start = raw.find(b"\n", sep) + 1
     data = np.frombuffer(raw[start:], ">f4").astype(float)
     n = len(data) // n_channels
-    return data[:n * n_channels].reshape(n, n_channels)
+    return data[: n * n_channels].reshape(n, n_channels)
 
 
 def nan_filled(grid: np.ndarray) -> np.ndarray:
@@ -50,8 +51,8 @@ def nan_filled(grid: np.ndarray) -> np.ndarray:
     out = grid.copy()
     for row in out:
         ok = np.flatnonzero(np.isfinite(row))
-        row[:ok[0]] = row[ok[0]]
-        row[ok[-1] + 1:] = row[ok[-1]]
+        row[: ok[0]] = row[ok[0]]
+        row[ok[-1] + 1 :] = row[ok[-1]]
     return out
 
 
@@ -59,8 +60,12 @@ def bilinear(grid, u0, du, v0, dv, u, v):
     i = np.floor((u - u0) / du).astype(int)
     j = np.floor((v - v0) / dv).astype(int)
     s, t = (u - u0) / du - i, (v - v0) / dv - j
-    return ((1 - s) * (1 - t) * grid[i, j] + s * (1 - t) * grid[i + 1, j]
-            + (1 - s) * t * grid[i, j + 1] + s * t * grid[i + 1, j + 1])
+    return (
+        (1 - s) * (1 - t) * grid[i, j]
+        + s * (1 - t) * grid[i + 1, j]
+        + (1 - s) * t * grid[i, j + 1]
+        + s * t * grid[i + 1, j + 1]
+    )
 
 
 def test_handmade_text_file_nodes_bilinear_and_nan_borders():
@@ -70,14 +75,15 @@ def test_handmade_text_file_nodes_bilinear_and_nan_borders():
     uu, vv = np.meshgrid(np.arange(23.0), np.linspace(-1.5, 1.5, 7), indexing="ij")
     z = surface_heights(road, uu.ravel(), vv.ravel()).reshape(23, 7)
     ok = np.isfinite(grid)
-    np.testing.assert_array_equal(z[ok], grid[ok])                # nodes: the file's values
+    np.testing.assert_array_equal(z[ok], grid[ok])  # nodes: the file's values
     filled = nan_filled(grid)
-    np.testing.assert_array_equal(z[~ok], filled[~ok])            # NaN: last valid of the row
+    np.testing.assert_array_equal(z[~ok], filled[~ok])  # NaN: last valid of the row
     assert z[7, 0] == grid[7, 1] and z[7, 6] == grid[7, 5]
     rng = np.random.default_rng(5)
     u, v = rng.uniform(0, 22, 500), rng.uniform(-1.5, 1.5, 500)
-    np.testing.assert_allclose(surface_heights(road, u, v),
-                               bilinear(filled, 0.0, 1.0, -1.5, 0.5, u, v), atol=1e-12)
+    np.testing.assert_allclose(
+        surface_heights(road, u, v), bilinear(filled, 0.0, 1.0, -1.5, 0.5, u, v), atol=1e-12
+    )
     # outside the grid: border mode 2 (default) keeps the last value
     assert surface_heights(road, np.array([30.0]), np.array([0.0]))[0] == grid[-1, 3]
     assert surface_heights(road, np.array([5.0]), np.array([3.0]))[0] == grid[5, 6]
@@ -85,10 +91,10 @@ def test_handmade_text_file_nodes_bilinear_and_nan_borders():
 
 def test_belgian_block_binary_nodes_bilinear_and_nan_borders():
     road = read_crg(DATA / "belgian_block.crg")
-    channels = read_krbi(DATA / "belgian_block.crg", 342)        # phi + 341 long sections
+    channels = read_krbi(DATA / "belgian_block.crg", 342)  # phi + 341 long sections
     grid = channels[:1001, 1:]
     assert grid.shape == (1001, 341)
-    assert 0.06 < np.isnan(grid).mean() < 0.07                  # about 6.5 % NaN (data README)
+    assert 0.06 < np.isnan(grid).mean() < 0.07  # about 6.5 % NaN (data README)
     u = road.u_start + 0.01 * np.arange(1001)
     v = -1.7 + 0.01 * np.arange(341)
     sel_u, sel_v = np.arange(0, 1001, 7), np.arange(0, 341, 5)
@@ -96,9 +102,9 @@ def test_belgian_block_binary_nodes_bilinear_and_nan_borders():
     z = surface_heights(road, uu.ravel(), vv.ravel()).reshape(uu.shape)
     sub = grid[np.ix_(sel_u, sel_v)]
     ok = np.isfinite(sub)
-    offset = z[ok][0] - sub[ok][0]            # the reference line's elevation (file modifiers)
+    offset = z[ok][0] - sub[ok][0]  # the reference line's elevation (file modifiers)
     assert abs(offset) < 3.0
-    np.testing.assert_allclose(z[ok] - offset, sub[ok], rtol=0, atol=2e-7)   # float32 grid
+    np.testing.assert_allclose(z[ok] - offset, sub[ok], rtol=0, atol=2e-7)  # float32 grid
     filled = nan_filled(grid)[np.ix_(sel_u, sel_v)]
     np.testing.assert_allclose(z[~ok] - offset, filled[~ok], rtol=0, atol=2e-7)
     rng = np.random.default_rng(6)
@@ -113,10 +119,18 @@ def test_profile_kind_tracks_and_refusals(tmp_path):
     ev = tmp_path / "e.toml"
 
     def profile(**kw):
-        keys = {"file": '"handmade_straight.crg"', "left_offset": "0.5", "right_offset": "-1.0",
-                "position": "1", "length": "21", "spacing": "0.5"} | kw
-        body = "\n".join(f"{k} = {v}" if k == "file" else f'{k} = {{ value = {v}, unit = "m" }}'
-                         for k, v in keys.items())
+        keys = {
+            "file": '"handmade_straight.crg"',
+            "left_offset": "0.5",
+            "right_offset": "-1.0",
+            "position": "1",
+            "length": "21",
+            "spacing": "0.5",
+        } | kw
+        body = "\n".join(
+            f"{k} = {v}" if k == "file" else f'{k} = {{ value = {v}, unit = "m" }}'
+            for k, v in keys.items()
+        )
         ev.write_text(f'[profile]\nkind = "opencrg"\n{body}\n')
         return opencrg_profile(Params.load(ev).section("profile"), 0)
 
@@ -125,9 +139,12 @@ def test_profile_kind_tracks_and_refusals(tmp_path):
     x = prof.x
     assert x[0] == 0 and x[-1] == pytest.approx(21.0) and np.allclose(np.diff(x), 0.5)
     u = np.clip(x - 1.0, 0, None)
-    np.testing.assert_array_equal(prof.track("left"), surface_heights(road, u, np.full_like(u, 0.5)))
-    np.testing.assert_array_equal(prof.track("right"),
-                                  surface_heights(road, u, np.full_like(u, -1.0)))
+    np.testing.assert_array_equal(
+        prof.track("left"), surface_heights(road, u, np.full_like(u, 0.5))
+    )
+    np.testing.assert_array_equal(
+        prof.track("right"), surface_heights(road, u, np.full_like(u, -1.0))
+    )
     with pytest.raises(InputError, match="left_offset"):
         profile(left_offset="2.0")
     with pytest.raises(InputError, match="length"):
@@ -141,9 +158,10 @@ def test_belgian_block_event_and_mission():
     x = ev.profile.x
     u = road.u_start + np.clip(x - 2.0, 0, None)
     for side, v in (("left", 0.78), ("right", -0.78)):
-        np.testing.assert_array_equal(ev.profile.track(side),
-                                      surface_heights(road, u, np.full_like(u, v)))
-    assert np.ptp(ev.profile.z[:, x <= 2.0], axis=1).max() == 0.0       # level lead-in
+        np.testing.assert_array_equal(
+            ev.profile.track(side), surface_heights(road, u, np.full_like(u, v))
+        )
+    assert np.ptp(ev.profile.z[:, x <= 2.0], axis=1).max() == 0.0  # level lead-in
     assert np.all(np.isfinite(ev.profile.z))
     mission = Params.load(ROOT / "models" / "missions" / "default.toml")
     q = mission.section("events").section("belgian-block")

@@ -7,6 +7,7 @@ test1.rsp; a reader written here from the format description (MTS RPC-III: 512-b
 of 128-byte records, 32-byte key + 96-byte value; demultiplexed groups of PTS_PER_GROUP samples
 per channel; int16 x SCALE.CHAN_n or float32).
 """
+
 from __future__ import annotations
 
 import json
@@ -28,9 +29,11 @@ def independent_read(path: Path) -> tuple[dict[str, str], list[np.ndarray]]:
     raw = path.read_bytes()
 
     def record(k: int) -> tuple[str, str]:
-        r = raw[128 * k:128 * (k + 1)]
-        return (r[:32].split(b"\0")[0].decode("latin-1").strip(),
-                r[32:].split(b"\0")[0].decode("latin-1").strip())
+        r = raw[128 * k : 128 * (k + 1)]
+        return (
+            r[:32].split(b"\0")[0].decode("latin-1").strip(),
+            r[32:].split(b"\0")[0].decode("latin-1").strip(),
+        )
 
     assert [record(k)[0] for k in range(3)] == ["FORMAT", "NUM_HEADER_BLOCKS", "NUM_PARAMS"]
     n_params = int(record(2)[1])
@@ -82,7 +85,7 @@ def _signals(n=3000, k=3):
 
 
 def test_round_trip_floating_point_exact_and_independent_reader(tmp_path):
-    x = _signals().astype(np.float32).astype(float)          # float32 values: exact
+    x = _signals().astype(np.float32).astype(float)  # float32 values: exact
     path = tmp_path / "f.rsp"
     path.write_bytes(encode_rpc3(["a", "b", "c"], ["N", "N*m", "m"], x, 1e-3, "floating_point"))
     channels, _ = read_rpc3(path)
@@ -97,7 +100,7 @@ def test_round_trip_floating_point_exact_and_independent_reader(tmp_path):
 
 
 def test_round_trip_short_integer_within_half_a_scale_step(tmp_path):
-    x = _signals(n=5000)      # not a whole number of groups: the last one is padded
+    x = _signals(n=5000)  # not a whole number of groups: the last one is padded
     path = tmp_path / "i.rsp"
     path.write_bytes(encode_rpc3(["a", "b", "c"], ["N", "N", "N"], x, 1e-3, "short_integer"))
     channels, params = read_rpc3(path)
@@ -150,10 +153,14 @@ def _sim(tmp_path) -> Path:
     n = 1200
     t = np.arange(n) * 1e-3
     rng = np.random.default_rng(3)
-    sim = {"time": t, "fr.tyre_force": 4000 + 300 * np.sin(20 * t), "fr.wheel_z": 0.01 * t,
-           "arm.ball_joint.force": rng.normal(0, 1e3, (n, 3)),
-           "arm.front_bushing.force": rng.normal(0, 1e3, (n, 3)),
-           "arm.modal_q": rng.normal(0, 1e-5, (n, 2))}
+    sim = {
+        "time": t,
+        "fr.tyre_force": 4000 + 300 * np.sin(20 * t),
+        "fr.wheel_z": 0.01 * t,
+        "arm.ball_joint.force": rng.normal(0, 1e3, (n, 3)),
+        "arm.front_bushing.force": rng.normal(0, 1e3, (n, 3)),
+        "arm.modal_q": rng.normal(0, 1e-5, (n, 2)),
+    }
     path = tmp_path / "sim.npz"
     np.savez(path, **sim)
     return path
@@ -163,8 +170,23 @@ def _sim(tmp_path) -> Path:
 def test_export_interface_forces(tmp_path, fmt):
     sim = _sim(tmp_path)
     out = tmp_path / ("f.rsp" if fmt == "rpc3" else "f.csv")
-    assert main(["--quiet", "export", "--sim", str(sim), "--channels", "arm.*.force.*",
-                 "--format", fmt, "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "export",
+                "--sim",
+                str(sim),
+                "--channels",
+                "arm.*.force.*",
+                "--format",
+                fmt,
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     arrays = np.load(sim)
     names = [f"arm.{i}.force.{a}" for i in ("ball_joint", "front_bushing") for a in "xyz"]
     expected = np.array([arrays[n.rsplit(".", 1)[0]][:, "xyz".index(n[-1])] for n in names])
@@ -175,7 +197,7 @@ def test_export_interface_forces(tmp_path, fmt):
         assert [head[f"DESC.CHAN_{i + 1}"] for i in range(6)] == names
         assert all(head[f"UNITS.CHAN_{i + 1}"] == "N" for i in range(6))
         assert float(head["DELTA_T"]) == pytest.approx(1e-3, rel=1e-9)
-        np.testing.assert_allclose(np.array(ref), expected, rtol=1e-7, atol=1e-4)   # float32
+        np.testing.assert_allclose(np.array(ref), expected, rtol=1e-7, atol=1e-4)  # float32
     else:
         table = np.genfromtxt(out, delimiter=",", names=True)
         got = np.loadtxt(out, delimiter=",", skiprows=1)
@@ -187,8 +209,23 @@ def test_export_interface_forces(tmp_path, fmt):
 def test_export_unknown_pattern_exit_2(tmp_path, capsys):
     sim = _sim(tmp_path)
     out = tmp_path / "x.rsp"
-    assert main(["--quiet", "export", "--sim", str(sim), "--channels", "arm.*.moment",
-                 "--format", "rpc3", "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "--quiet",
+                "export",
+                "--sim",
+                str(sim),
+                "--channels",
+                "arm.*.moment",
+                "--format",
+                "rpc3",
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "sim.npz" in err and "arm.*.moment" in err
     assert not out.exists()
@@ -196,16 +233,19 @@ def test_export_unknown_pattern_exit_2(tmp_path, capsys):
 
 def _rpc3_event(tmp_path, unit="mm", **profile):
     t = np.arange(600) * 2e-3
-    z = 8.0 * np.sin(2 * np.pi * 3.0 * t) * (t > 0.2)          # mm, 3 Hz after 0.2 s
-    (tmp_path / "wheel.rsp").write_bytes(encode_rpc3(["wheel_z_fl", "wheel_z_fr"], [unit, unit],
-                                                     np.vstack([0.5 * z, z]), 2e-3))
+    z = 8.0 * np.sin(2 * np.pi * 3.0 * t) * (t > 0.2)  # mm, 3 Hz after 0.2 s
+    (tmp_path / "wheel.rsp").write_bytes(
+        encode_rpc3(["wheel_z_fl", "wheel_z_fr"], [unit, unit], np.vstack([0.5 * z, z]), 2e-3)
+    )
     keys = {"file": '"wheel.rsp"', "left_channel": '"1"', "right_channel": '"wheel_z_fr"'}
     keys |= profile
     body = "\n".join(f"{k} = {v}" for k, v in keys.items())
     ev = tmp_path / "rig.toml"
-    ev.write_text(f'[profile]\nkind = "rpc3"\n{body}\nposition = {{ value = 0.5, unit = "m" }}\n'
-                  '[traverse]\nspeed = { value = 10, unit = "km/h" }\n'
-                  'duration = { value = 1.2, unit = "s" }\ntyre = "point"\n')
+    ev.write_text(
+        f'[profile]\nkind = "rpc3"\n{body}\nposition = {{ value = 0.5, unit = "m" }}\n'
+        '[traverse]\nspeed = { value = 10, unit = "km/h" }\n'
+        'duration = { value = 1.2, unit = "s" }\ntyre = "point"\n'
+    )
     return ev, t, z
 
 
@@ -215,15 +255,33 @@ def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
     ev, t, z = _rpc3_event(tmp_path)
     event = Event.load(ev)
     x = event.profile.x
-    assert x[0] == 0.0 and x[1] == pytest.approx(0.5) and np.diff(x[1:]) == pytest.approx(
-        10 / 3.6 * 2e-3)
+    assert (
+        x[0] == 0.0
+        and x[1] == pytest.approx(0.5)
+        and np.diff(x[1:]) == pytest.approx(10 / 3.6 * 2e-3)
+    )
     np.testing.assert_allclose(event.profile.track("right")[1:], z * 1e-3, atol=1e-9)
     np.testing.assert_allclose(event.profile.track("left")[1:], 0.5 * z * 1e-3, atol=1e-9)
     # through the simulate stage: the road input under the wheel is the channel, delayed by the
     # lead-in (0.5 m at 10 km/h = 0.18 s)
     out = tmp_path / "sim.npz"
-    assert main(["--quiet", "simulate", "--vehicle", "saloon", "--model", "qvm", "--event",
-                 str(ev), "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "simulate",
+                "--vehicle",
+                "saloon",
+                "--model",
+                "qvm",
+                "--event",
+                str(ev),
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     sim = np.load(out)
     station = next(k.split(".")[0] for k in sim.files if k.endswith(".road_z"))
     road = sim[f"{station}.road_z"]
@@ -231,7 +289,7 @@ def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
     side = "right" if station[1] == "r" else "left"
     ref = np.interp(time - 0.18, t, (z if side == "right" else 0.5 * z) * 1e-3, left=0.0)
     assert np.abs(road - ref).max() < 1e-6
-    assert np.abs(sim[f"{station}.wheel_z"]).max() > 1e-3        # the vehicle responds
+    assert np.abs(sim[f"{station}.wheel_z"]).max() > 1e-3  # the vehicle responds
 
 
 def test_rpc3_force_channel_refused(tmp_path):

@@ -5,6 +5,7 @@
 name (RPC-III ``DESC.CHAN_n``) and unit (``UNITS.CHAN_n``; the CSV's units are in the JSON
 beside the file, with the provenance).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,12 +23,19 @@ ORDER = 35
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sim", required=True, type=Path, help="simulation artifact (.npz)")
-    p.add_argument("--channels", default=None,
-                   help="comma-separated shell patterns of channel names (default: all)")
+    p.add_argument(
+        "--channels",
+        default=None,
+        help="comma-separated shell patterns of channel names (default: all)",
+    )
     p.add_argument("--format", required=True, choices=("rpc3", "csv"), help="file format")
-    p.add_argument("--data-type", choices=DATA_TYPES, default="floating_point",
-                   help="RPC-III numbers: floating_point (float32, default) or short_integer "
-                        "(int16 x per-channel scale)")
+    p.add_argument(
+        "--data-type",
+        choices=DATA_TYPES,
+        default="floating_point",
+        help="RPC-III numbers: floating_point (float32, default) or short_integer "
+        "(int16 x per-channel scale)",
+    )
     p.add_argument("--out", required=True, type=Path, help="file to write (.rsp or .csv)")
 
 
@@ -35,12 +43,17 @@ def run(args: argparse.Namespace) -> int:
     sim = read_npz(args.sim, required=("time",))
     try:
         data, summary = export(sim, args.channels, args.format, args.data_type)
-    except InputError as exc:   # name the simulation file in errors about its content
+    except InputError as exc:  # name the simulation file in errors about its content
         raise InputError(exc.file or args.sim, exc.field, exc.expected, exc.got) from None
-    prov = provenance("export", {"channels": args.channels, "format": args.format,
-                                 "data_type": args.data_type}, {"sim": args.sim})
+    prov = provenance(
+        "export",
+        {"channels": args.channels, "format": args.format, "data_type": args.data_type},
+        {"sim": args.sim},
+    )
     write_bytes(args.out, data)
     write_json(args.out.with_name(args.out.name + ".json"), {**prov, **summary})
-    say(f"export: {len(summary['channels'])} channels x {summary['samples']} samples at "
-        f"{summary['dt'] * 1e3:.4g} ms -> {args.out}")
+    say(
+        f"export: {len(summary['channels'])} channels x {summary['samples']} samples at "
+        f"{summary['dt'] * 1e3:.4g} ms -> {args.out}"
+    )
     return 0

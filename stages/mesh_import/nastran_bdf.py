@@ -20,6 +20,7 @@ model becomes a volume mesh:
 MSC Nastran Quick Reference Guide (2021), Bulk Data entries GRID, CORD2R, CTETRA, RBE2, RBE3,
 MAT1, PSOLID.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -38,8 +39,21 @@ NAME_COMMENT = re.compile(r"^\s*\$\s*interface\s*:\s*([A-Za-z0-9_.-]+)\s*$", re.
 CEND = re.compile(r"^\s*CEND\s*$", re.I | re.M)
 BEGIN_BULK = re.compile(r"^\s*BEGIN\s+(BULK|SUPER)\b.*$", re.I | re.M)
 # cards that describe the model but carry nothing the mesh artifact keeps (said, not refused)
-IGNORED_QUIETLY = {"ENDDATA", "GRID", "CTETRA", "RBE2", "RBE3", "MAT1", "PSOLID", "CORD2R",
-                   "CORD2C", "CORD2S", "CORD1R", "CORD1C", "CORD1S"}
+IGNORED_QUIETLY = {
+    "ENDDATA",
+    "GRID",
+    "CTETRA",
+    "RBE2",
+    "RBE3",
+    "MAT1",
+    "PSOLID",
+    "CORD2R",
+    "CORD2C",
+    "CORD2S",
+    "CORD1R",
+    "CORD1C",
+    "CORD1S",
+}
 
 
 def deck_text(path: Path) -> str:
@@ -78,18 +92,23 @@ def load_model(path: Path):
 
     text = deck_text(path)
     full_deck = CEND.search(text) is not None
-    if not full_deck:        # bulk data only: pyNastran's "punch" mode, after any BEGIN BULK
+    if not full_deck:  # bulk data only: pyNastran's "punch" mode, after any BEGIN BULK
         m = BEGIN_BULK.search(text)
         if m is not None:
-            text = text[m.end():]
+            text = text[m.end() :]
     model = BDF(log=_quiet_log())
     _default_pid_is_eid(model)
     logging.getLogger("pyNastran").setLevel(logging.CRITICAL)
     try:
         with contextlib.redirect_stdout(io.StringIO()):
-            model.read_bdf(io.StringIO(text), validate=False, xref=False,
-                           punch=not full_deck, read_includes=True)
-    except Exception as exc:   # pyNastran raises many kinds (SyntaxError, RuntimeError, ...)
+            model.read_bdf(
+                io.StringIO(text),
+                validate=False,
+                xref=False,
+                punch=not full_deck,
+                read_includes=True,
+            )
+    except Exception as exc:  # pyNastran raises many kinds (SyntaxError, RuntimeError, ...)
         detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputError(path, None, "a Nastran deck pyNastran can read", detail) from None
     return model
@@ -109,12 +128,17 @@ def read(path: Path) -> VolumeMesh:
     if not model.nodes:
         raise InputError(path, "GRID", "GRID cards (the part's nodes)", "none")
     try:
-        with contextlib.redirect_stdout(io.StringIO()):   # pyNastran prints its diagnosis
-            nid_cp_cd, xyz, *_ = model.get_xyz_in_coord_array(cid=0, fdtype="float64",
-                                                               idtype="int64")
+        with contextlib.redirect_stdout(io.StringIO()):  # pyNastran prints its diagnosis
+            nid_cp_cd, xyz, *_ = model.get_xyz_in_coord_array(
+                cid=0, fdtype="float64", idtype="int64"
+            )
     except Exception as exc:
-        raise InputError(path, "GRID/CORD", "grids in defined coordinate systems",
-                         str(exc).strip().splitlines()[0]) from None
+        raise InputError(
+            path,
+            "GRID/CORD",
+            "grids in defined coordinate systems",
+            str(exc).strip().splitlines()[0],
+        ) from None
     grid_ids = np.asarray(nid_cp_cd[:, 0], dtype=np.int64)
     order = np.argsort(grid_ids)
     grid_ids, xyz = grid_ids[order], np.asarray(xyz, float)[order]
@@ -131,21 +155,30 @@ def read(path: Path) -> VolumeMesh:
     other = [e for e in elements if e.type != "CTETRA"]
     extra = list(model.masses.values()) + list(model.plotels.values())
     if other or extra:
-        raise InputError(path, "elements", "CTETRA elements only (4 or 10 grids)",
-                         _counts(other + extra))
+        raise InputError(
+            path, "elements", "CTETRA elements only (4 or 10 grids)", _counts(other + extra)
+        )
     if not elements:
         raise InputError(path, "CTETRA", "CTETRA elements (a tetrahedral volume mesh)", "none")
     sizes = {len(e.nodes) for e in elements}
     if len(sizes) > 1:
-        raise InputError(path, "CTETRA", "one element type (all 4-grid or all 10-grid)",
-                         f"{sum(len(e.nodes) == 4 for e in elements)} with 4 grids, "
-                         f"{sum(len(e.nodes) == 10 for e in elements)} with 10")
+        raise InputError(
+            path,
+            "CTETRA",
+            "one element type (all 4-grid or all 10-grid)",
+            f"{sum(len(e.nodes) == 4 for e in elements)} with 4 grids, "
+            f"{sum(len(e.nodes) == 10 for e in elements)} with 10",
+        )
     eids = [e.eid for e in elements]
     ids = [e.node_ids for e in elements]
     if any(g is None for row in ids for g in row):
         eid = next(e for e, row in zip(eids, ids) if None in row)
-        raise InputError(path, f"CTETRA {eid}", "all 10 grids of a 10-grid CTETRA (no blank "
-                         "mid-side grid)", "a blank grid")
+        raise InputError(
+            path,
+            f"CTETRA {eid}",
+            "all 10 grids of a 10-grid CTETRA (no blank mid-side grid)",
+            "a blank grid",
+        )
     conn = index(np.array(ids, dtype=np.int64).ravel(), "CTETRA").reshape(len(ids), -1)
 
     sets: dict[str, np.ndarray] = {}
@@ -157,8 +190,7 @@ def read(path: Path) -> VolumeMesh:
             point = rigid.refgrid
             spider = [g for group in rigid.Gijs for g in group]
         else:
-            raise InputError(path, f"{rigid.type} {eid}", "RBE2 or RBE3 rigid elements",
-                             rigid.type)
+            raise InputError(path, f"{rigid.type} {eid}", "RBE2 or RBE3 rigid elements", rigid.type)
         named = NAME_COMMENT.search(rigid.comment or "")
         name = named.group(1) if named else f"{rigid.type.lower()}_{eid}"
         if name in sets:
@@ -167,9 +199,11 @@ def read(path: Path) -> VolumeMesh:
         points[name] = xyz[index([point], f"{rigid.type} {eid}")[0]]
 
     ignored = {k: n for k, n in model.card_count.items() if k not in IGNORED_QUIETLY}
-    warnings = ([f"cards not used by the mesh: " + ", ".join(f"{k} {n}" for k, n in
-                                                            sorted(ignored.items()))]
-                if ignored else [])
+    warnings = (
+        ["cards not used by the mesh: " + ", ".join(f"{k} {n}" for k, n in sorted(ignored.items()))]
+        if ignored
+        else []
+    )
     material, note = _material(model, elements, path)
     if note:
         warnings.append(note)
@@ -187,22 +221,29 @@ def _material(model, elements, path: Path) -> tuple[dict[str, float] | None, str
     for pid in pids:
         prop = model.properties.get(pid)
         if prop is None:
-            return None, (f"no PSOLID {pid} (the CTETRA's property): no material kept, give "
-                          "durability reduce --material")
+            return None, (
+                f"no PSOLID {pid} (the CTETRA's property): no material kept, give "
+                "durability reduce --material"
+            )
         if prop.type != "PSOLID":
             raise InputError(path, f"PID {pid}", "a PSOLID for CTETRA", prop.type)
         mids.add(prop.mid)
     if len(mids) != 1:
-        return None, (f"{len(mids)} materials (MAT ids {sorted(mids)}): none kept, give "
-                      "durability reduce --material")
+        return None, (
+            f"{len(mids)} materials (MAT ids {sorted(mids)}): none kept, give "
+            "durability reduce --material"
+        )
     mid = mids.pop()
     mat = model.materials.get(mid)
     if mat is None or mat.type != "MAT1":
-        return None, (f"material {mid} is {'missing' if mat is None else mat.type}, not MAT1: "
-                      "none kept, give durability reduce --material")
+        return None, (
+            f"material {mid} is {'missing' if mat is None else mat.type}, not MAT1: "
+            "none kept, give durability reduce --material"
+        )
     values = {"E": mat.e, "nu": mat.nu, "rho": mat.rho}
     for key, value in values.items():
         if value is None or not np.isfinite(value) or value <= 0:
-            return None, (f"MAT1 {mid} has no {key}: material not kept, give durability "
-                          "reduce --material")
+            return None, (
+                f"MAT1 {mid} has no {key}: material not kept, give durability reduce --material"
+            )
     return {k: float(v) for k, v in values.items()}, None
