@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from fe_meshes import beam_mesh_artifact
 
-from pipeline.artifacts import provenance, read_npz, write_json, write_npz
+from pipeline.artifacts import npz_bytes, provenance, read_npz, write_json, write_npz
 from pipeline.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -170,6 +170,7 @@ def world(tmp_path_factory) -> Path:
     (w / "nastran.msh").write_text("$ a Nastran deck\nBEGIN BULK\nGRID,1,,0.,0.,0.\nENDDATA\n")
     (w / "garbage.vtu").write_text("<VTKFile>\n<broken\n")
     (w / "a-file").write_text("not a folder\n")
+    (w / "mpv-fvm-noprov.npz").write_bytes(npz_bytes({"time": t, "arm.modal_q": q}))
     import meshio
 
     meshio.write(w / "beam.vtu", meshio.Mesh(mesh["nodes"], [("tetra", mesh["elements"])]))
@@ -1041,6 +1042,25 @@ ROWS = [
          "{o}/parts.toml", "--out", "{o}/m.npz"],
         2,
         ["beam.vtu", "interface.root", "do not overlap", "shared with interface.near"],
+    ),
+    (
+        "mission-misspelt-key",
+        {
+            "m.toml": "description = \"m\"\ndistance = { value = 100, unit = \"km\" }\n"
+            "[events.kerb]\ncuont = { value = 10, unit = \"1\" }\n"
+        },
+        ["fatigue", "--cycles", "{w}/c.npz", "--flex", "{w}/flex.npz", "--mission",
+         "{o}/m.toml", "--out", "{o}/d.npz"],
+        2,
+        ["events.kerb.cuont", "did you mean 'count'"],
+    ),
+    (
+        "stress-sim-without-provenance",
+        {},
+        ["stress", "--flex", "{w}/flex.npz", "--sim", "{w}/mpv-fvm-noprov.npz", "--out",
+         "{o}/s.npz"],
+        2,
+        ["mpv-fvm-noprov.npz", "provenance beside it"],
     ),
 ]
 
