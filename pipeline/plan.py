@@ -411,13 +411,15 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     for m in run.models:
         cycles = [a.cycles(m, e) for e in run.events]
         stresses = [a.stress(m, e) for e in run.events]
+        sims = [a.sim(m, e) for e in run.events]      # their peak states: stress gradients
         steps.append(Step(
             f"fatigue {run.vehicle}-{m}", "fatigue",
             ("--cycles", *map(display_path, cycles), "--stress", *map(display_path, stresses),
+             "--sim", *map(display_path, sims),
              "--flex", display_path(a.flex), "--mission", display_path(run.mission),
              "--events-dir", display_path(run.events_dir), *_flags(o["fatigue"]),
              *_materials_args(run), "--out", display_path(a.damage(m))),
-            (*cycles, *stresses, a.flex, run.mission, run.materials,
+            (*cycles, *stresses, *sims, a.flex, run.mission, run.materials,
              *(run.event_file(e) for e in run.events)),
             (a.damage(m), a.damage_summary(m), a.damage_vtu(m)), "fatigue"))
     if full:

@@ -104,7 +104,7 @@ def test_shipped_steel_has_its_fatigue_data_and_sources():
 
 def test_default_mission_holds_the_default_run_events():
     mission = load_mission(Params.load(PACKAGE_DATA / "missions" / "default.toml"), "default")
-    assert set(mission.events) == {"kerb", "kerb-3mm", "pothole", "pave"}
+    assert {"kerb", "kerb-3mm", "pothole", "pave"} <= set(mission.events)
     assert mission.distance == 1e7
     assert mission.events["pave"].passes(59.0) == pytest.approx(50e3 / 59.0)
     assert mission.events["kerb"].passes(None) == 20000
@@ -141,9 +141,23 @@ def test_damage_contract_gives_damage_and_life(tmp_path):
                  "--mean-stress", "none", "--miner", "elementary", "--out", str(out)]) == 0
     res = json.loads(out.read_text())
     s_d = 450e6 * 0.69
-    expected = sum(n * (a / s_d) ** 5 / 1e6 for a, n in ((400e6, 10), (300e6, 100), (100e6, 0.5)))
+    miner = sum(n * (a / s_d) ** 5 / 1e6 for a, n in ((400e6, 10), (300e6, 100), (100e6, 0.5)))
+    assert res["miner_sum"] == pytest.approx(miner, rel=1e-12)
+    expected = miner / 0.3          # FKM allowable damage sum D_M of steel
     assert res["damage"] == pytest.approx(expected, rel=1e-12)
     assert res["life"] == pytest.approx(1 / expected, rel=1e-12)
+    assert res["infinite_life"] is False
+
+
+def test_damage_contract_writes_no_infinity_for_no_damage(tmp_path):
+    cyc = _cycles_csv(tmp_path / "c.csv", [(1e6, 0.0, 10)])
+    out = tmp_path / "d.json"
+    assert main(["--quiet", "damage", "--cycles", str(cyc), "--material", "steel",
+                 "--miner", "original", "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "Infinity" not in text and "NaN" not in text
+    res = json.loads(text)
+    assert res["damage"] == 0.0 and res["life"] is None and res["infinite_life"] is True
 
 
 @pytest.mark.parametrize("rows, extra", [

@@ -27,7 +27,6 @@ from pipeline.cli import main
 from pipeline.plan import Artifacts, default_plan, load_run
 from pipeline.runner import PROJECT_ROOT, is_stale
 from stages.fatigue import load_material
-from stages.fatigue.damage import channel_damage
 
 EVENTS = PROJECT_ROOT / "models" / "events"
 # Short versions of the mission's events: the same roads, started close to their feature
@@ -101,29 +100,70 @@ def test_contract_summary_and_vtu(chain):
         d = vtu.point_data["damage"]
         assert d[s["critical_node"]] == pytest.approx(s["damage"], rel=1e-6)
         assert np.nanmax(d) == pytest.approx(s["damage"], rel=1e-6)
+        safety = vtu.point_data["static_safety"]
+        assert s["min_static_safety"] == pytest.approx(float(np.nanmin(safety)), rel=1e-6)
+        assert s["min_static_safety"] == pytest.approx(float(fat["static_safety"].min()),
+                                                       rel=1e-12)
+        assert s["method"] == "strain-life"
+    assert "Infinity" not in a.summary.read_text() and "NaN" not in a.summary.read_text()
     ratio = summary["ratio_qvm_fvm"]["mission"]
     assert ratio == pytest.approx(summary["qvm"]["damage"] / summary["fvm"]["damage"], rel=1e-12)
 
 
+def _fkm_support(G, mat):
+    """n_sigma(G) of the FKM guideline, G in 1/m (written out here, not the stage's)."""
+    g, r = G * 1e-3, mat.ultimate / mat.support_b_G
+    return np.where(g <= 0.1, 1 + g * 10 ** -(mat.support_a_G - 0.5 + r),
+                    np.where(g <= 1, 1 + np.sqrt(g) * 10 ** -(mat.support_a_G + r),
+                             1 + g ** 0.25 * 10 ** -(mat.support_a_G + r)))
+
+
+def _miner(rng, mean, count, offsets, mat, support):
+    """Miner sum per channel / D_M: FKM mean-stress factor over its four R regimes, the
+    amplitude over the support factor, S-N curve with Haibach's slope 2k - 1 below the knee."""
+    sa, sm, m = rng / 2, mean, mat.mean_stress_sensitivity
+    s_eq = np.select([sm < -sa, sm <= sa, sm < 3 * sa],
+                     [sa * (1 - m), sa + m * sm, (1 + m) * (sa + m * sm / 3) / (1 + m / 3)],
+                     3 * sa * (1 + m) ** 2 / (3 + m))
+    ch = np.repeat(np.arange(offsets.size - 1), np.diff(offsets))
+    x = s_eq / support[ch] / (mat.fatigue_strength * mat.surface_factor * mat.size_factor)
+    k = mat.basquin_slope
+    per_cycle = np.where(x >= 1, x ** k, x ** (2 * k - 1)) / mat.knee_cycles
+    return np.bincount(ch, weights=count * per_cycle, minlength=offsets.size - 1) \
+        / mat.allowable_damage_sum
+
+
 def test_damage_equals_miner_sum_of_stored_cycles(chain):
-    """Fatigue stage against the cycles artifacts: D_node = sum_e passes_e sum_cycles n/N."""
+    """Fatigue stage against the cycles artifacts: the stress-life damage kept beside the
+    strain-life result, D_node = sum_e passes_e sum_cycles n/N / D_M, with the support factor of
+    each node's stored stress gradient; the mission damage = sum of passes x damage per pass."""
     config, a, _ = chain
     materials = PACKAGE_DATA / "materials.toml"
     material = load_material(Params.load(materials), config.options["fatigue"]["material"])
     prov = json.loads(a.damage("qvm").with_suffix(".json").read_text())["options"]
+    assert prov["method"] == "strain-life" and prov["miner"] == "haibach"
+    assert prov["mean_stress"] == "fkm"
     for m in config.models:
         fat = read_npz(a.damage(m))
-        total = np.zeros_like(fat["damage"])
+        support = _fkm_support(fat["stress_gradient"], material)
+        np.testing.assert_allclose(fat["alternative.support_factor"], support, rtol=1e-12)
+        assert np.all(fat["stress_gradient"] >= 0) and np.any(fat["stress_gradient"] > 0)
+        total, strain_total = np.zeros_like(fat["damage"]), np.zeros_like(fat["damage"])
         for e in config.events:
             cyc = read_npz(a.cycles(m, e))
             n_planes = int(cyc["channel_plane"].max()) + 1
-            per_channel = channel_damage(cyc["range"], cyc["mean"], cyc["count"],
-                                         cyc["offsets"], material, miner=prov["miner"],
-                                         mean_stress=prov["mean_stress"])
+            per_channel = _miner(cyc["range"], cyc["mean"], cyc["count"], cyc["offsets"],
+                                 material, np.repeat(support, n_planes))
             per_node = per_channel.reshape(-1, n_planes).max(axis=1)
-            np.testing.assert_allclose(fat[f"damage.{e}"], per_node, rtol=1e-12, atol=0)
+            np.testing.assert_allclose(fat[f"alternative.damage.{e}"], per_node, rtol=1e-12,
+                                       atol=0)
             total += float(fat[f"passes.{e}"]) * per_node
-        np.testing.assert_allclose(fat["damage"], total, rtol=1e-10, atol=0)
+            strain_total += float(fat[f"passes.{e}"]) * fat[f"damage.{e}"]
+        np.testing.assert_allclose(fat["alternative.damage"], total, rtol=1e-10, atol=0)
+        np.testing.assert_allclose(fat["damage"], strain_total, rtol=1e-10, atol=0)
+        with np.errstate(divide="ignore"):
+            safety = material.yield_strength / fat["max_equivalent_stress"]
+        np.testing.assert_allclose(fat["static_safety"], safety, rtol=1e-12)
 
 
 def test_critical_cycles_and_stress_across_stages(chain):

@@ -1,6 +1,10 @@
 """``durability fatigue``: damage per surface node for each event and over a mission profile,
-life in missions and km, the critical node; writes ``<out>.npz`` (+ provenance ``.json``),
-``<out>.summary.json`` and ``<out>.vtu`` (point data damage, life, max_equivalent_stress)."""
+life in missions and km, the critical node, by the strain-life route (default) or the
+stress-life route; writes ``<out>.npz`` (+ provenance ``.json``), ``<out>.summary.json`` and
+``<out>.vtu`` (point data damage, life, max_equivalent_stress, static_safety, support_factor).
+
+The other route is computed too (the stress-life one always; the strain-life one when the
+stress artifacts are given) and kept beside, for the report's side-by-side lives."""
 from __future__ import annotations
 
 import argparse
@@ -10,12 +14,18 @@ import meshio
 import numpy as np
 
 from models.errors import InputError
-from models.params import PACKAGE_DATA, Params
+from models.materials import load_fatigue, load_strain_life
+from models.params import PACKAGE_DATA, Params, file_sha256
 from models.progress import say
+from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_json, write_npz
 from pipeline.checks import bounded_int
-from pipeline.artifacts import atomic_path, provenance, read_npz, write_json, write_npz
-from pipeline.commands.damage import add_material_arguments
+from pipeline.commands.damage import add_material_arguments, add_strain_life_arguments
 from stages.fatigue import EventCycles, assess, load_material, load_mission
+from stages.fatigue.assessment import assess_strain_life
+from stages.fatigue.fkm_nonlinear import support_factor_bm
+from stages.fatigue.results import critical_cycles, damage_arrays, summary
+from stages.fatigue.strain_life import strain_life_model
+from stages.fatigue.support import fkm_support_factor, peak_state_gradient
 from stages.rainflow import histogram_edges, range_mean_histogram
 
 HELP = "damage and life of every surface node over a mission profile (npz, JSON, VTU)"
@@ -24,21 +34,30 @@ ORDER = 60
 CYCLES_KEYS = ("range", "mean", "count", "offsets", "channel_node", "channel_plane",
                "max_abs_equivalent", "event", "duration", "equivalent", "residue")
 VTK_CELLS = {4: "tetra", 10: "tetra10"}
+METHODS = ("strain-life", "stress-life")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--cycles", type=Path, nargs="+", required=True,
                    help="cycles artifacts, one per event of the mission (build/cycles/*.npz)")
     p.add_argument("--stress", type=Path, nargs="*", default=[],
-                   help="stress artifacts of the same events: the critical node's turning points "
-                        "are kept (optional)")
+                   help="stress artifacts of the same events (their turning points: needed by "
+                        "the strain-life route; the critical node's are kept)")
+    p.add_argument("--sim", type=Path, nargs="*", default=[],
+                   help="simulation artifacts of the same events: their peak load states give "
+                        "each node's related stress gradient and support factor (without them "
+                        "the support factor is 1)")
     p.add_argument("--flex", type=Path, required=True, help="flex artifact (mesh for the VTU)")
     p.add_argument("--mission", type=Path, default=PACKAGE_DATA / "missions" / "default.toml",
                    help="mission profile (default models/missions/default.toml)")
     p.add_argument("--events-dir", type=Path, default=PACKAGE_DATA / "events",
                    help="event files, for the road length of distance-based mission entries")
     p.add_argument("--out", type=Path, required=True, help="damage artifact build/damage/<...>.npz")
+    p.add_argument("--method", choices=METHODS, default="strain-life",
+                   help="strain-life (default: notch rule, HCM over the mission's sequence of "
+                        "passes, damage parameter) or stress-life (S-N curve, Miner)")
     add_material_arguments(p)
+    add_strain_life_arguments(p)
     p.add_argument("--bins", type=bounded_int(1, 1000, "bins per axis"), default=32,
                    help="bins of the critical node's rainflow "
                    "matrix per axis (default 32)")
@@ -75,8 +94,57 @@ def _load_cycles(paths: list[Path]) -> tuple[dict[str, EventCycles], dict[str, d
     return events, meta
 
 
+def _recorded(path: Path, role: str) -> str | None:
+    """The SHA-256 that ``path``'s provenance records for its input ``role`` (None: unknown)."""
+    j = Path(path).with_suffix(".json")
+    if not j.exists():
+        return None
+    return read_json(j).get("inputs", {}).get(role, {}).get("sha256")
+
+
+def _check_provenance(meta: dict, stresses: dict[str, Path], flex: Path) -> None:
+    """Refuse cycles of another stress artifact, stress of another flex body, and events of
+    different vehicle models (by the provenance recorded beside each artifact)."""
+    flex_sha = file_sha256(flex)
+    models = {}
+    for e, path in stresses.items():
+        rec = _recorded(meta[e]["path"], "stress")
+        if rec is not None and rec != file_sha256(path):
+            raise InputError(meta[e]["path"], "inputs.stress", f"cycles counted from {path}",
+                             "cycles of another stress artifact")
+        rec = _recorded(path, "flex")
+        if rec is not None and rec != flex_sha:
+            raise InputError(path, "inputs.flex", f"stress recovered on {flex}",
+                             "stress of another flex artifact")
+        sim = read_json(path.with_suffix(".json")).get("inputs", {}).get("sim", {}) \
+            if path.with_suffix(".json").exists() else {}
+        sim_json = Path(sim.get("path", "")).with_suffix(".json")
+        if sim and sim_json.is_file():
+            models[e] = read_json(sim_json).get("options", {}).get("model")
+    if len(set(models.values())) > 1:
+        raise InputError(next(iter(stresses.values())), "inputs.sim", "simulations of one "
+                         "vehicle model for every event", dict(sorted(models.items())))
+
+
+def _by_event(paths: list[Path], events: dict, required: tuple[str, ...], what: str,
+              key: str = "event") -> dict[str, tuple[Path, dict]]:
+    out = {}
+    for path in paths:
+        a = read_npz(path, required=required)
+        e = str(a[key]) if key in a else None
+        if e is None:
+            prov = read_json(path.with_suffix(".json")) if path.with_suffix(".json").exists() \
+                else {}
+            e = Path(str(prov.get("options", {}).get("event", ""))).stem
+        if e not in events:
+            raise InputError(path, key, f"{what} of one of the events {sorted(events)}", e)
+        out[e] = (path, a)
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
-    material = load_material(Params.load(args.materials), args.material)
+    materials = Params.load(args.materials)
+    material = load_material(materials, args.material)
     mission = load_mission(Params.load(args.mission), args.mission.stem)
     events, meta = _load_cycles(args.cycles)
     missing = sorted(set(mission.events) - set(events))
@@ -85,87 +153,104 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(args.mission, "events", f"cycles for exactly the mission's events "
                          f"({', '.join(mission.events)})",
                          f"missing {missing}, not in the mission {extra}")
+    events = {e: events[e] for e in mission.events}          # the mission file's order
     passes = {}
     for e, spec in mission.events.items():
         dist = None if spec.count is not None else pass_distance(args.events_dir, e,
                                                                  meta[e]["duration"])
         passes[e] = spec.passes(dist)
-    flex = read_npz(args.flex, required=("nodes", "elements"))
-    try:
-        res = assess(events, passes, material, miner=args.miner, mean_stress=args.mean_stress)
-    except ValueError as exc:
-        raise InputError(args.cycles[0], "channels", "cycles of the same channels per event",
-                         str(exc)) from None
-    if res.nodes.size and res.nodes.max() >= flex["nodes"].shape[0]:
+    flex = read_npz(args.flex, required=("nodes", "elements", "surface_triangles"))
+    stress = _by_event(args.stress, events, ("turning_points", "offsets", "event"), "stress")
+    _check_provenance(meta, {e: p for e, (p, _) in stress.items()}, args.flex)
+    strain = args.method == "strain-life"
+    if strain and set(stress) != set(events):
+        raise InputError(None, "--stress", "a stress artifact of every event for the "
+                         "strain-life route", f"events without: {sorted(set(events) - set(stress))}")
+    nodes_any = next(iter(events.values())).channel_node
+    if nodes_any.size and nodes_any.max() >= flex["nodes"].shape[0]:
         raise InputError(args.flex, "nodes", "the mesh the stress was recovered on")
-    km = mission.distance / 1000.0
-    crit = res.critical
-    crit_node = int(res.nodes[crit])
-    n_planes = int(next(iter(events.values())).channel_plane.max()) + 1
-    crit_channel = crit * n_planes + int(res.plane[crit])
+    tps = {e: (a["turning_points"], a["offsets"]) for e, (_, a) in stress.items()}
+    for e, (_, off) in tps.items():
+        if off.size != events[e].offsets.size:
+            raise InputError(stress[e][0], "offsets", "the channels of its cycles artifact",
+                             f"{off.size - 1} channels against {events[e].offsets.size - 1}")
 
-    arrays: dict[str, np.ndarray] = {
-        "surface_nodes": res.nodes, "plane": res.plane, "damage": res.damage,
-        "life_missions": res.life_missions, "life_km": res.life_missions * km,
-        "max_equivalent_stress": res.max_equivalent_stress,
-        "critical_node": np.array(crit_node, dtype=np.int64),
-        "critical.surface_index": np.array(crit, dtype=np.int64),
-        "mission_distance": np.array(mission.distance),
-    }
-    crit_r, crit_m, crit_w = [], [], []
-    for e, ev in events.items():
-        arrays[f"damage.{e}"] = res.damage_per_pass[e]
-        arrays[f"passes.{e}"] = np.array(passes[e])
-        sl = slice(ev.offsets[crit_channel], ev.offsets[crit_channel + 1])
-        for key, val in (("range", ev.range[sl]), ("mean", ev.mean[sl]), ("count", ev.count[sl])):
-            arrays[f"critical.{key}.{e}"] = val
-        crit_r.append(ev.range[sl])
-        crit_m.append(ev.mean[sl])
-        crit_w.append(ev.count[sl] * passes[e])
-    r_all, m_all, w_all = map(np.concatenate, (crit_r, crit_m, crit_w))
+    # related stress gradient and support factors (1 without simulations)
+    n_planes = int(next(iter(events.values())).channel_plane.max()) + 1
+    surface = nodes_any[::n_planes]
+    G = np.zeros(surface.size)
+    sims = _by_event(args.sim, events, ("arm.modal_q",), "simulation", key="__none__") \
+        if args.sim else {}
+    if sims:
+        modes = read_npz(args.flex, required=("stress_modes",))["stress_modes"]
+        hot = [int(events[e].channel_node[np.argmax(events[e].max_abs_equivalent)])
+               for e in sims]
+        G = peak_state_gradient(flex["nodes"], flex["elements"], flex["surface_triangles"],
+                                modes, [a["arm.modal_q"] for _, a in sims.values()], hot, surface)
+    support_sl = fkm_support_factor(G, material.ultimate, material.support_a_G,
+                                    material.support_b_G)
+    rm = material.ultimate / 1e6
+    support_el = np.array([support_factor_bm(rm, g * 1e-3) for g in G])
+
+    stress_life = assess(events, passes, material, miner=args.miner,
+                         mean_stress=args.mean_stress, support=support_sl)
+    strain_life, model = None, None
+    if stress:
+        sl_data = load_strain_life(materials, args.material)
+        model = strain_life_model(sl_data, load_fatigue(materials, args.material),
+                                  args.parameter, args.notch_rule, args.k_p)
+        if set(stress) == set(events):
+            strain_life = assess_strain_life(events, tps, passes, list(events), model,
+                                             material.yield_strength, support_el)
+    res, alt = (strain_life, stress_life) if strain else (stress_life, strain_life)
+
+    methods = {"stress-life": {"name": "stress-life", "miner": args.miner,
+                               "mean_stress": args.mean_stress,
+                               "allowable_damage_sum": material.allowable_damage_sum},
+               "strain-life": None if model is None else {
+                   "name": "strain-life", "parameter": model.parameter,
+                   "notch_rule": model.notch_rule, "k_p": model.k_p,
+                   "allowable_damage_sum": model.allowable_damage_sum,
+                   "cyclic_data": model.source}}
+    other = "stress-life" if strain else "strain-life"
+    crit_channel = res.critical * n_planes + int(res.plane[res.critical])
+    crit_tp = {e: a["turning_points"][a["offsets"][crit_channel]:a["offsets"][crit_channel + 1]]
+               for e, (_, a) in stress.items()}
+    arrays = damage_arrays(res, events, passes, mission.distance, n_planes, G, crit_tp, alt)
+    r_all, m_all, w_all = critical_cycles(res, events, passes, n_planes)
     r_edges, m_edges = histogram_edges(r_all, m_all, args.bins)
     arrays["critical.histogram"] = range_mean_histogram(r_all, m_all, w_all, r_edges, m_edges)
     arrays["critical.histogram.range_edges"] = r_edges
     arrays["critical.histogram.mean_edges"] = m_edges
     inputs = {f"cycles.{e}": meta[e]["path"] for e in events}
-    for path in args.stress:
-        s = read_npz(path, required=("turning_points", "offsets", "event"))
-        e = str(s["event"])
-        if e in events:
-            tp = s["turning_points"][s["offsets"][crit_channel]:s["offsets"][crit_channel + 1]]
-            arrays[f"critical.turning_points.{e}"] = tp
-            inputs[f"stress.{e}"] = path
+    inputs |= {f"stress.{e}": p for e, (p, _) in stress.items()}
+    inputs |= {f"sim.{e}": p for e, (p, _) in sims.items()}
     inputs.update(flex=args.flex, mission=args.mission, materials=args.materials)
-
-    options = {"material": args.material, "mean_stress": args.mean_stress, "miner": args.miner,
-               "bins": args.bins}
-    equivalent = next(iter(meta.values()))["equivalent"]
-    summary = {
-        "material": args.material, "mean_stress": args.mean_stress, "miner": args.miner,
-        "equivalent": equivalent, "residue": next(iter(meta.values()))["residue"],
-        "mission": {"name": mission.name, "description": mission.description,
-                    "distance_km": km},
-        "damage": float(res.damage[crit]), "life_missions": float(res.life_missions[crit]),
-        "life_km": float(res.life_missions[crit] * km), "critical_node": crit_node,
-        "critical_position_m": flex["nodes"][crit_node].tolist(),
-        "critical_max_equivalent_stress_Pa": float(res.max_equivalent_stress[crit]),
-        "events": {e: {"passes_per_mission": passes[e],
-                       "damage_per_pass_at_critical_node": float(res.damage_per_pass[e][crit]),
-                       "damage_per_mission_at_critical_node":
-                           float(passes[e] * res.damage_per_pass[e][crit]),
-                       "max_damage_per_pass": float(res.damage_per_pass[e].max()),
-                       "node_of_max_damage_per_pass":
-                           int(res.nodes[np.argmax(res.damage_per_pass[e])])}
-                   for e in events},
-    }
+    options = {"material": args.material, "method": args.method, "mean_stress": args.mean_stress,
+               "miner": args.miner, "parameter": args.parameter, "notch_rule": args.notch_rule,
+               "k_p": args.k_p, "bins": args.bins}
+    km = mission.distance / 1000.0
+    crit_node = int(res.nodes[res.critical])
+    doc = summary(res, method=methods[args.method],
+                  options={"material": args.material,
+                           "equivalent": next(iter(meta.values()))["equivalent"],
+                           "residue": next(iter(meta.values()))["residue"],
+                           "mean_stress": args.mean_stress, "miner": args.miner},
+                  mission={"name": mission.name, "description": mission.description,
+                           "distance_km": km},
+                  passes=passes, position=flex["nodes"][crit_node].tolist(), alternative=alt,
+                  alternative_method=methods[other])
     out = args.out
     write_vtu(out.with_suffix(".vtu"), flex, res.nodes,
               {"damage": res.damage, "life": res.life_missions,
-               "max_equivalent_stress": res.max_equivalent_stress})
-    write_json(out.with_suffix(".summary.json"), summary)
+               "max_equivalent_stress": res.max_equivalent_stress,
+               "static_safety": res.static_safety, "support_factor": res.support})
+    write_json(out.with_suffix(".summary.json"), doc)
     write_npz(out, arrays, provenance("fatigue", options, inputs))
-    say(f"fatigue: mission D = {summary['damage']:.4g} at node {crit_node}, life "
-        f"{summary['life_missions']:.4g} missions = {summary['life_km']:.4g} km -> {out}")
+    life = doc["life_km"]
+    say(f"fatigue ({args.method}): mission D = {doc['damage']:.4g} at node {crit_node}, life "
+        + (f"{life:.4g} km" if life is not None else "infinite")
+        + f"; min static safety {doc['min_static_safety']} -> {out}")
     return 0
 
 

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from models.errors import InputError
-from models.params import PACKAGE_DATA, Params
-from models.schemas import MATERIALS
+from models.materials import load_elastic
+from models.params import PACKAGE_DATA
 from models.progress import say
 from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from pipeline.artifacts import provenance, read_npz, write_npz
@@ -46,16 +46,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def load_material(path: Path, name: str) -> Material:
-    """E, nu, rho of ``[name]`` in the materials file (unknown name -> InputError)."""
-    params = Params.load(path, MATERIALS)
-    if not params.has(name):
-        raise InputError(path, name, f"a material table, one of {params.keys()}")
-    sec = params.section(name)
-    nu = sec.number("nu")
-    if not 0.0 <= nu < 0.5:
-        raise InputError(path, f"{name}.nu", "Poisson's ratio in [0, 0.5)", nu)
-    return Material(E=sec.quantity("E", "Pa", positive=True), nu=nu,
-                    rho=sec.quantity("rho", "kg/m^3", positive=True))
+    """E, nu, rho of ``[name]`` in the materials file (unknown name -> InputError), through
+    the project's one materials loader."""
+    e = load_elastic(path, name)
+    return Material(E=e.E, nu=e.nu, rho=e.rho)
 
 
 def mesh_material(mesh, path: Path) -> Material:

@@ -95,6 +95,23 @@ def _yield_strength(run: RunConfig) -> float:
     return load_material(Params.load(run.materials), name).yield_strength
 
 
+CONVERGENCE = Path(__file__).resolve().parents[2] / "meshes" / "convergence.json"
+
+
+def _convergence(path: Path = CONVERGENCE) -> dict | None:
+    """The hot-spot mesh convergence study's table (``columns``, ``rows``, optional ``caption``
+    and ``description``), if the mesh generator has written it."""
+    if not path.exists():
+        return None
+    c = read_json(path)
+    if not (isinstance(c, dict) and isinstance(c.get("columns"), list)
+            and isinstance(c.get("rows"), list)
+            and all(isinstance(r, list) and len(r) == len(c["columns"]) for r in c["rows"])):
+        raise InputError(path, "columns, rows", "a table: a list of column names and rows of "
+                         "that many cells")
+    return c
+
+
 def gather(run: RunConfig, build: Path) -> ReportData:
     """Load every artifact the report shows."""
     _check_present(run, build)
@@ -129,6 +146,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         nodes=flex["nodes"], surface_triangles=flex["surface_triangles"], fatigue=fatigue,
         loads=loads, extra_figures=extra, extra_markdown=text,
         yield_strength=_yield_strength(run),
+        convergence=_convergence(),
         inputs=[(role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
                 for role, p in inputs],
         provenance=_provenance(artifacts), options=run.options,
@@ -174,6 +192,16 @@ def _swap_in(tmp: Path, final: Path) -> None:
         shutil.rmtree(old)
 
 
+def arm_checks(path: Path, yield_strength: float) -> dict:
+    """summary.json ``arm_checks``: the arm's largest von Mises stress under the 3 g jounce case
+    (Pa, off the interfaces' rigid patches), the material's yield strength (Pa) and the ball
+    joint's vertical stiffness with both eyes clamped (N/m), from ``durability static --jounce``."""
+    art = read_npz(path, required=("jounce.max_von_mises", "ball_joint_stiffness"))
+    return {"jounce_3g_max_von_mises": float(art["jounce.max_von_mises"]),
+            "yield": float(yield_strength),
+            "ball_joint_stiffness": float(art["ball_joint_stiffness"])}
+
+
 def run(args: argparse.Namespace) -> int:
     config = load_run(args.run)
     a = Artifacts(args.build, config)
@@ -184,7 +212,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         html = write_report(data, tmp)
         write_bytes(tmp / out.name, html.encode())
-        write_json(a.summary, summary_json(data))
+        summary = summary_json(data)
+        summary["arm_checks"] = arm_checks(a.arm_jounce, data.yield_strength)
+        write_json(a.summary, summary)
         _swap_in(tmp, out.parent)
     finally:
         if tmp.exists():

@@ -1,4 +1,17 @@
-"""Damage and life of every surface node over a mission, from the rainflow cycles of each event.
+"""Damage and life of every surface node over a mission, by either route:
+
+- stress-life (:func:`assess`): the rainflow cycles of each event on the component's S-N curve,
+  Miner's sum per pass times the passes;
+- strain-life (:func:`assess_strain_life`): the turning points of each event's elastic notch
+  stress through the notch rule and the HCM over the mission's sequence of passes
+  (:mod:`stages.fatigue.strain_life`).
+
+In both the damage is the Miner sum divided by the allowable damage sum D_M (FKM), so life =
+1 / damage, and the support factor of each node's related stress gradient (FKM,
+:mod:`stages.fatigue.support`) is applied (1 without a gradient). Every node also gets its
+static safety factor R_e / max |sigma_eq| (the FKM static check of the local elastic stress
+without plastic support: it fails below 1, where the notch yields under the mission's largest
+load).
 
 Channels are (node, plane) pairs, node-major with the same number of planes per node (one plane
 for a scalar equivalent stress). For a critical-plane equivalent the damage of each plane is
@@ -11,8 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stages.fatigue.damage import channel_damage, life
+from stages.fatigue.damage import channel_damage_supported, life
 from stages.fatigue.material import FatigueMaterial
+from stages.fatigue.strain_life import StrainLifeModel, mission_damage
 
 
 @dataclass(frozen=True)
@@ -37,6 +51,8 @@ class Assessment:
     life_missions: np.ndarray          # (n_nodes,) missions to failure, 1 / damage
     max_equivalent_stress: np.ndarray  # (n_nodes,) Pa, largest |equivalent| over the events
     critical: int                      # index into ``nodes`` of the highest mission damage
+    static_safety: np.ndarray          # (n_nodes,) R_e / max |equivalent| (inf: never loaded)
+    support: np.ndarray                # (n_nodes,) support factor applied (1: none)
 
 
 def _layout(ev: EventCycles) -> tuple[np.ndarray, int]:
@@ -51,24 +67,60 @@ def _layout(ev: EventCycles) -> tuple[np.ndarray, int]:
     return nodes, n_planes
 
 
-def assess(events: dict[str, EventCycles], passes: dict[str, float], material: FatigueMaterial,
-           *, miner: str, mean_stress: str) -> Assessment:
-    """Damage per pass and per mission of every node; ``passes`` per mission for each event."""
-    layouts = {e: _layout(ev) for e, ev in events.items()}
-    nodes, n_planes = next(iter(layouts.values()))
-    for e, (n_e, p_e) in layouts.items():
-        if p_e != n_planes or not np.array_equal(n_e, nodes):
-            raise ValueError(f"event {e!r} has other channels than the first event")
-    per_channel = {e: channel_damage(ev.range, ev.mean, ev.count, ev.offsets, material,
-                                     miner=miner, mean_stress=mean_stress)
-                   for e, ev in events.items()}
+def _per_node(nodes, n_planes, per_channel, passes, events, max_eq_channels, yield_strength,
+              support) -> Assessment:
     mission = sum(passes[e] * per_channel[e] for e in events).reshape(-1, n_planes)
     plane = np.argmax(mission, axis=1)
     rows = np.arange(nodes.size)
     per_pass = {e: d.reshape(-1, n_planes)[rows, plane] for e, d in per_channel.items()}
     damage = mission[rows, plane]
-    max_eq = np.max([ev.max_abs_equivalent.reshape(-1, n_planes).max(axis=1)
-                     for ev in events.values()], axis=0)
+    max_eq = np.max([m.reshape(-1, n_planes).max(axis=1) for m in max_eq_channels], axis=0)
+    with np.errstate(divide="ignore"):
+        safety = np.where(max_eq > 0, yield_strength / max_eq, np.inf)
     return Assessment(nodes=nodes, plane=plane, damage_per_pass=per_pass, damage=damage,
                       life_missions=life(damage), max_equivalent_stress=max_eq,
-                      critical=int(np.argmax(damage)))
+                      critical=int(np.argmax(damage)), static_safety=safety,
+                      support=np.asarray(support, dtype=float))
+
+
+def _common_layout(events: dict) -> tuple[np.ndarray, int]:
+    layouts = {e: _layout(ev) for e, ev in events.items()}
+    nodes, n_planes = next(iter(layouts.values()))
+    for e, (n_e, p_e) in layouts.items():
+        if p_e != n_planes or not np.array_equal(n_e, nodes):
+            raise ValueError(f"event {e!r} has other channels than the first event")
+    return nodes, n_planes
+
+
+def assess(events: dict[str, EventCycles], passes: dict[str, float], material: FatigueMaterial,
+           *, miner: str, mean_stress: str, support: np.ndarray | None = None) -> Assessment:
+    """Stress-life damage per pass and per mission of every node; ``passes`` per mission for
+    each event; ``support`` (n_nodes,) the support factor per node (default 1)."""
+    nodes, n_planes = _common_layout(events)
+    sup = np.ones(nodes.size) if support is None else np.asarray(support, dtype=float)
+    sup_ch = np.repeat(sup, n_planes)
+    per_channel = {e: channel_damage_supported(ev.range, ev.mean, ev.count, ev.offsets,
+                                               material, sup_ch, miner=miner,
+                                               mean_stress=mean_stress)
+                   / material.allowable_damage_sum
+                   for e, ev in events.items()}
+    return _per_node(nodes, n_planes, per_channel, passes, events,
+                     [ev.max_abs_equivalent for ev in events.values()],
+                     material.yield_strength, sup)
+
+
+def assess_strain_life(events: dict[str, EventCycles],
+                       turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
+                       passes: dict[str, float], order: list[str], model: StrainLifeModel,
+                       yield_strength: float, support: np.ndarray | None = None) -> Assessment:
+    """Strain-life damage of every node over the mission's sequence of passes (in ``order``);
+    ``turning_points[e]`` = (values, CSR offsets) over the same channels as ``events[e]``."""
+    nodes, n_planes = _common_layout(events)
+    sup = np.ones(nodes.size) if support is None else np.asarray(support, dtype=float)
+    for e, ev in events.items():
+        if turning_points[e][1].size != ev.offsets.size:
+            raise ValueError(f"event {e!r}: turning points of other channels than its cycles")
+    _, per_channel, _ = mission_damage(turning_points, passes, order, model,
+                                       np.repeat(sup, n_planes))
+    return _per_node(nodes, n_planes, per_channel, passes, events,
+                     [ev.max_abs_equivalent for ev in events.values()], yield_strength, sup)

@@ -93,3 +93,26 @@ def life(damage: np.ndarray) -> np.ndarray:
     damage = np.asarray(damage, dtype=float)
     with np.errstate(divide="ignore"):
         return np.where(damage > 0.0, 1.0 / damage, np.inf)
+
+
+def channel_damage_supported(cycle_range: np.ndarray, cycle_mean: np.ndarray, count: np.ndarray,
+                             offsets: np.ndarray, material: FatigueMaterial,
+                             support: np.ndarray, *, miner: str = "haibach",
+                             mean_stress: str = "fkm") -> np.ndarray:
+    """Miner sum per channel with a support factor per channel (``support`` (n_channels,) >= 1,
+    FKM n_sigma(G)): each cycle's mean-corrected amplitude is divided by its channel's factor,
+    which is the component S-N curve raised by it. All ones: :func:`channel_damage`."""
+    support = np.asarray(support, dtype=float)
+    if np.all(support == 1.0):
+        return channel_damage(cycle_range, cycle_mean, count, offsets, material, miner=miner,
+                              mean_stress=mean_stress)
+    n_ch = offsets.size - 1
+    owner = np.repeat(np.arange(n_ch), np.diff(offsets))
+    amp = equivalent_amplitude(0.5 * np.asarray(cycle_range, dtype=float), cycle_mean,
+                               mean_stress, ultimate=material.ultimate,
+                               yield_strength=material.yield_strength,
+                               sensitivity=material.mean_stress_sensitivity) / support[owner]
+    per_cycle = material.sn_curve(miner).damage_per_cycle(amp)
+    count = np.asarray(count, dtype=float)
+    d = np.where(count > 0.0, count * per_cycle, 0.0)
+    return np.bincount(owner, weights=d, minlength=n_ch)

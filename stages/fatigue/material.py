@@ -1,16 +1,21 @@
-"""Fatigue data of a material, from a table of ``models/materials.toml`` (``[<name>.fatigue]``).
+"""The stress-life data of a material as the S-N route uses them (:class:`FatigueMaterial`),
+built from ``[<name>.fatigue]`` of the materials file, which the project's one materials loader
+reads and checks (:mod:`models.materials`).
 
 Fields (all quantities with unit and source):
 ``ultimate_strength`` R_m and ``yield_strength`` R_e (Pa); ``fatigue_strength`` S_D, the stress
 AMPLITUDE at the knee for fully reversed loading (R = -1) of a polished specimen (Pa);
 ``knee_cycles`` N_D; ``basquin_slope`` k; ``mean_stress_sensitivity`` M (FKM); ``surface_factor``
-and ``size_factor`` (<= 1, they scale the fatigue strength of the component).
+and ``size_factor`` (<= 1, they scale the fatigue strength of the component);
+``allowable_damage_sum`` D_M (FKM: failure when the Miner sum reaches D_M);
+``support_a_G``, ``support_b_G``: the FKM support factor's constants (:mod:`stages.fatigue.support`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from models.errors import InputError
+from models.materials import load_fatigue
 from models.params import Params
 from stages.fatigue.sn_curve import SNCurve, second_slope
 
@@ -26,6 +31,9 @@ class FatigueMaterial:
     mean_stress_sensitivity: float  # M, FKM
     surface_factor: float           # K_R (strength factor, <= 1)
     size_factor: float              # K_d (strength factor, <= 1)
+    allowable_damage_sum: float = 1.0   # D_M
+    support_a_G: float = 0.5            # FKM a_G (1)
+    support_b_G: float = 2700e6         # FKM b_G (Pa)
 
     @property
     def component_fatigue_strength(self) -> float:
@@ -40,31 +48,16 @@ class FatigueMaterial:
 
 def load_material(materials: Params, name: str) -> FatigueMaterial:
     """The fatigue data of material ``name``; an unknown name or a missing field is an InputError."""
-    from models.schemas import MATERIALS
-    materials.check(MATERIALS)
-    names = [n for n, _ in materials.sections()]
-    if name not in names:
-        raise InputError(materials.file, "material", f"one of {', '.join(names)}", name)
-    if not materials.has(f"{name}.fatigue"):
-        with_data = [n for n in names if materials.has(f"{n}.fatigue")]
-        raise InputError(materials.file, f"{name}.fatigue",
-                         f"fatigue data (materials with it: {', '.join(with_data) or 'none'})")
-    p = materials.section(f"{name}.fatigue")
-    mat = FatigueMaterial(
-        name=name,
-        ultimate=p.quantity("ultimate_strength", "Pa", positive=True),
-        yield_strength=p.quantity("yield_strength", "Pa", positive=True),
-        fatigue_strength=p.quantity("fatigue_strength", "Pa", positive=True),
-        knee_cycles=p.quantity("knee_cycles", "cycles", positive=True),
-        basquin_slope=p.number("basquin_slope", positive=True),
-        mean_stress_sensitivity=p.number("mean_stress_sensitivity", nonnegative=True),
-        surface_factor=p.number("surface_factor", positive=True),
-        size_factor=p.number("size_factor", positive=True),
-    )
-    for field in ("surface_factor", "size_factor"):
-        if getattr(mat, field) > 1.0:
-            raise InputError(p.file, f"{p.prefix}.{field}", "a factor <= 1", getattr(mat, field))
-    if mat.yield_strength > mat.ultimate:
-        raise InputError(p.file, f"{p.prefix}.yield_strength", "a yield strength <= the ultimate",
-                         mat.yield_strength)
-    return mat
+    d = load_fatigue(materials, name)
+    f = materials.section(f"{name}.fatigue")
+    a_g = f.number("support_a_G")
+    b_g = f.quantity("support_b_G", "Pa", positive=True)
+    if not 0.0 <= a_g <= 1.0:
+        raise InputError(f.file, f"{f.prefix}.support_a_G", "a value in [0, 1]", a_g)
+    return FatigueMaterial(name=name, ultimate=d.ultimate, yield_strength=d.yield_strength,
+                           fatigue_strength=d.fatigue_strength, knee_cycles=d.knee_cycles,
+                           basquin_slope=d.basquin_slope,
+                           mean_stress_sensitivity=d.mean_stress_sensitivity,
+                           surface_factor=d.surface_factor, size_factor=d.size_factor,
+                           allowable_damage_sum=d.allowable_damage_sum,
+                           support_a_G=a_g, support_b_G=b_g)

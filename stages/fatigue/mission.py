@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from models.errors import InputError
 from models.params import Params
 
@@ -61,7 +59,3 @@ def load_mission(p: Params, name: str) -> Mission:
     return Mission(name=name, description=p.text("description"),
                    distance=p.quantity("distance", "m", positive=True), events=events)
 
-
-def mission_damage(per_pass: dict[str, np.ndarray], passes: dict[str, float]) -> np.ndarray:
-    """Total damage per channel: sum over events of passes per mission x damage per pass."""
-    return sum(passes[e] * per_pass[e] for e in per_pass)

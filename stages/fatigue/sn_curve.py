@@ -40,16 +40,6 @@ class SNCurve:
     knee_cycles: float     # N_D
     knee_amplitude: float  # S_D, Pa (amplitude)
 
-    def cycles_to_failure(self, amplitude: np.ndarray) -> np.ndarray:
-        """Cycles to failure at each stress amplitude (Pa); inf where the curve gives no damage."""
-        s = np.asarray(amplitude, dtype=float) / self.knee_amplitude
-        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            above = self.knee_cycles * s ** (-self.k)
-            below = (self.knee_cycles * s ** (-self.k2) if np.isfinite(self.k2)
-                     else np.full_like(s, np.inf))
-        n = np.where(s >= 1.0, above, below)
-        return np.where(s > 0.0, n, np.inf)
-
     def damage_per_cycle(self, amplitude: np.ndarray) -> np.ndarray:
         """1 / N(S_a): 0 where the curve gives no damage, inf for an infinite amplitude."""
         s = np.asarray(amplitude, dtype=float) / self.knee_amplitude

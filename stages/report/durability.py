@@ -223,11 +223,98 @@ def _validity(data: ReportData) -> str:
     if not over:
         return ""
     peaks = ", ".join(f"{m.upper()} {v / 1e6:.0f} MPa" for m, v in over)
+    method = _method_of(data)
+    if method == "strain-life":
+        return (f"The largest linear-elastic equivalent stress at the critical node ({peaks}) "
+                f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa): "
+                "the notch yields there, which the strain-life route takes into account (notch "
+                "rule, cyclic stress-strain curve, Masing hystereses); the stress-life lives "
+                "beside it are outside the S-N curve's range.")
     return (f"Caution: the largest linear-elastic equivalent stress at the critical node ({peaks}) "
             f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa). The arm "
             "would yield there; stress-life damage and Miner's rule are outside their range, so "
             "read the lives as an indication of the loads' severity, and the QVM/FVM ratio as "
             "the comparison it is.")
+
+
+def _method_of(data: ReportData) -> str:
+    first = data.fatigue[data.models[0]].summary.get("method") or {}
+    return first.get("name", "stress-life") if isinstance(first, dict) else "stress-life"
+
+
+def _method_text(data: ReportData) -> str:
+    """What the damage was computed with (from the fatigue summaries)."""
+    m = data.fatigue[data.models[0]].summary.get("method")
+    if not isinstance(m, dict):
+        return ""
+    dm = m.get("allowable_damage_sum")
+    if m.get("name") == "strain-life":
+        return (f"Method: strain-life (local elastic-plastic): {m.get('notch_rule')} notch rule"
+                + (f" with K_p = {m.get('k_p'):g}" if m.get("k_p") else "")
+                + f", HCM counting with Masing memory over the mission's sequence of passes, "
+                f"damage parameter {m.get('parameter')}; cyclic data: {m.get('cyclic_data')}; "
+                f"allowable damage sum D_M = {dm:g}; support factor from each node's related "
+                "stress gradient. Damage = Miner sum / D_M, life = 1 / damage.")
+    return (f"Method: stress-life (S-N curve in amplitude, mean stress {m.get('mean_stress')}, "
+            f"Miner {m.get('miner')}), allowable damage sum D_M = {dm:g}, support factor from "
+            "each node's related stress gradient. Damage = Miner sum / D_M, life = 1 / damage.")
+
+
+def _routes_table(data: ReportData) -> Table | None:
+    """Stress-life and strain-life lives side by side at the critical nodes of both routes."""
+    rows = []
+    for m in data.models:
+        s = data.fatigue[m].summary
+        alt = s.get("alternative")
+        if not isinstance(alt, dict) or not isinstance(s.get("method"), dict):
+            continue
+        this, other = s["method"]["name"], (alt.get("method") or {}).get("name", "other")
+        km = lambda v: _count(v) if v is not None else "infinite"   # noqa: E731
+        rows.append([m.upper(), str(s["critical_node"]), f"{this} (its critical node)",
+                     km(s.get("life_km")), km(alt["at_critical_node"]["life_km"])])
+        rows.append([m.upper(), str(alt["critical_node"]), f"{other} (its critical node)",
+                     km(alt["this_method_at_its_critical_node"]["life_km"]),
+                     km(alt["at_its_critical_node"]["life_km"])])
+    if not rows:
+        return None
+    this = _method_of(data)
+    other = "stress-life" if this == "strain-life" else "strain-life"
+    return Table(["model", "node", "critical node of", f"life {this} (km)",
+                  f"life {other} (km)"], rows,
+                 caption="both routes at the critical node of each: the method used for the "
+                         f"answer is {this}")
+
+
+def _static_table(data: ReportData) -> Table | None:
+    rows = []
+    for m in data.models:
+        s = data.fatigue[m].summary
+        if "min_static_safety" not in s:
+            continue
+        chk = s.get("static_check", {})
+        v = s["min_static_safety"]
+        rows.append([m.upper(), _sci(v) if v is not None else "-",
+                     str(chk.get("failing_nodes", "-")),
+                     ", ".join(map(str, chk.get("worst_nodes", [])[:5])) or "none"])
+    if not rows:
+        return None
+    return Table(["model", "min static safety R_e / max |sigma_eq|", "nodes below 1",
+                  "worst nodes"], rows,
+                 caption="static strength check at every surface node (local elastic stress, "
+                         "no plastic support): it fails where the safety is below 1")
+
+
+def _convergence_section(data: ReportData) -> Section:
+    c = data.convergence
+    if not c:
+        return Section("convergence", "Hot-spot mesh convergence", paragraphs=[
+            "The hot-spot convergence study's data (meshes/convergence.json) is not present "
+            "in this build: the peak stress has not been shown to be mesh-converged."])
+    return Section("convergence", "Hot-spot mesh convergence",
+                   paragraphs=[str(c.get("description", ""))] if c.get("description") else [],
+                   tables=[Table([str(h) for h in c["columns"]],
+                                 [[str(x) for x in r] for r in c["rows"]],
+                                 caption=str(c.get("caption", "")))])
 
 
 def view_towards(nodes: np.ndarray, triangles: np.ndarray, node: int) -> tuple[float, float]:
@@ -290,10 +377,14 @@ def write_report(data: ReportData, out_dir: Path) -> str:
     sections.append(Section(
         "damage", "Damage and life: QVM against FVM", answer=_answer(data),
         paragraphs=[p for p in (f"Mission: {data.mission['description']} (one mission = "
-                                f"{data.mission['distance_km']:g} km).", _validity(data)) if p],
-        tables=[_damage_table(data), _life_table(data)],
+                                f"{data.mission['distance_km']:g} km).", _method_text(data),
+                                _validity(data)) if p],
+        tables=[t for t in (_damage_table(data), _life_table(data), _routes_table(data),
+                            _static_table(data)) if t is not None],
         figures=[Figure(damage_png, "Largest damage per pass of each event over the arm's "
                                     "surface nodes, QVM and FVM (log scale).")] + maps))
+
+    sections.append(_convergence_section(data))
 
     # -- rainflow matrix of the critical node ------------------------------------------------
     rf = []
@@ -378,9 +469,12 @@ def summary_json(data: ReportData) -> dict:
     out: dict = {}
     for m in data.models:
         s = data.fatigue[m].summary
-        out[m] = {"damage": float(s["damage"]), "life_km": float(s["life_km"]),
+        out[m] = {"damage": float(s["damage"]), "life_km": s["life_km"],
                   "critical_node": int(s["critical_node"]),
-                  "life_missions": float(s["life_missions"]),
+                  "life_missions": s["life_missions"],
+                  "min_static_safety": s.get("min_static_safety"),
+                  "method": (s.get("method") or {}).get("name")
+                  if isinstance(s.get("method"), dict) else None,
                   "damage_per_pass": {e: float(data.fatigue[m].damage_per_pass[e].max())
                                       for e in data.events}}
     if _pair(data):

@@ -1,0 +1,91 @@
+"""Cyclic stress-strain curve and notch rules: from the linear-elastic notch stress to the local
+elastic-plastic stress and strain, compiled with numba.
+
+**Cyclic curve** (Ramberg & Osgood 1943, cyclic form): eps = sigma / E + (sigma / K')^(1/n'),
+odd in sigma. **Masing** (Masing 1926): a hysteresis branch from a reversal point is the cyclic
+curve doubled, delta_eps = 2 eps(delta_sigma / 2), so every rule below is written for the first
+loading (the primary curve) and a branch is the same rule at half the range, doubled.
+
+**Notch rules** for an elastic notch stress L (the FE stress, Pa), K' and E in Pa:
+
+- ``neuber`` (Neuber 1961): sigma eps = L^2 / E. With a plastic notch factor K_p (limit-load
+  ratio, FKM non-linear guideline 2019, 2.5.8, the "extended Neuber" rule of Seeger & Heuler
+  1980): sigma eps = L K_p eps_RO(L / K_p), which tends to L^2 / E as K_p -> infinity (the
+  classic rule, used when K_p is not known: ``k_p`` = 0 here).
+- ``glinka`` (Molski & Glinka 1981, equivalent strain energy density):
+  sigma^2 / (2E) + sigma / (1 + n') (sigma / K')^(1/n') = L^2 / (2E).
+
+Both are solved by Newton's method from sigma = |L|, where the (convex, increasing) residual is
+non-negative: the iterates fall monotonically onto the root, to a relative 1e-14.
+"""
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+NOTCH_RULES = ("neuber", "glinka")
+_NEUBER, _GLINKA = 0, 1
+
+
+@numba.njit(cache=True, nogil=True)
+def ro_strain(sigma, E, K, n):
+    """Strain of the cyclic Ramberg-Osgood curve at stress ``sigma`` (Pa): odd in sigma."""
+    a = abs(sigma)
+    e = a / E + (a / K) ** (1.0 / n)
+    return e if sigma >= 0.0 else -e
+
+
+@numba.njit(cache=True, nogil=True)
+def notch_stress(load, E, K, n, rule, k_p):
+    """Local stress (Pa, with the sign of ``load``) on the primary curve for the elastic notch
+    stress ``load`` (Pa); ``rule`` 0 Neuber, 1 Glinka; ``k_p`` > 1 the plastic notch factor
+    of the extended Neuber rule (0: classic)."""
+    a = abs(load)
+    if a == 0.0:
+        return 0.0
+    inv_n = 1.0 / n
+    if rule == _NEUBER:
+        if k_p > 0.0:
+            rhs = a * k_p * (a / (k_p * E) + (a / (k_p * K)) ** inv_n)
+        else:
+            rhs = a * a / E
+    else:
+        rhs = a * a / (2.0 * E)
+    s = a
+    for _ in range(200):
+        p = (s / K) ** inv_n
+        if rule == _NEUBER:
+            g = s * s / E + s * p - rhs
+            dg = 2.0 * s / E + (1.0 + inv_n) * p
+        else:
+            g = s * s / (2.0 * E) + s * p / (1.0 + n) - rhs
+            dg = s / E + p * (1.0 + inv_n) / (1.0 + n)
+        step = g / dg
+        s -= step
+        if abs(step) <= 1e-14 * s:
+            break
+    return s if load >= 0.0 else -s
+
+
+@numba.njit(cache=True, nogil=True)
+def branch(delta_load, E, K, n, rule, k_p):
+    """(delta_sigma, delta_eps) of a Masing branch for the elastic range ``delta_load`` (Pa,
+    signed): twice the primary rule at half the range."""
+    ds = 2.0 * notch_stress(0.5 * delta_load, E, K, n, rule, k_p)
+    return ds, 2.0 * ro_strain(0.5 * ds, E, K, n)
+
+
+def rule_code(rule: str) -> int:
+    if rule not in NOTCH_RULES:
+        raise ValueError(f"notch rule must be one of {NOTCH_RULES}, got {rule!r}")
+    return NOTCH_RULES.index(rule)
+
+
+def local_stress(load, E: float, K: float, n: float, rule: str = "neuber",
+                 k_p: float = 0.0) -> np.ndarray:
+    """Vectorised :func:`notch_stress`: local stress (Pa) on the primary curve for elastic notch
+    stresses ``load`` (Pa)."""
+    code = rule_code(rule)
+    flat = np.asarray(load, dtype=float).ravel()
+    out = np.array([notch_stress(x, E, K, n, code, k_p) for x in flat])
+    return out.reshape(np.shape(load))
