@@ -229,6 +229,9 @@ def check_corner_flex(flex: Mapping[str, np.ndarray], path: Path, vehicle) -> No
             path, "interface_names", "front_bushing first (the floating frame)", names[0]
         )
     check_mesh_arrays(flex, path)
+    for key in ("mode_basis", "eigenvalues", "mass_matrix.data", "stiffness_matrix.data"):
+        if key in flex:
+            finite(path, key, flex[key])
     for name, field in ARM_HARDPOINTS.items():
         key = f"interface_centre.{name}"
         if key not in flex:
