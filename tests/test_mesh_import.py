@@ -21,6 +21,9 @@ ARM = ROOT / "meshes" / "lower_arm.msh"
 PARTS = ROOT / "meshes" / "parts.toml"
 STEEL = 7850.0           # kg/m^3, models/materials.toml [steel]
 GMSH_NATIVE_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]   # gmsh numbers the last mid nodes 23, 13
+# kg, Levesley et al., "Dynamic Simulation of Vehicle Suspension Systems for Durability
+# Analysis" (University of Leeds), Table 2: hub with wheel 38.75, upper arm 2.35, tie rod 2.2
+TABLE_2_MASS = {"hub": 38.75, "upper_arm": 2.35, "tie_rod": 2.2}
 
 
 def run_mesh(*argv) -> int:
@@ -440,14 +443,15 @@ def test_cylinder_selector_matches_physical_group(tmp_path, arm):
 
 @pytest.mark.parametrize("name", ["hub", "upper_arm", "tie_rod"])
 def test_shipped_rigid_parts_weigh_table_2(tmp_path, name):
-    """Each rigid STL with its density from meshes/parts.toml weighs its Table 2 mass (0.1 %);
-    its centre of mass lies between its hardpoints and the inertia is positive definite."""
+    """Each rigid STL with its density from meshes/parts.toml weighs its mass in the paper's
+    Table 2 (0.1 %; the values written here from the paper, not read from the generated file
+    whose density was derived from them); its centre of mass lies between its hardpoints and
+    the inertia is positive definite."""
     out = tmp_path / f"{name}.npz"
     assert run_mesh("--input", ROOT / "meshes" / f"{name}.stl", "--part", name, "--parts", PARTS,
                     "--out", out) == 0
     art = read_npz(out)
-    table2 = Params.load(PARTS).quantity(f"{name}.mass", "kg")
-    assert float(art["mass"]) == pytest.approx(table2, rel=1e-3)
+    assert float(art["mass"]) == pytest.approx(TABLE_2_MASS[name], rel=1e-3)
     hp = Params.load(ROOT / "models" / "mpv.toml").section(f"hardpoints.{name}")
     points = np.array([hp.quantity(k, "m") for k in hp.keys()])
     lo, hi = points.min(axis=0) - 0.06, points.max(axis=0) + 0.06
