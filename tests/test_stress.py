@@ -292,6 +292,28 @@ def test_turning_point_kernel_equals_the_former_filter_in_any_blocks():
         np.testing.assert_array_equal(tp, ref)
 
 
+@pytest.mark.parametrize("method, sign", METHODS)
+def test_recovery_equals_the_former_numpy_chain(method, sign):
+    """The fused, blocked recovery against the former chain in plain numpy (the whole history's
+    product, the arccos/cos equivalent, the sample-by-sample hysteresis filter) on random modes
+    and band-limited coordinates, with the stage's default gate: the same turning points to
+    1e-12 of the channel's peak."""
+    rng = np.random.default_rng(17)
+    modes = rng.standard_normal((30, 6, 9)) * 3e7
+    spec = np.fft.rfft(rng.standard_normal((3000, 9)), axis=0)
+    spec[300:] = 0.0
+    q = np.fft.irfft(spec, n=3000, axis=0) * 5.0
+    surf = np.arange(0, 30, 2)
+    res = recover_turning_points(modes, q, surf, equivalent=method, sign=sign, gate=1e6,
+                                 block_rows=24, block_time=256)
+    for c, node in enumerate(surf):
+        h = equivalent_reference(q @ modes[node].T, method, sign)
+        ref = peak_valley_reference(h, 1e6)
+        got = res.turning_points[res.offsets[c]:res.offsets[c + 1]]
+        assert got.size == ref.size
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(h).max())
+
+
 def miner_reference(cycle_range, cycle_mean, count, offsets, m):
     """Miner sums per channel in a few lines of arithmetic: FKM mean-stress factor (FKM
     guideline 2012, 4.4.2.2, the four R regimes), Haibach's S-N curve (k2 = 2k - 1 below the

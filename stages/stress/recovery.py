@@ -99,7 +99,10 @@ def recover_turning_points(stress_modes: np.ndarray, modal_q: np.ndarray,
             t_product += c1 - c0
             t_reduce += time.perf_counter() - c1
         tp, off = stream.result()
-        return tp, np.diff(off), t_product, t_reduce
+        # every channel has at least its first sample, so the segments are never empty; the
+        # largest |equivalent| per channel here, on the worker threads, not over all at the end
+        max_abs = np.maximum.reduceat(np.abs(tp), off[:-1]) if tp.size else np.zeros(off.size - 1)
+        return tp, np.diff(off), t_product, t_reduce, max_abs
 
     # Blocks of nodes on one thread per core, each doing its own single-threaded products (BLAS
     # limited to one thread: a threaded BLAS spinning beside the compiled loop slows both) and
@@ -120,8 +123,7 @@ def recover_turning_points(stress_modes: np.ndarray, modal_q: np.ndarray,
     counts_all = np.concatenate(counts) if counts else np.zeros(0, dtype=np.int64)
     offsets = np.concatenate([[0], np.cumsum(counts_all)]).astype(np.int64)
     tp_all = np.concatenate(pieces) if pieces else np.zeros(0)
-    max_abs = (np.maximum.reduceat(np.abs(tp_all), offsets[:-1]) if tp_all.size
-               else np.zeros(counts_all.size))
+    max_abs = np.concatenate([r[4] for r in results]) if results else np.zeros(0)
     return StressTurningPoints(
         turning_points=tp_all, offsets=offsets,
         channel_node=np.repeat(surface_nodes, per_node_ch).astype(np.int64),
