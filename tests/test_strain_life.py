@@ -1,6 +1,7 @@
 """The strain-life route against pyLife 2.3.1 (an independent implementation, test-only), the
 FKM non-linear guideline's worked examples as pyLife reproduces them, and hand solutions of
 Neuber + Masing + SWT written out here (explicit equations solved by scipy's brentq)."""
+
 from __future__ import annotations
 
 import json
@@ -31,6 +32,7 @@ MPA = 1e6
 # --- cyclic curve and notch rules ------------------------------------------------------------
 def test_ramberg_osgood_against_pylife():
     from pylife.materiallaws.rambgood import RambergOsgood
+
     ref = RambergOsgood(210.5e3, 1078, 0.133).strain(700.0)
     ours = ro_strain(700 * MPA, 210.5e9, 1078 * MPA, 0.133)
     assert ref == pytest.approx(0.042236, abs=5e-7)
@@ -39,23 +41,25 @@ def test_ramberg_osgood_against_pylife():
 
 def test_extended_neuber_against_pylife():
     from pylife.materiallaws.notch_approximation_law import ExtendedNeuber
+
     loads = np.array([150.0, 175.0, 200.0])
     ref = ExtendedNeuber(206e3, 1184, 0.187, 3.5).stress(loads)
     ours = local_stress(loads * MPA, 206e9, 1184 * MPA, 0.187, "neuber", 3.5) / MPA
     np.testing.assert_allclose(ours, [148.46, 171.67, 193.70], atol=5e-3)
-    np.testing.assert_allclose(ours, ref, rtol=1e-6)        # pyLife's Newton stops at 1e-4
+    np.testing.assert_allclose(ours, ref, rtol=1e-6)  # pyLife's Newton stops at 1e-4
 
 
 @pytest.mark.parametrize("rule", ["neuber", "glinka"])
 def test_notch_rules_solve_their_equations(rule):
     E, K, n = 206e9, 1184 * MPA, 0.187
-    eps = lambda s: s / E + (s / K) ** (1 / n)                                  # noqa: E731
+    eps = lambda s: s / E + (s / K) ** (1 / n)  # noqa: E731
     for L in (100 * MPA, 400 * MPA, 900 * MPA, 1500 * MPA):
         if rule == "neuber":
-            f = lambda s, L=L: s * eps(s) - L * L / E                           # noqa: E731
+            f = lambda s, L=L: s * eps(s) - L * L / E  # noqa: E731
         else:
-            f = lambda s, L=L: (s * s / (2 * E) + s / (1 + n) * (s / K) ** (1 / n)  # noqa: E731
-                                - L * L / (2 * E))
+            f = lambda s, L=L: (  # noqa: E731
+                s * s / (2 * E) + s / (1 + n) * (s / K) ** (1 / n) - L * L / (2 * E)
+            )
         hand = brentq(f, 1.0, L, xtol=1e-9, rtol=1e-15)
         ours = local_stress(np.array([L, -L]), E, K, n, rule)
         assert ours[0] == pytest.approx(hand, rel=1e-12)
@@ -63,23 +67,57 @@ def test_notch_rules_solve_their_equations(rule):
 
 
 # --- FKM non-linear worked examples and a long random sequence ------------------------------
-EXAMPLE_271 = dict(R_m=600, R_z=250, P_A=7.2e-5, P_L=2.5, c=1.4, A_sigma=339.4, A_ref=500,
-                   G=2 / 15, K_p=3.5, s_L=10)
+EXAMPLE_271 = dict(
+    R_m=600,
+    R_z=250,
+    P_A=7.2e-5,
+    P_L=2.5,
+    c=1.4,
+    A_sigma=339.4,
+    A_ref=500,
+    G=2 / 15,
+    K_p=3.5,
+    s_L=10,
+)
 LOADS_271 = [100, -200, 100, -250, 200, 0, 200, -200]
-EXAMPLE_272 = dict(R_m=1251, R_z=200, P_A=7.2e-5, P_L=50, c=1.0, A_sigma=4.71, A_ref=500,
-                   G=2 / 0.5, K_p=3.5)
-LOADS_272 = 1266.25 * np.array([0.3, -0.3, 0.5, -0.5, 0.6, -0.6, 0.3, -0.3, 0.7, -0.7, 0.2,
-                                -0.2, 0.6, -0.6, 0.8, -0.8, 0.8, -0.8])
+EXAMPLE_272 = dict(
+    R_m=1251, R_z=200, P_A=7.2e-5, P_L=50, c=1.0, A_sigma=4.71, A_ref=500, G=2 / 0.5, K_p=3.5
+)
+LOADS_272 = 1266.25 * np.array(
+    [
+        0.3,
+        -0.3,
+        0.5,
+        -0.5,
+        0.6,
+        -0.6,
+        0.3,
+        -0.3,
+        0.7,
+        -0.7,
+        0.2,
+        -0.2,
+        0.6,
+        -0.6,
+        0.8,
+        -0.8,
+        0.8,
+        -0.8,
+    ]
+)
 
 
 def _pylife_fkm(params: dict, loads) -> dict:
     from pylife.strength.fkm_nonlinear.assessment_nonlinear_standard import (
         perform_fkm_nonlinear_assessment,
     )
-    ap = pd.Series({"MatGroupFKM": "Steel", "FinishingFKM": "none", "x_Einsatz": 1, "r": 1,
-                    **params})
-    return perform_fkm_nonlinear_assessment(ap, pd.Series(np.asarray(loads, float)),
-                                            calculate_P_RAM=True, calculate_P_RAJ=False)
+
+    ap = pd.Series(
+        {"MatGroupFKM": "Steel", "FinishingFKM": "none", "x_Einsatz": 1, "r": 1, **params}
+    )
+    return perform_fkm_nonlinear_assessment(
+        ap, pd.Series(np.asarray(loads, float)), calculate_P_RAM=True, calculate_P_RAJ=False
+    )
 
 
 def test_fkm_nonlinear_example_2_7_1_p_ram():
@@ -123,16 +161,21 @@ def test_hcm_and_p_ram_against_pylife_on_a_long_random_sequence():
     from pylife.strength.fkm_nonlinear.damage_calculator import DamageCalculatorPRAM
     from pylife.stress.rainflow.fkm_nonlinear import FKMNonlinearDetector
     from pylife.stress.rainflow.recorders import FKMNonlinearRecorder
+
     loads = _random_history(2000, 7, 400.0)
     curve = fkm_nonlinear.component_curve(600, P_A=7.2e-5, n_P=1.013, K_RP=0.8531)
     rec = FKMNonlinearRecorder()
-    det = FKMNonlinearDetector(recorder=rec, binner=None, notch_approximation_law=ExtendedNeuber(
-        curve.E, curve.K_prime, curve.n_prime, 3.5))
+    det = FKMNonlinearDetector(
+        recorder=rec,
+        binner=None,
+        notch_approximation_law=ExtendedNeuber(curve.E, curve.K_prime, curve.n_prime, 3.5),
+    )
     det.process_hcm_first(pd.Series(loads))
     det.process_hcm_second(pd.Series(loads))
     dp = P_RAM(rec.collective, pd.Series({"MatGroupFKM": "Steel", "R_m": 600, "E": curve.E}))
-    woehler = pd.Series({"P_RAM_Z": curve.P_RAM_Z, "P_RAM_D": curve.P_RAM_D, "d_1": curve.d_1,
-                         "d_2": curve.d_2}).woehler_P_RAM
+    woehler = pd.Series(
+        {"P_RAM_Z": curve.P_RAM_Z, "P_RAM_D": curve.P_RAM_D, "d_1": curve.d_1, "d_2": curve.d_2}
+    ).woehler_P_RAM
     ref = DamageCalculatorPRAM(dp.collective, woehler)
     samples = np.concatenate([[0.0], loads, loads])
     seg = np.concatenate([[0], np.zeros(loads.size, np.int64), np.ones(loads.size, np.int64)])
@@ -141,15 +184,16 @@ def test_hcm_and_p_ram_against_pylife_on_a_long_random_sequence():
     n2 = int((hyst[:, 5] == 1).sum())
     life = (1.0 + (1.0 - d[0]) / d[1]) * n2
     assert life == pytest.approx(float(ref.lifetime_n_cycles), rel=1e-6)
-    np.testing.assert_allclose(np.sort(hyst[:, 0]), np.sort(rec.collective["S_max"]), rtol=1e-6,
-                               atol=1e-5)   # MPa; pyLife's Newton stops at 1e-4
-    np.testing.assert_allclose(np.sort(hyst[:, 3]), np.sort(rec.collective["epsilon_min"]),
-                               rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(
+        np.sort(hyst[:, 0]), np.sort(rec.collective["S_max"]), rtol=1e-6, atol=1e-5
+    )  # MPa; pyLife's Newton stops at 1e-4
+    np.testing.assert_allclose(
+        np.sort(hyst[:, 3]), np.sort(rec.collective["epsilon_min"]), rtol=1e-6, atol=1e-9
+    )
 
 
 # --- the mission's sequence of passes ---------------------------------------------------------
-MP_SWT = np.array([210e9, 1650e6, 0.15, 1500e6, 0.46, -0.087, -0.58, 1, 1, -0.3, -0.2, 0, 0,
-                   0.0])
+MP_SWT = np.array([210e9, 1650e6, 0.15, 1500e6, 0.46, -0.087, -0.58, 1, 1, -0.3, -0.2, 0, 0, 0.0])
 
 
 def test_compressed_mission_equals_literal_repetition():
@@ -169,15 +213,24 @@ def test_compressed_mission_equals_literal_repetition():
                     segs.append(np.full(ev[e].size, m))
     xs.append(ev["a"])
     segs.append(np.full(ev["a"].size, 3))
-    literal, _ = run_sequence(np.concatenate(xs), np.concatenate(segs), 4, False, SWT, MP_SWT,
-                              1.0, False)
+    literal, _ = run_sequence(
+        np.concatenate(xs), np.concatenate(segs), 4, False, SWT, MP_SWT, 1.0, False
+    )
     xs, segs = [np.zeros(1)], [np.zeros(1, np.int64)]
     for k, e in enumerate(plan.seg_event):
         xs.append(ev[plan.order[e]])
         segs.append(np.full(ev[plan.order[e]].size, k))
-    comp, _ = run_sequence(np.concatenate(xs), np.concatenate(segs), plan.seg_event.size, False,
-                           SWT, MP_SWT, 1.0, False)
-    assert literal[1] == pytest.approx(literal[2], rel=1e-12)       # missions repeat
+    comp, _ = run_sequence(
+        np.concatenate(xs),
+        np.concatenate(segs),
+        plan.seg_event.size,
+        False,
+        SWT,
+        MP_SWT,
+        1.0,
+        False,
+    )
+    assert literal[1] == pytest.approx(literal[2], rel=1e-12)  # missions repeat
     assert float(comp @ plan.weight) == pytest.approx(literal[1], rel=1e-12)
 
 
@@ -189,7 +242,7 @@ def _steel():
 
 def _hand_neuber(L, d):
     """Local stress for elastic notch stress L on the cyclic curve (Neuber, primary)."""
-    eps = lambda s: s / d.E + (s / d.K_prime) ** (1 / d.n_prime)               # noqa: E731
+    eps = lambda s: s / d.E + (s / d.K_prime) ** (1 / d.n_prime)  # noqa: E731
     return brentq(lambda s: s * eps(s) - L * L / d.E, 1.0, L, xtol=1e-12, rtol=1e-15), eps
 
 
@@ -202,9 +255,14 @@ def _hand_branch(dL, d):
 
 def _hand_swt_life(smax, ea, d):
     """N from sigma_max eps_a = sigma_f'^2 / E (2N)^2b + sigma_f' eps_f' (2N)^(b+c)."""
-    f = lambda y: (d.sigma_f_prime ** 2 / d.E * math.exp(2 * d.b * y)            # noqa: E731
-                   + d.sigma_f_prime * d.epsilon_f_prime * math.exp((d.b + d.c) * y)
-                   - smax * ea)
+
+    def f(y):
+        return (
+            d.sigma_f_prime**2 / d.E * math.exp(2 * d.b * y)
+            + d.sigma_f_prime * d.epsilon_f_prime * math.exp((d.b + d.c) * y)
+            - smax * ea
+        )
+
     return 0.5 * math.exp(brentq(f, -5.0, 200.0, xtol=1e-14, rtol=1e-15))
 
 
@@ -212,9 +270,26 @@ def _run_damage(tmp_path, values, *extra):
     sig = tmp_path / "s.csv"
     sig.write_text("stress\n" + "".join(f"{v!r}\n" for v in values))
     out = tmp_path / "d.json"
-    assert main(["--quiet", "damage", "--signal", f"{sig}:stress", "--material", "steel",
-                 "--method", "strain-life", "--parameter", "swt", *extra,
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "damage",
+                "--signal",
+                f"{sig}:stress",
+                "--material",
+                "steel",
+                "--method",
+                "strain-life",
+                "--parameter",
+                "swt",
+                *extra,
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     return json.loads(out.read_text())
 
 
@@ -225,9 +300,9 @@ def test_constant_amplitude_equals_neuber_masing_swt_by_hand(tmp_path):
     # hand: the loop tip on the cyclic curve, its range on the doubled curve (Masing)
     s1, eps = _hand_neuber(S, d)
     ds, de = _hand_branch(2 * S, d)
-    assert ds == pytest.approx(2 * s1, rel=1e-12)            # Masing: the loop is symmetric
+    assert ds == pytest.approx(2 * s1, rel=1e-12)  # Masing: the loop is symmetric
     # the surface factor K_R divides P_SWT = sqrt(sigma_max eps_a E); D_M = 1 (strain-life)
-    N = _hand_swt_life(s1 * de / 2 / d.surface_factor ** 2, 1.0, d)
+    N = _hand_swt_life(s1 * de / 2 / d.surface_factor**2, 1.0, d)
     damage = n / N / d.allowable_damage_sum
     assert res["damage"] == pytest.approx(damage, rel=1e-6)
     assert res["life"] == pytest.approx(1 / damage, rel=1e-6)
@@ -241,23 +316,26 @@ def test_two_blocks_equal_neuber_masing_swt_by_hand(tmp_path):
     s1, _ = _hand_neuber(S1, d)
     ds1, de1 = _hand_branch(2 * S1, d)
     e1 = s1 / d.E + (s1 / d.K_prime) ** (1 / d.n_prime)
-    N1 = _hand_swt_life(s1 * de1 / 2 / d.surface_factor ** 2, 1.0, d)
+    N1 = _hand_swt_life(s1 * de1 / 2 / d.surface_factor**2, 1.0, d)
     # the small loops hang on the rising branch from the big loop's bottom (-s1, -e1)
     dsu, deu = _hand_branch(S1 + S2, d)
     top_s = -s1 + dsu
     ds2, de2 = _hand_branch(2 * S2, d)
-    N2 = _hand_swt_life(top_s * de2 / 2 / d.surface_factor ** 2, 1.0, d)
+    N2 = _hand_swt_life(top_s * de2 / 2 / d.surface_factor**2, 1.0, d)
     damage = n1 / N1 + n2 / N2
     assert e1 > 0 and top_s > 0
     assert res["damage"] == pytest.approx(damage, rel=1e-6)
     assert res["hystereses_per_pass"] == n1 + n2
 
 
-@pytest.mark.parametrize("argv, field", [
-    (["--cycles", "{c}", "--method", "strain-life"], "--method"),
-    (["--signal", "{s}:nothere", "--method", "strain-life"], "column"),
-    (["--signal", "{s}:stress", "--method", "strain-life", "--k-p", "0.5"], "--k-p"),
-])
+@pytest.mark.parametrize(
+    "argv, field",
+    [
+        (["--cycles", "{c}", "--method", "strain-life"], "--method"),
+        (["--signal", "{s}:nothere", "--method", "strain-life"], "column"),
+        (["--signal", "{s}:stress", "--method", "strain-life", "--k-p", "0.5"], "--k-p"),
+    ],
+)
 def test_damage_strain_life_bad_input_exits_2(tmp_path, capsys, argv, field):
     sig = tmp_path / "s.csv"
     sig.write_text("stress\n0\n1e8\n-1e8\n")
@@ -283,13 +361,13 @@ def test_strain_life_table_and_its_estimate_from_R_m(tmp_path):
         assert getattr(d, f) == pytest.approx(getattr(est, f), rel=1e-12)
     # without the table: estimated, and said so
     text = (PACKAGE_DATA / "materials.toml").read_text()
-    cut = text[:text.index("[steel.strain_life]")]
+    cut = text[: text.index("[steel.strain_life]")]
     path = tmp_path / "m.toml"
     path.write_text(cut)
     got = load_strain_life(Params.load(path), "steel")
     assert "uniform material law" in got.estimated and got.K_prime == pytest.approx(1650 * MPA)
     bad = tmp_path / "bad.toml"
-    bad.write_text(text.replace('b = { value = -0.087', 'b = { value = 0.087'))
+    bad.write_text(text.replace("b = { value = -0.087", "b = { value = 0.087"))
     with pytest.raises(InputError, match="strain_life.b"):
         load_strain_life(Params.load(bad), "steel")
 
@@ -306,6 +384,7 @@ def test_fkm_support_factor_is_continuous_and_one_without_gradient():
 def test_related_gradient_of_a_linear_field_on_a_box():
     sys.path.insert(0, str(PACKAGE_DATA.parent / "tests"))
     from fe_meshes import box_tet10, surface_triangles
+
     nodes, elements = box_tet10(0.2, 0.1, 0.05, 4, 2, 2)
     tris = surface_triangles(elements)
     # uniaxial sigma_xx = s0 (1 + z / h): quadratic Tet10 fields reproduce it exactly
@@ -315,8 +394,13 @@ def test_related_gradient_of_a_linear_field_on_a_box():
     grad = nodal_gradient(nodes, elements, stress[:, 0])
     np.testing.assert_allclose(grad[:, 2], s0 / h, rtol=1e-9)
     np.testing.assert_allclose(grad[:, :2], 0.0, atol=1e-6 * s0 / h)
-    top = np.flatnonzero(np.isclose(nodes[:, 2], 0.05) & (nodes[:, 0] > 0.01)
-                         & (nodes[:, 0] < 0.19) & (nodes[:, 1] > 0.01) & (nodes[:, 1] < 0.09))
+    top = np.flatnonzero(
+        np.isclose(nodes[:, 2], 0.05)
+        & (nodes[:, 0] > 0.01)
+        & (nodes[:, 0] < 0.19)
+        & (nodes[:, 1] > 0.01)
+        & (nodes[:, 1] < 0.09)
+    )
     G, vm = related_gradient(nodes, elements, tris, stress, top)
     np.testing.assert_allclose(vm, s0 * (1 + 0.05 / h), rtol=1e-12)
     np.testing.assert_allclose(G, (s0 / h) / (s0 * (1 + 0.05 / h)), rtol=1e-9)

@@ -6,6 +6,7 @@ route (``notch``: cyclic curve and notch rules, ``hcm``: HCM counting with mater
 stress gradient (``support``), the assessment of every node over a mission (``assessment``)
 and what the stage writes (``results``), split by concept as pyLife does (materiallaws /
 strength)."""
+
 from stages.fatigue.assessment import Assessment, EventCycles, assess, assess_strain_life
 from stages.fatigue.damage import channel_damage, cycle_damage, life
 from stages.fatigue.material import FatigueMaterial, load_material
@@ -13,7 +14,22 @@ from stages.fatigue.mean_stress import MEAN_STRESS_METHODS, equivalent_amplitude
 from stages.fatigue.mission import Mission, MissionEvent, load_mission
 from stages.fatigue.sn_curve import MINER_VARIANTS, SNCurve, second_slope
 
-__all__ = ["Assessment", "EventCycles", "assess", "assess_strain_life", "channel_damage",
-           "cycle_damage", "life", "FatigueMaterial", "load_material", "MEAN_STRESS_METHODS",
-           "equivalent_amplitude", "Mission", "MissionEvent", "load_mission", "MINER_VARIANTS",
-           "SNCurve", "second_slope"]
+__all__ = [
+    "Assessment",
+    "EventCycles",
+    "assess",
+    "assess_strain_life",
+    "channel_damage",
+    "cycle_damage",
+    "life",
+    "FatigueMaterial",
+    "load_material",
+    "MEAN_STRESS_METHODS",
+    "equivalent_amplitude",
+    "Mission",
+    "MissionEvent",
+    "load_mission",
+    "MINER_VARIANTS",
+    "SNCurve",
+    "second_slope",
+]

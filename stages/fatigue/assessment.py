@@ -18,6 +18,7 @@ for a scalar equivalent stress). For a critical-plane equivalent the damage of e
 summed over the mission and the node keeps its plane of highest mission damage (a crack grows on
 one plane, whatever the event); the events' damages are then read on that plane.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -37,29 +38,30 @@ class EventCycles:
     mean: np.ndarray
     count: np.ndarray
     offsets: np.ndarray
-    channel_node: np.ndarray        # (n_channels,) mesh node index
-    channel_plane: np.ndarray       # (n_channels,) plane index, 0 for a scalar equivalent
+    channel_node: np.ndarray  # (n_channels,) mesh node index
+    channel_plane: np.ndarray  # (n_channels,) plane index, 0 for a scalar equivalent
     max_abs_equivalent: np.ndarray  # (n_channels,) Pa
 
 
 @dataclass(frozen=True)
 class Assessment:
-    nodes: np.ndarray                  # (n_nodes,) mesh node indices (surface nodes)
-    plane: np.ndarray                  # (n_nodes,) plane kept per node
+    nodes: np.ndarray  # (n_nodes,) mesh node indices (surface nodes)
+    plane: np.ndarray  # (n_nodes,) plane kept per node
     damage_per_pass: dict[str, np.ndarray]  # event -> (n_nodes,) damage of one pass
-    damage: np.ndarray                 # (n_nodes,) mission damage
-    life_missions: np.ndarray          # (n_nodes,) missions to failure, 1 / damage
+    damage: np.ndarray  # (n_nodes,) mission damage
+    life_missions: np.ndarray  # (n_nodes,) missions to failure, 1 / damage
     max_equivalent_stress: np.ndarray  # (n_nodes,) Pa, largest |equivalent| over the events
-    critical: int                      # index into ``nodes`` of the highest mission damage
-    static_safety: np.ndarray          # (n_nodes,) R_e / max |equivalent| (inf: never loaded)
-    support: np.ndarray                # (n_nodes,) support factor applied (1: none)
+    critical: int  # index into ``nodes`` of the highest mission damage
+    static_safety: np.ndarray  # (n_nodes,) R_e / max |equivalent| (inf: never loaded)
+    support: np.ndarray  # (n_nodes,) support factor applied (1: none)
 
 
 def _layout(ev: EventCycles) -> tuple[np.ndarray, int]:
     n_planes = int(ev.channel_plane.max()) + 1 if ev.channel_plane.size else 1
     n_ch = ev.channel_node.size
     if n_ch % n_planes or not np.array_equal(
-            ev.channel_plane, np.tile(np.arange(n_planes), n_ch // n_planes)):
+        ev.channel_plane, np.tile(np.arange(n_planes), n_ch // n_planes)
+    ):
         raise ValueError("channels must be node-major with the same planes at every node")
     nodes = ev.channel_node[::n_planes]
     if not np.array_equal(np.repeat(nodes, n_planes), ev.channel_node):
@@ -67,8 +69,9 @@ def _layout(ev: EventCycles) -> tuple[np.ndarray, int]:
     return nodes, n_planes
 
 
-def _per_node(nodes, n_planes, per_channel, passes, events, max_eq_channels, yield_strength,
-              support) -> Assessment:
+def _per_node(
+    nodes, n_planes, per_channel, passes, events, max_eq_channels, yield_strength, support
+) -> Assessment:
     mission = sum(passes[e] * per_channel[e] for e in events).reshape(-1, n_planes)
     plane = np.argmax(mission, axis=1)
     rows = np.arange(nodes.size)
@@ -77,10 +80,17 @@ def _per_node(nodes, n_planes, per_channel, passes, events, max_eq_channels, yie
     max_eq = np.max([m.reshape(-1, n_planes).max(axis=1) for m in max_eq_channels], axis=0)
     with np.errstate(divide="ignore"):
         safety = np.where(max_eq > 0, yield_strength / max_eq, np.inf)
-    return Assessment(nodes=nodes, plane=plane, damage_per_pass=per_pass, damage=damage,
-                      life_missions=life(damage), max_equivalent_stress=max_eq,
-                      critical=int(np.argmax(damage)), static_safety=safety,
-                      support=np.asarray(support, dtype=float))
+    return Assessment(
+        nodes=nodes,
+        plane=plane,
+        damage_per_pass=per_pass,
+        damage=damage,
+        life_missions=life(damage),
+        max_equivalent_stress=max_eq,
+        critical=int(np.argmax(damage)),
+        static_safety=safety,
+        support=np.asarray(support, dtype=float),
+    )
 
 
 def _common_layout(events: dict) -> tuple[np.ndarray, int]:
@@ -92,27 +102,55 @@ def _common_layout(events: dict) -> tuple[np.ndarray, int]:
     return nodes, n_planes
 
 
-def assess(events: dict[str, EventCycles], passes: dict[str, float], material: FatigueMaterial,
-           *, miner: str, mean_stress: str, support: np.ndarray | None = None) -> Assessment:
+def assess(
+    events: dict[str, EventCycles],
+    passes: dict[str, float],
+    material: FatigueMaterial,
+    *,
+    miner: str,
+    mean_stress: str,
+    support: np.ndarray | None = None,
+) -> Assessment:
     """Stress-life damage per pass and per mission of every node; ``passes`` per mission for
     each event; ``support`` (n_nodes,) the support factor per node (default 1)."""
     nodes, n_planes = _common_layout(events)
     sup = np.ones(nodes.size) if support is None else np.asarray(support, dtype=float)
     sup_ch = np.repeat(sup, n_planes)
-    per_channel = {e: channel_damage_supported(ev.range, ev.mean, ev.count, ev.offsets,
-                                               material, sup_ch, miner=miner,
-                                               mean_stress=mean_stress)
-                   / material.allowable_damage_sum
-                   for e, ev in events.items()}
-    return _per_node(nodes, n_planes, per_channel, passes, events,
-                     [ev.max_abs_equivalent for ev in events.values()],
-                     material.yield_strength, sup)
+    per_channel = {
+        e: channel_damage_supported(
+            ev.range,
+            ev.mean,
+            ev.count,
+            ev.offsets,
+            material,
+            sup_ch,
+            miner=miner,
+            mean_stress=mean_stress,
+        )
+        / material.allowable_damage_sum
+        for e, ev in events.items()
+    }
+    return _per_node(
+        nodes,
+        n_planes,
+        per_channel,
+        passes,
+        events,
+        [ev.max_abs_equivalent for ev in events.values()],
+        material.yield_strength,
+        sup,
+    )
 
 
-def assess_strain_life(events: dict[str, EventCycles],
-                       turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
-                       passes: dict[str, float], order: list[str], model: StrainLifeModel,
-                       yield_strength: float, support: np.ndarray | None = None) -> Assessment:
+def assess_strain_life(
+    events: dict[str, EventCycles],
+    turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
+    passes: dict[str, float],
+    order: list[str],
+    model: StrainLifeModel,
+    yield_strength: float,
+    support: np.ndarray | None = None,
+) -> Assessment:
     """Strain-life damage of every node over the mission's sequence of passes (in ``order``);
     ``turning_points[e]`` = (values, CSR offsets) over the same channels as ``events[e]``."""
     nodes, n_planes = _common_layout(events)
@@ -120,7 +158,16 @@ def assess_strain_life(events: dict[str, EventCycles],
     for e, ev in events.items():
         if turning_points[e][1].size != ev.offsets.size:
             raise ValueError(f"event {e!r}: turning points of other channels than its cycles")
-    _, per_channel, _ = mission_damage(turning_points, passes, order, model,
-                                       np.repeat(sup, n_planes))
-    return _per_node(nodes, n_planes, per_channel, passes, events,
-                     [ev.max_abs_equivalent for ev in events.values()], yield_strength, sup)
+    _, per_channel, _ = mission_damage(
+        turning_points, passes, order, model, np.repeat(sup, n_planes)
+    )
+    return _per_node(
+        nodes,
+        n_planes,
+        per_channel,
+        passes,
+        events,
+        [ev.max_abs_equivalent for ev in events.values()],
+        yield_strength,
+        sup,
+    )

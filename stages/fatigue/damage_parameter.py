@@ -24,6 +24,7 @@ Material vector ``mp`` (float64): E, K', n', sigma_f', eps_f', b, c, P_RAM,Z, P_
 M (Pa where a stress), then the notch rule's code and K_p (0: classic Neuber), see
 :mod:`stages.fatigue.notch`.
 """
+
 from __future__ import annotations
 
 import math
@@ -96,7 +97,7 @@ def cycles_to_failure(code, value, sm, mp):
         return 1e3 * (value / pz) ** (1.0 / d)
     sf, ef, b, c = mp[SF_], mp[EF_], mp[B_], mp[C_]
     if sm >= sf:
-        return 0.5          # the mean stress alone reaches the fatigue strength coefficient
+        return 0.5  # the mean stress alone reaches the fatigue strength coefficient
     return 0.5 * _two_term_life((sf - sm) / E, b, ef, c, value)
 
 

@@ -9,6 +9,7 @@ fits). Every function takes and returns MPa, mm and the guideline's symbols, so 
 guideline's worked examples read directly; :func:`component_curve` is also what the pipeline's
 ``p-ram`` route uses (the mean curve, P_A = 0.5, at each node's support factor).
 """
+
 from __future__ import annotations
 
 import math
@@ -23,8 +24,15 @@ from stages.fatigue.hcm import run_sequence
 
 ESTIMATES = PACKAGE_DATA / "strain_life_estimates.toml"
 # beta of the guideline's failure probabilities P_A (FKM non-linear 2019, Table 2.3)
-_BETA_TABLE = ((1e-7, 5.20), (1e-6, 4.75), (1e-5, 4.27), (7.2e-5, 3.8), (1e-3, 3.09),
-               (2.3e-1, 0.739), (0.5, 0.0))
+_BETA_TABLE = (
+    (1e-7, 5.20),
+    (1e-6, 4.75),
+    (1e-5, 4.27),
+    (7.2e-5, 3.8),
+    (1e-3, 3.09),
+    (2.3e-1, 0.739),
+    (0.5, 0.0),
+)
 
 
 def constants(group: str = "steel") -> dict[str, float]:
@@ -38,6 +46,7 @@ def constants(group: str = "steel") -> dict[str, float]:
 @dataclass(frozen=True)
 class Curve:
     """Cyclic curve and component P_RAM Woehler curve, MPa."""
+
     E: float
     K_prime: float
     n_prime: float
@@ -52,7 +61,7 @@ class Curve:
         ``scale``, e.g. 1e6 for Pa)."""
         mp = np.zeros(N_MATERIAL)
         mp[0], mp[1], mp[2] = self.E * scale, self.K_prime * scale, self.n_prime
-        mp[3], mp[4], mp[5], mp[6] = 1.0, 1.0, -0.1, -0.5       # unused by P_RAM
+        mp[3], mp[4], mp[5], mp[6] = 1.0, 1.0, -0.1, -0.5  # unused by P_RAM
         mp[7], mp[8], mp[9], mp[10] = self.P_RAM_Z * scale, self.P_RAM_D * scale, self.d_1, self.d_2
         mp[11], mp[12], mp[13] = self.M, rule, k_p
         return mp
@@ -60,8 +69,11 @@ class Curve:
 
 def cyclic_K_prime(R_m: float, c: dict) -> float:
     """K' (MPa) from R_m (MPa): guideline eq. (2.5-13), Table 2.8."""
-    return (c["a_sigma"] * R_m ** c["b_sigma"]
-            / min(c["epsilon_grenz"], c["a_epsilon"] * R_m ** c["b_epsilon"]) ** c["n_prime"])
+    return (
+        c["a_sigma"]
+        * R_m ** c["b_sigma"]
+        / min(c["epsilon_grenz"], c["a_epsilon"] * R_m ** c["b_epsilon"]) ** c["n_prime"]
+    )
 
 
 def support_factor_bm(R_m: float, G: float, n_st: float = 1.0, c: dict | None = None) -> float:
@@ -91,17 +103,25 @@ def gamma_M(P_A: float) -> float:
     return max(10.0 ** ((0.8 * beta - 2.0) * 0.08), 1.1)
 
 
-def component_curve(R_m: float, *, P_A: float = 0.5, n_P: float = 1.0, K_RP: float = 1.0,
-                    group: str = "steel") -> Curve:
+def component_curve(
+    R_m: float, *, P_A: float = 0.5, n_P: float = 1.0, K_RP: float = 1.0, group: str = "steel"
+) -> Curve:
     """Cyclic curve and component P_RAM Woehler curve from R_m (MPa), guideline 2.5.3-2.5.5."""
     c = constants(group)
     z, d = c["a_PZ_RAM"] * R_m ** c["b_PZ_RAM"], c["a_PD_RAM"] * R_m ** c["b_PD_RAM"]
     if not math.isclose(P_A, 0.5):
         z, d = z * c["f_2_5_percent"], d * c["f_2_5_percent"]
     f_ram = gamma_M(P_A) / (n_P * K_RP)
-    return Curve(E=c["E"], K_prime=cyclic_K_prime(R_m, c), n_prime=c["n_prime"],
-                 P_RAM_Z=z / f_ram, P_RAM_D=d / f_ram, d_1=c["d_1"], d_2=c["d_2"],
-                 M=c["a_M"] * 1e-3 * R_m + c["b_M"])
+    return Curve(
+        E=c["E"],
+        K_prime=cyclic_K_prime(R_m, c),
+        n_prime=c["n_prime"],
+        P_RAM_Z=z / f_ram,
+        P_RAM_D=d / f_ram,
+        d_1=c["d_1"],
+        d_2=c["d_2"],
+        M=c["a_M"] * 1e-3 * R_m + c["b_M"],
+    )
 
 
 def load_factor(loads: np.ndarray, P_A: float, P_L: float, s_L: float | None) -> float:
@@ -131,15 +151,27 @@ class Result:
     damage_first_run: float
     damage_second_run: float
     hystereses_second_run: int
-    life_sequences: float     # repeats of the load sequence to crack initiation
-    life_cycles: float        # hystereses to crack initiation
-    infinite: bool            # the largest P_RAM of the second run <= P_RAM,D
-    records: np.ndarray       # hystereses of both runs (stages.fatigue.hcm record layout)
+    life_sequences: float  # repeats of the load sequence to crack initiation
+    life_cycles: float  # hystereses to crack initiation
+    infinite: bool  # the largest P_RAM of the second run <= P_RAM,D
+    records: np.ndarray  # hystereses of both runs (stages.fatigue.hcm record layout)
 
 
-def assess(loads, *, R_m: float, R_z: float, P_A: float, P_L: float, c: float,
-           A_sigma: float, A_ref: float, G: float, K_p: float, s_L: float | None = None,
-           group: str = "steel") -> Result:
+def assess(
+    loads,
+    *,
+    R_m: float,
+    R_z: float,
+    P_A: float,
+    P_L: float,
+    c: float,
+    A_sigma: float,
+    A_ref: float,
+    G: float,
+    K_p: float,
+    s_L: float | None = None,
+    group: str = "steel",
+) -> Result:
     """The guideline's P_RAM assessment of one point: ``loads`` the load sequence (N), ``c``
     (MPa/N) the transfer to elastic notch stress, G (1/mm), areas mm^2, R_z um, R_m MPa.
 
@@ -160,11 +192,18 @@ def assess(loads, *, R_m: float, R_z: float, P_A: float, P_L: float, c: float,
     segment = np.concatenate([[0], np.zeros(local.size, np.int64), np.ones(local.size, np.int64)])
     _, rec = run_sequence(samples, segment, 2, True, P_RAM, curve.vector(0, K_p), 1.0, True)
     from stages.fatigue.damage_parameter import hysteresis_damage, parameter_value
+
     mp = curve.vector(0, K_p)
-    d = np.array([hysteresis_damage(P_RAM, r[0], r[1], r[2], r[3], r[4] == 0.0, mp, 1.0)
-                  * (1.0 if r[4] else 0.5) for r in rec])
-    p = np.array([parameter_value(P_RAM, r[0], r[1], r[2], r[3], r[4] == 0.0, mp, 1.0)
-                  for r in rec])
+    d = np.array(
+        [
+            hysteresis_damage(P_RAM, r[0], r[1], r[2], r[3], r[4] == 0.0, mp, 1.0)
+            * (1.0 if r[4] else 0.5)
+            for r in rec
+        ]
+    )
+    p = np.array(
+        [parameter_value(P_RAM, r[0], r[1], r[2], r[3], r[4] == 0.0, mp, 1.0) for r in rec]
+    )
     run2 = rec[:, 5] == 1
     d1, d2 = float(d[~run2].sum()), float(d[run2].sum())
     n2 = int(run2.sum())
@@ -177,6 +216,16 @@ def assess(loads, *, R_m: float, R_z: float, P_A: float, P_L: float, c: float,
         life_seq = x + 1.0
         life_cyc = life_seq * n2
     infinite = bool(p[run2].max() <= curve.P_RAM_D) if n2 else True
-    return Result(curve=curve, gamma_L=g_l, n_P=n_P, K_RP=k_rp, damage_first_run=d1,
-                  damage_second_run=d2, hystereses_second_run=n2, life_sequences=life_seq,
-                  life_cycles=life_cyc, infinite=infinite, records=rec)
+    return Result(
+        curve=curve,
+        gamma_L=g_l,
+        n_P=n_P,
+        K_RP=k_rp,
+        damage_first_run=d1,
+        damage_second_run=d2,
+        hystereses_second_run=n2,
+        life_sequences=life_seq,
+        life_cycles=life_cyc,
+        infinite=infinite,
+        records=rec,
+    )

@@ -20,6 +20,7 @@ stress and strain:
 Each hysteresis is charged to the piece (segment) in which its closing reversal lies. The
 history starts unloaded: the first sample given is the starting point, not a reversal.
 """
+
 from __future__ import annotations
 
 import numba
@@ -61,11 +62,12 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
     primary = True
     while True:
         if iz == ir:
-            if abs(L) > lmax:        # memory 3: onto the primary curve beyond the largest load
+            if abs(L) > lmax:  # memory 3: onto the primary curve beyond the largest load
                 t = iz - 1
                 a_s, a_e, a_l = abs(sS[t]), abs(sE[t]), abs(sL[t])
-                nrec = _close(a_s, -a_s, a_e, -a_e, False, seg, a_l, -a_l, code, mp, support,
-                              dmg, rec, nrec)
+                nrec = _close(
+                    a_s, -a_s, a_e, -a_e, False, seg, a_l, -a_l, code, mp, support, dmg, rec, nrec
+                )
                 ir += 1
                 primary = True
             else:
@@ -75,7 +77,7 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
             primary = True
             break
         if abs(L - sL[iz - 1]) < abs(sL[iz - 1] - sL[iz - 2]):
-            primary = False          # the loop stays open
+            primary = False  # the loop stays open
             break
         # memory 1: the top two reversals close a hysteresis
         i0, i1 = iz - 2, iz - 1
@@ -83,12 +85,26 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
             lo, hi = i0, i1
         else:
             lo, hi = i1, i0
-        nrec = _close(sS[hi], sS[lo], sE[hi], sE[lo], True, seg, sL[hi], sL[lo], code, mp,
-                      support, dmg, rec, nrec)
+        nrec = _close(
+            sS[hi],
+            sS[lo],
+            sE[hi],
+            sE[lo],
+            True,
+            seg,
+            sL[hi],
+            sL[lo],
+            code,
+            mp,
+            support,
+            dmg,
+            rec,
+            nrec,
+        )
         on_primary = not (abs(sL[i0]) < lmax and abs(sL[i1]) < lmax)
         iz -= 2
         if on_primary:
-            primary = True           # memory 2: back onto the primary curve
+            primary = True  # memory 2: back onto the primary curve
     if primary:
         s = notch_stress(L, E, K, n, rule, k_p)
         e = ro_strain(s, E, K, n)

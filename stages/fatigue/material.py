@@ -10,6 +10,7 @@ and ``size_factor`` (<= 1, they scale the fatigue strength of the component);
 ``allowable_damage_sum`` D_M (FKM: failure when the Miner sum reaches D_M);
 ``support_a_G``, ``support_b_G``: the FKM support factor's constants (:mod:`stages.fatigue.support`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -23,17 +24,17 @@ from stages.fatigue.sn_curve import SNCurve, second_slope
 @dataclass(frozen=True)
 class FatigueMaterial:
     name: str
-    ultimate: float                 # R_m, Pa
-    yield_strength: float           # R_e (R_p0.2), Pa
-    fatigue_strength: float         # S_D, Pa, amplitude at R = -1, polished specimen
-    knee_cycles: float              # N_D
-    basquin_slope: float            # k
+    ultimate: float  # R_m, Pa
+    yield_strength: float  # R_e (R_p0.2), Pa
+    fatigue_strength: float  # S_D, Pa, amplitude at R = -1, polished specimen
+    knee_cycles: float  # N_D
+    basquin_slope: float  # k
     mean_stress_sensitivity: float  # M, FKM
-    surface_factor: float           # K_R (strength factor, <= 1)
-    size_factor: float              # K_d (strength factor, <= 1)
-    allowable_damage_sum: float = 1.0   # D_M
-    support_a_G: float = 0.5            # FKM a_G (1)
-    support_b_G: float = 2700e6         # FKM b_G (Pa)
+    surface_factor: float  # K_R (strength factor, <= 1)
+    size_factor: float  # K_d (strength factor, <= 1)
+    allowable_damage_sum: float = 1.0  # D_M
+    support_a_G: float = 0.5  # FKM a_G (1)
+    support_b_G: float = 2700e6  # FKM b_G (Pa)
 
     @property
     def component_fatigue_strength(self) -> float:
@@ -41,9 +42,12 @@ class FatigueMaterial:
         return self.fatigue_strength * self.surface_factor * self.size_factor
 
     def sn_curve(self, miner: str) -> SNCurve:
-        return SNCurve(k=self.basquin_slope, k2=second_slope(self.basquin_slope, miner),
-                       knee_cycles=self.knee_cycles,
-                       knee_amplitude=self.component_fatigue_strength)
+        return SNCurve(
+            k=self.basquin_slope,
+            k2=second_slope(self.basquin_slope, miner),
+            knee_cycles=self.knee_cycles,
+            knee_amplitude=self.component_fatigue_strength,
+        )
 
 
 def load_material(materials: Params, name: str) -> FatigueMaterial:
@@ -54,10 +58,17 @@ def load_material(materials: Params, name: str) -> FatigueMaterial:
     b_g = f.quantity("support_b_G", "Pa", positive=True)
     if not 0.0 <= a_g <= 1.0:
         raise InputError(f.file, f"{f.prefix}.support_a_G", "a value in [0, 1]", a_g)
-    return FatigueMaterial(name=name, ultimate=d.ultimate, yield_strength=d.yield_strength,
-                           fatigue_strength=d.fatigue_strength, knee_cycles=d.knee_cycles,
-                           basquin_slope=d.basquin_slope,
-                           mean_stress_sensitivity=d.mean_stress_sensitivity,
-                           surface_factor=d.surface_factor, size_factor=d.size_factor,
-                           allowable_damage_sum=d.allowable_damage_sum,
-                           support_a_G=a_g, support_b_G=b_g)
+    return FatigueMaterial(
+        name=name,
+        ultimate=d.ultimate,
+        yield_strength=d.yield_strength,
+        fatigue_strength=d.fatigue_strength,
+        knee_cycles=d.knee_cycles,
+        basquin_slope=d.basquin_slope,
+        mean_stress_sensitivity=d.mean_stress_sensitivity,
+        surface_factor=d.surface_factor,
+        size_factor=d.size_factor,
+        allowable_damage_sum=d.allowable_damage_sum,
+        support_a_G=a_g,
+        support_b_G=b_g,
+    )

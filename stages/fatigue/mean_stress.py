@@ -20,6 +20,7 @@ exceeds the static strength the method uses (damage infinite, life 0).
   0 < R < 0.5 (S_a < S_m < 3 S_a): S_a,eq = (1 + M) (S_a + M S_m / 3) / (1 + M / 3);
   R >= 0.5 (S_m >= 3 S_a): S_a,eq = 3 S_a (1 + M)^2 / (3 + M)  (continuous at every boundary).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -27,9 +28,15 @@ import numpy as np
 MEAN_STRESS_METHODS = ("none", "goodman", "gerber", "soderberg", "swt", "fkm")
 
 
-def equivalent_amplitude(amplitude: np.ndarray, mean: np.ndarray, method: str, *,
-                         ultimate: float, yield_strength: float, sensitivity: float
-                         ) -> np.ndarray:
+def equivalent_amplitude(
+    amplitude: np.ndarray,
+    mean: np.ndarray,
+    method: str,
+    *,
+    ultimate: float,
+    yield_strength: float,
+    sensitivity: float,
+) -> np.ndarray:
     """Fully reversed amplitude (Pa) equivalent to cycles of ``amplitude`` and ``mean`` (Pa).
 
     ``ultimate`` R_m and ``yield_strength`` R_e in Pa; ``sensitivity`` M (dimensionless, FKM).
@@ -42,7 +49,7 @@ def equivalent_amplitude(amplitude: np.ndarray, mean: np.ndarray, method: str, *
         if method in ("goodman", "gerber", "soderberg"):
             strength = yield_strength if method == "soderberg" else ultimate
             ratio = np.maximum(sm, 0.0) / strength
-            denom = 1.0 - (ratio ** 2 if method == "gerber" else ratio)
+            denom = 1.0 - (ratio**2 if method == "gerber" else ratio)
             return np.where(denom > 0.0, sa / denom, np.inf)
         if method == "swt":
             smax = sm + sa
@@ -52,5 +59,6 @@ def equivalent_amplitude(amplitude: np.ndarray, mean: np.ndarray, method: str, *
             return np.select(
                 [sm < -sa, sm <= sa, sm < 3.0 * sa],
                 [sa * (1.0 - m), sa + m * sm, (1.0 + m) * (sa + m * sm / 3.0) / (1.0 + m / 3.0)],
-                3.0 * sa * (1.0 + m) ** 2 / (3.0 + m))
+                3.0 * sa * (1.0 + m) ** 2 / (3.0 + m),
+            )
     raise ValueError(f"mean-stress method must be one of {MEAN_STRESS_METHODS}, got {method!r}")

@@ -5,6 +5,7 @@ for, e.g. km of customer use) and one table per event under ``[events]`` with ei
 ``count`` (occurrences per mission, e.g. kerb strikes) or a ``distance`` (road length per
 mission, e.g. km of pave), the latter turned into passes of the simulated event by its length.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -16,18 +17,21 @@ from models.params import Params
 @dataclass(frozen=True)
 class MissionEvent:
     name: str
-    count: float | None      # occurrences per mission, or None if given by distance
-    distance: float | None   # m of this road per mission, or None if given by count
-    file: str = ""           # the mission file (for error messages)
+    count: float | None  # occurrences per mission, or None if given by distance
+    distance: float | None  # m of this road per mission, or None if given by count
+    file: str = ""  # the mission file (for error messages)
 
     def passes(self, pass_distance: float | None) -> float:
         """Passes of the simulated event per mission (``pass_distance``: m covered by one)."""
         if self.count is not None:
             return self.count
         if pass_distance is None or not pass_distance > 0:
-            raise InputError(self.file or None, f"events.{self.name}.distance",
-                             "an event whose one pass covers a known, positive distance",
-                             pass_distance)
+            raise InputError(
+                self.file or None,
+                f"events.{self.name}.distance",
+                "an event whose one pass covers a known, positive distance",
+                pass_distance,
+            )
         return self.distance / pass_distance
 
 
@@ -35,12 +39,13 @@ class MissionEvent:
 class Mission:
     name: str
     description: str
-    distance: float                  # m, what one mission stands for
+    distance: float  # m, what one mission stands for
     events: dict[str, MissionEvent]
 
 
 def load_mission(p: Params, name: str) -> Mission:
     from models.schemas import MISSION
+
     p.check(MISSION)
     if not p.has("events"):
         raise InputError(p.file, "events", "a table of events")
@@ -53,9 +58,13 @@ def load_mission(p: Params, name: str) -> Mission:
             name=ev,
             count=q.number("count", nonnegative=True) if has_count else None,
             distance=q.quantity("distance", "m", nonnegative=True) if has_dist else None,
-            file=str(p.file))
+            file=str(p.file),
+        )
     if not events:
         raise InputError(p.file, "events", "at least one event")
-    return Mission(name=name, description=p.text("description"),
-                   distance=p.quantity("distance", "m", positive=True), events=events)
-
+    return Mission(
+        name=name,
+        description=p.text("description"),
+        distance=p.quantity("distance", "m", positive=True),
+        events=events,
+    )

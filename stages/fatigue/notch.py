@@ -18,6 +18,7 @@ loading (the primary curve) and a branch is the same rule at half the range, dou
 Both are solved by Newton's method from sigma = |L|, where the (convex, increasing) residual is
 non-negative: the iterates fall monotonically onto the root, to a relative 1e-14.
 """
+
 from __future__ import annotations
 
 import numba
@@ -81,8 +82,9 @@ def rule_code(rule: str) -> int:
     return NOTCH_RULES.index(rule)
 
 
-def local_stress(load, E: float, K: float, n: float, rule: str = "neuber",
-                 k_p: float = 0.0) -> np.ndarray:
+def local_stress(
+    load, E: float, K: float, n: float, rule: str = "neuber", k_p: float = 0.0
+) -> np.ndarray:
     """Vectorised :func:`notch_stress`: local stress (Pa) on the primary curve for elastic notch
     stresses ``load`` (Pa)."""
     code = rule_code(rule)

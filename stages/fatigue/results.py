@@ -4,6 +4,7 @@ and turning points, and the summary (its schema lives here, the command only wri
 JSON has no infinity: a life where nothing damages is written as ``null`` with
 ``"infinite_life": true`` beside it (:func:`finite_life`).
 """
+
 from __future__ import annotations
 
 import math
@@ -23,10 +24,16 @@ def critical_channel(res: Assessment, n_planes: int) -> int:
     return res.critical * n_planes + int(res.plane[res.critical])
 
 
-def damage_arrays(res: Assessment, events: dict[str, EventCycles], passes: dict[str, float],
-                  mission_distance: float, n_planes: int, G: np.ndarray,
-                  turning_points: dict[str, np.ndarray],
-                  alternative: Assessment | None = None) -> dict[str, np.ndarray]:
+def damage_arrays(
+    res: Assessment,
+    events: dict[str, EventCycles],
+    passes: dict[str, float],
+    mission_distance: float,
+    n_planes: int,
+    G: np.ndarray,
+    turning_points: dict[str, np.ndarray],
+    alternative: Assessment | None = None,
+) -> dict[str, np.ndarray]:
     """The damage artifact's arrays (README, fatigue artifact): per surface node damage, life,
     per-event damage per pass, static safety, support factor and gradient; the critical
     channel's cycles and turning points; ``alternative`` (the other route) as
@@ -35,10 +42,14 @@ def damage_arrays(res: Assessment, events: dict[str, EventCycles], passes: dict[
     crit = res.critical
     ch = critical_channel(res, n_planes)
     out: dict[str, np.ndarray] = {
-        "surface_nodes": res.nodes, "plane": res.plane, "damage": res.damage,
-        "life_missions": res.life_missions, "life_km": res.life_missions * km,
+        "surface_nodes": res.nodes,
+        "plane": res.plane,
+        "damage": res.damage,
+        "life_missions": res.life_missions,
+        "life_km": res.life_missions * km,
         "max_equivalent_stress": res.max_equivalent_stress,
-        "static_safety": res.static_safety, "support_factor": res.support,
+        "static_safety": res.static_safety,
+        "support_factor": res.support,
         "stress_gradient": np.asarray(G, dtype=float),
         "critical_node": np.array(int(res.nodes[crit]), dtype=np.int64),
         "critical.surface_index": np.array(crit, dtype=np.int64),
@@ -61,8 +72,9 @@ def damage_arrays(res: Assessment, events: dict[str, EventCycles], passes: dict[
     return out
 
 
-def critical_cycles(res: Assessment, events: dict[str, EventCycles], passes: dict[str, float],
-                    n_planes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def critical_cycles(
+    res: Assessment, events: dict[str, EventCycles], passes: dict[str, float], n_planes: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The critical channel's cycles of all events, counts weighted by the passes per mission
     (for its rainflow matrix)."""
     ch = critical_channel(res, n_planes)
@@ -77,16 +89,26 @@ def critical_cycles(res: Assessment, events: dict[str, EventCycles], passes: dic
 
 def _route_block(res: Assessment, km: float, passes: dict[str, float], node_index: int) -> dict:
     life = res.life_missions[node_index]
-    return {"damage": float(res.damage[node_index]),
-            "life_missions": finite_life(life)["value"],
-            "life_km": finite_life(life * km)["value"],
-            "infinite_life": not math.isfinite(float(life)),
-            "damage_per_pass": {e: float(res.damage_per_pass[e][node_index]) for e in passes}}
+    return {
+        "damage": float(res.damage[node_index]),
+        "life_missions": finite_life(life)["value"],
+        "life_km": finite_life(life * km)["value"],
+        "infinite_life": not math.isfinite(float(life)),
+        "damage_per_pass": {e: float(res.damage_per_pass[e][node_index]) for e in passes},
+    }
 
 
-def summary(res: Assessment, *, method: dict, options: dict, mission: dict,
-            passes: dict[str, float], position: list[float], alternative: Assessment | None,
-            alternative_method: dict | None) -> dict:
+def summary(
+    res: Assessment,
+    *,
+    method: dict,
+    options: dict,
+    mission: dict,
+    passes: dict[str, float],
+    position: list[float],
+    alternative: Assessment | None,
+    alternative_method: dict | None,
+) -> dict:
     """The ``<out>.summary.json`` of the fatigue stage (finite numbers or null only)."""
     km = mission["distance_km"]
     crit = res.critical
@@ -94,7 +116,9 @@ def summary(res: Assessment, *, method: dict, options: dict, mission: dict,
     s_min = float(np.min(res.static_safety)) if res.static_safety.size else math.inf
     failing = np.flatnonzero(res.static_safety < 1.0)
     out = {
-        **options, "method": method, "mission": mission,
+        **options,
+        "method": method,
+        "mission": mission,
         "damage": float(res.damage[crit]),
         "life_missions": finite_life(life)["value"],
         "life_km": finite_life(life * km)["value"],
@@ -108,16 +132,22 @@ def summary(res: Assessment, *, method: dict, options: dict, mission: dict,
         "static_check": {
             "safety": "R_e / max |equivalent stress| (no plastic support); fails below 1",
             "failing_nodes": int(failing.size),
-            "worst_nodes": [int(res.nodes[i]) for i in failing[np.argsort(
-                res.static_safety[failing])][:10]]},
-        "events": {e: {"passes_per_mission": passes[e],
-                       "damage_per_pass_at_critical_node": float(res.damage_per_pass[e][crit]),
-                       "damage_per_mission_at_critical_node":
-                           float(passes[e] * res.damage_per_pass[e][crit]),
-                       "max_damage_per_pass": float(res.damage_per_pass[e].max()),
-                       "node_of_max_damage_per_pass":
-                           int(res.nodes[np.argmax(res.damage_per_pass[e])])}
-                   for e in passes},
+            "worst_nodes": [
+                int(res.nodes[i]) for i in failing[np.argsort(res.static_safety[failing])][:10]
+            ],
+        },
+        "events": {
+            e: {
+                "passes_per_mission": passes[e],
+                "damage_per_pass_at_critical_node": float(res.damage_per_pass[e][crit]),
+                "damage_per_mission_at_critical_node": float(
+                    passes[e] * res.damage_per_pass[e][crit]
+                ),
+                "max_damage_per_pass": float(res.damage_per_pass[e].max()),
+                "node_of_max_damage_per_pass": int(res.nodes[np.argmax(res.damage_per_pass[e])]),
+            }
+            for e in passes
+        },
     }
     if alternative is not None:
         # both routes at both critical nodes: this route's and the other's

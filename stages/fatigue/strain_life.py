@@ -22,6 +22,7 @@ Damage per pass of an event (``damage.<event>``) is its share of the mission dam
 its passes, so that the mission damage is the sum of passes x damage per pass, as in the
 stress-life route.
 """
+
 from __future__ import annotations
 
 import math
@@ -39,22 +40,28 @@ from stages.fatigue.notch import rule_code
 @dataclass(frozen=True)
 class StrainLifeModel:
     """What the strain-life route needs: the material vector (SI) and the choices."""
-    parameter: str          # swt | p-ram | morrow
-    notch_rule: str         # neuber | glinka
-    k_p: float              # plastic notch factor of the extended Neuber rule, 0 = classic
-    mp: np.ndarray          # stages.fatigue.damage_parameter material vector, SI
-    surface_factor: float   # divides P_SWT / P_RAM
+
+    parameter: str  # swt | p-ram | morrow
+    notch_rule: str  # neuber | glinka
+    k_p: float  # plastic notch factor of the extended Neuber rule, 0 = classic
+    mp: np.ndarray  # stages.fatigue.damage_parameter material vector, SI
+    surface_factor: float  # divides P_SWT / P_RAM
     allowable_damage_sum: float
-    ultimate: float         # R_m, Pa (support factor)
-    source: str             # where the cyclic data come from
+    ultimate: float  # R_m, Pa (support factor)
+    source: str  # where the cyclic data come from
 
     @property
     def code(self) -> int:
         return parameter_code(self.parameter)
 
 
-def strain_life_model(data: StrainLifeData, fatigue: FatigueData, parameter: str = "swt",
-                      notch_rule: str = "neuber", k_p: float = 0.0) -> StrainLifeModel:
+def strain_life_model(
+    data: StrainLifeData,
+    fatigue: FatigueData,
+    parameter: str = "swt",
+    notch_rule: str = "neuber",
+    k_p: float = 0.0,
+) -> StrainLifeModel:
     """The route's model. SWT and Morrow use the material's cyclic and strain-life data;
     P_RAM uses the FKM non-linear guideline's cyclic curve and mean (P_A = 0.5) P_RAM Woehler
     curve estimated from R_m (the guideline's assessment is calibrated with its own estimates),
@@ -65,27 +72,50 @@ def strain_life_model(data: StrainLifeData, fatigue: FatigueData, parameter: str
     if code == P_RAM:
         c = fkm_nonlinear.component_curve(fatigue.ultimate / 1e6)
         mp[:] = c.vector(rule, k_p, scale=1e6)
-        source = (f"FKM non-linear guideline 2019 estimates from R_m = {fatigue.ultimate / 1e6:.0f}"
-                  f" MPa: K' = {c.K_prime:.0f} MPa, n' = {c.n_prime}, P_RAM,Z = {c.P_RAM_Z:.0f} "
-                  f"MPa, P_RAM,D = {c.P_RAM_D:.0f} MPa")
+        source = (
+            f"FKM non-linear guideline 2019 estimates from R_m = {fatigue.ultimate / 1e6:.0f}"
+            f" MPa: K' = {c.K_prime:.0f} MPa, n' = {c.n_prime}, P_RAM,Z = {c.P_RAM_Z:.0f} "
+            f"MPa, P_RAM,D = {c.P_RAM_D:.0f} MPa"
+        )
     else:
-        mp[:] = [data.E, data.K_prime, data.n_prime, data.sigma_f_prime, data.epsilon_f_prime,
-                 data.b, data.c, 1.0, 1.0, -0.3, -0.2, 0.0, rule, k_p]
+        mp[:] = [
+            data.E,
+            data.K_prime,
+            data.n_prime,
+            data.sigma_f_prime,
+            data.epsilon_f_prime,
+            data.b,
+            data.c,
+            1.0,
+            1.0,
+            -0.3,
+            -0.2,
+            0.0,
+            rule,
+            k_p,
+        ]
         source = data.estimated or "materials file [strain_life] table"
-    return StrainLifeModel(parameter=parameter, notch_rule=notch_rule, k_p=k_p, mp=mp,
-                           surface_factor=data.surface_factor,
-                           allowable_damage_sum=data.allowable_damage_sum,
-                           ultimate=fatigue.ultimate, source=source)
+    return StrainLifeModel(
+        parameter=parameter,
+        notch_rule=notch_rule,
+        k_p=k_p,
+        mp=mp,
+        surface_factor=data.surface_factor,
+        allowable_damage_sum=data.allowable_damage_sum,
+        ultimate=fatigue.ultimate,
+        source=source,
+    )
 
 
 @dataclass(frozen=True)
 class MissionPlan:
     """The compressed sequence of event passes (see the module's docstring)."""
+
     rounds: int
     order: tuple[str, ...]
-    per_round: dict[str, float]       # passes of each event in one round
-    seg_event: np.ndarray             # (n_seg,) index into ``order`` of each segment's event
-    weight: np.ndarray                # (n_seg,) passes per mission each segment stands for
+    per_round: dict[str, float]  # passes of each event in one round
+    seg_event: np.ndarray  # (n_seg,) index into ``order`` of each segment's event
+    weight: np.ndarray  # (n_seg,) passes per mission each segment stands for
     event_of_segment: tuple[str, ...]
 
 
@@ -108,17 +138,26 @@ def mission_plan(order: list[str], passes: dict[str, float]) -> MissionPlan:
                 seg.append(active.index(e))
                 names.append(e)
                 weight.append(rounds * (n - 1.0) if counted else 0.0)
-    seg.append(0)                      # confirms round 2's last reversal; not counted
+    seg.append(0)  # confirms round 2's last reversal; not counted
     names.append(active[0])
     weight.append(0.0)
-    return MissionPlan(rounds=rounds, order=tuple(active), per_round=per_round,
-                       seg_event=np.asarray(seg, dtype=np.int64),
-                       weight=np.asarray(weight), event_of_segment=tuple(names))
+    return MissionPlan(
+        rounds=rounds,
+        order=tuple(active),
+        per_round=per_round,
+        seg_event=np.asarray(seg, dtype=np.int64),
+        weight=np.asarray(weight),
+        event_of_segment=tuple(names),
+    )
 
 
-def mission_damage(turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
-                   passes: dict[str, float], order: list[str], model: StrainLifeModel,
-                   support: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray], MissionPlan]:
+def mission_damage(
+    turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
+    passes: dict[str, float],
+    order: list[str],
+    model: StrainLifeModel,
+    support: np.ndarray,
+) -> tuple[np.ndarray, dict[str, np.ndarray], MissionPlan]:
     """Per channel: mission damage (divided by the allowable damage sum) and damage per pass of
     each event. ``turning_points[e]`` = (values Pa, CSR offsets over the channels) of one pass
     of event e; ``support`` (n_channels,) the support factor of each channel (>= 1)."""
@@ -143,8 +182,9 @@ def mission_damage(turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
     return scaled.sum(axis=1), per_pass, plan
 
 
-def signal_damage(signal: np.ndarray, model: StrainLifeModel, support: float = 1.0
-                  ) -> tuple[float, float, np.ndarray]:
+def signal_damage(
+    signal: np.ndarray, model: StrainLifeModel, support: float = 1.0
+) -> tuple[float, float, np.ndarray]:
     """One channel of elastic notch stress (Pa) taken as a repeated pass: (damage of a pass in
     the repeated (steady) state, damage of the first pass from the unloaded state, the
     steady pass's hystereses), damages divided by the allowable damage sum."""
@@ -152,9 +192,11 @@ def signal_damage(signal: np.ndarray, model: StrainLifeModel, support: float = 1
     # pass 1 from the unloaded state, pass 2 the steady one, pass 3 only confirms the last
     # reversal of pass 2 (not counted)
     samples = np.concatenate([[0.0], x, x, x])
-    seg = np.concatenate([[0], np.zeros(x.size, np.int64), np.ones(x.size, np.int64),
-                          np.full(x.size, 2, np.int64)])
-    d, rec = run_sequence(samples, seg, 3, False, model.code, model.mp,
-                          support * model.surface_factor, True)
+    seg = np.concatenate(
+        [[0], np.zeros(x.size, np.int64), np.ones(x.size, np.int64), np.full(x.size, 2, np.int64)]
+    )
+    d, rec = run_sequence(
+        samples, seg, 3, False, model.code, model.mp, support * model.surface_factor, True
+    )
     dm = model.allowable_damage_sum
     return float(d[1] / dm), float(d[0] / dm), rec[rec[:, 5] == 1]

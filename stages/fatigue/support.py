@@ -22,6 +22,7 @@ nodes and averaged over the elements sharing a node; its component along the inw
   (:func:`stages.fatigue.fkm_nonlinear.support_factor_bm`, statistical factor n_st = 1: the
   highly stressed area is not computed, which is conservative); it divides P_RAM and P_SWT.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -54,16 +55,16 @@ def nodal_gradient(nodes: np.ndarray, elements: np.ndarray, field: np.ndarray) -
     """(n, 3) gradient of a nodal scalar ``field`` (unit per m), element-wise from the shape
     functions at the element's nodes, averaged over the elements sharing each node."""
     nn = elements.shape[1]
-    corners = nodes[elements[:, :4]]                        # (ne, 4, 3)
+    corners = nodes[elements[:, :4]]  # (ne, 4, 3)
     # barycentric gradients of the corner tetrahedron: rows of inv([x1-x0, x2-x0, x3-x0]^T)
-    J = (corners[:, 1:] - corners[:, :1])                   # (ne, 3, 3)
-    inv = np.linalg.inv(J)                                  # columns: grad L1..L3
+    J = corners[:, 1:] - corners[:, :1]  # (ne, 3, 3)
+    inv = np.linalg.inv(J)  # columns: grad L1..L3
     gL = np.zeros((elements.shape[0], 4, 3))
     gL[:, 1:] = np.transpose(inv, (0, 2, 1))
     gL[:, 0] = -gL[:, 1:].sum(axis=1)
     lam = _NODE_L[:nn] if nn == 10 else np.eye(4)
-    dN = _dN_dL(lam, nn)                                    # (nn_pts, nn, 4)
-    f = field[elements]                                     # (ne, nn)
+    dN = _dN_dL(lam, nn)  # (nn_pts, nn, 4)
+    f = field[elements]  # (ne, nn)
     # grad at node a of element e: sum_b f_b sum_k dN[a, b, k] gL[e, k]
     g = np.einsum("eb,abk,ekx->eax", f, dN, gL)
     out = np.zeros((nodes.shape[0], 3))
@@ -78,7 +79,7 @@ def surface_normals(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     corner nodes; a 6-node triangle's mid nodes get the triangle's normal too)."""
     tri = np.asarray(triangles)
     p = nodes[tri[:, :3]]
-    a = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])      # 2 x area x normal
+    a = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # 2 x area x normal
     out = np.zeros((nodes.shape[0], 3))
     for col in range(tri.shape[1]):
         np.add.at(out, tri[:, col], a)
@@ -89,17 +90,23 @@ def surface_normals(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 def von_mises(s: np.ndarray) -> np.ndarray:
     """von Mises stress of (n, 6) xx, yy, zz, yz, xz, xy."""
     xx, yy, zz, yz, xz, xy = s.T
-    return np.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-                   + 3.0 * (yz ** 2 + xz ** 2 + xy ** 2))
+    return np.sqrt(
+        0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3.0 * (yz**2 + xz**2 + xy**2)
+    )
 
 
-def related_gradient(nodes: np.ndarray, elements: np.ndarray, triangles: np.ndarray,
-                     stress: np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def related_gradient(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    triangles: np.ndarray,
+    stress: np.ndarray,
+    at: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     """G (1/m) and sigma_v (Pa) at the nodes ``at`` for a nodal stress field (n, 6) Pa."""
     vm = von_mises(stress)
     grad = nodal_gradient(nodes, elements, vm)
     inward = -surface_normals(nodes, triangles)[at]
-    slope = -np.einsum("ij,ij->i", grad[at], inward)        # decrease into the material
+    slope = -np.einsum("ij,ij->i", grad[at], inward)  # decrease into the material
     with np.errstate(divide="ignore", invalid="ignore"):
         G = np.where(vm[at] > 0, np.maximum(slope, 0.0) / vm[at], 0.0)
     return G, vm[at]
@@ -107,16 +114,26 @@ def related_gradient(nodes: np.ndarray, elements: np.ndarray, triangles: np.ndar
 
 def fkm_support_factor(G: np.ndarray, ultimate: float, a_G: float, b_G: float) -> np.ndarray:
     """n_sigma(G) of the FKM guideline (G in 1/m, R_m and b_G in Pa), >= 1."""
-    g = np.asarray(G, dtype=float) * 1e-3                   # 1/mm
+    g = np.asarray(G, dtype=float) * 1e-3  # 1/mm
     r = ultimate / b_G
-    return np.where(g <= 0.1, 1.0 + g * 10.0 ** -(a_G - 0.5 + r),
-                    np.where(g <= 1.0, 1.0 + np.sqrt(g) * 10.0 ** -(a_G + r),
-                             1.0 + g ** 0.25 * 10.0 ** -(a_G + r)))
+    return np.where(
+        g <= 0.1,
+        1.0 + g * 10.0 ** -(a_G - 0.5 + r),
+        np.where(
+            g <= 1.0, 1.0 + np.sqrt(g) * 10.0 ** -(a_G + r), 1.0 + g**0.25 * 10.0 ** -(a_G + r)
+        ),
+    )
 
 
-def peak_state_gradient(nodes: np.ndarray, elements: np.ndarray, triangles: np.ndarray,
-                        stress_modes: np.ndarray, histories: list[np.ndarray],
-                        hot_nodes: list[int], at: np.ndarray) -> np.ndarray:
+def peak_state_gradient(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    triangles: np.ndarray,
+    stress_modes: np.ndarray,
+    histories: list[np.ndarray],
+    hot_nodes: list[int],
+    at: np.ndarray,
+) -> np.ndarray:
     """G (1/m) at the nodes ``at`` from the load states of the events' peaks.
 
     ``histories[i]`` (n_t, m) are the modal coordinates of event i and ``hot_nodes[i]`` its most
