@@ -4,6 +4,7 @@ The CLI turns it into a single line on stderr and exit status 2 (docs/design.md,
 the message is always one line (a library's multi-line text is joined with "; ") and a long
 ``got`` is shortened, so a user sees file, field and expectation at once.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -12,7 +13,9 @@ from pathlib import Path
 class InputError(Exception):
     """Bad user input: ``file: field: expected <expected>[, got <got>]``."""
 
-    def __init__(self, file: str | Path | None, field: str | None, expected: str, got: object = None):
+    def __init__(
+        self, file: str | Path | None, field: str | None, expected: str, got: object = None
+    ):
         self.file = str(file) if file is not None else None
         self.field = field
         self.expected = expected

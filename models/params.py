@@ -15,6 +15,7 @@ type or shape, before anything is computed. The schemas are data, one per kind o
 :mod:`models.schemas`; **to add a key** to a file, add it to that file's schema there (the
 grammar is in :func:`check_table`).
 """
+
 from __future__ import annotations
 
 import difflib
@@ -99,17 +100,20 @@ class Params:
                 yield key, Params(node, self.file, self._name(key))
 
     # -- values -----------------------------------------------------------------------------
-    def quantity(self, field: str, si_unit: str, *, positive: bool = False,
-                 nonnegative: bool = False) -> Any:
+    def quantity(
+        self, field: str, si_unit: str, *, positive: bool = False, nonnegative: bool = False
+    ) -> Any:
         """The field's value in SI (float, or ndarray for a list), checked against ``si_unit``."""
         name = self._name(field)
         node = self._lookup(field)
         if not isinstance(node, dict) or "value" not in node:
-            raise InputError(self.file, name, f"a table {{ value = ..., unit = \"{si_unit}\" }}",
-                             node)
+            raise InputError(
+                self.file, name, f'a table {{ value = ..., unit = "{si_unit}" }}', node
+            )
         if "unit" not in node:
-            raise InputError(self.file, name, f"a unit convertible to {si_unit}",
-                             "a value without its unit")
+            raise InputError(
+                self.file, name, f"a unit convertible to {si_unit}", "a value without its unit"
+            )
         unit = node["unit"]
         if unit not in UNITS or UNITS[unit][1] != si_unit:
             raise InputError(self.file, name, f"a unit convertible to {si_unit}", unit)
@@ -149,7 +153,7 @@ class Params:
 
 # -- strictness: the form of quantities, and schemas ----------------------------------------------
 QUANTITY_KEYS = ("value", "unit", "source", "uncertain", "note")
-DOC_KEYS = ("description", "note")      # allowed, as strings, in every table of every schema
+DOC_KEYS = ("description", "note")  # allowed, as strings, in every table of every schema
 
 
 def did_you_mean(word: str, candidates: Any) -> str:
@@ -187,20 +191,34 @@ def check_quantities(data: Any, file: Path, prefix: str = "") -> None:
         return
     for key in data:
         if key not in QUANTITY_KEYS:
-            raise InputError(file, _dotted(prefix, key), "a key of a quantity ("
-                             + ", ".join(QUANTITY_KEYS) + ")" + did_you_mean(key, QUANTITY_KEYS),
-                             "an unknown key")
+            raise InputError(
+                file,
+                _dotted(prefix, key),
+                "a key of a quantity ("
+                + ", ".join(QUANTITY_KEYS)
+                + ")"
+                + did_you_mean(key, QUANTITY_KEYS),
+                "an unknown key",
+            )
     if "value" not in data:
         raise InputError(file, _dotted(prefix, "value"), "this field (missing)")
     if not _is_numeric(data["value"]):
-        raise InputError(file, _dotted(prefix, "value"), "a number or a list of numbers "
-                         "(without quotes)", data["value"])
+        raise InputError(
+            file,
+            _dotted(prefix, "value"),
+            "a number or a list of numbers (without quotes)",
+            data["value"],
+        )
     unit = data.get("unit")
     if unit is not None and (not isinstance(unit, str) or unit not in UNITS):
-        raise InputError(file, _dotted(prefix, "unit"), "a known unit"
-                         + did_you_mean(unit, UNITS), unit)
-    for key, kind, name in (("uncertain", bool, "true or false"), ("source", str, "a string"),
-                            ("note", str, "a string")):
+        raise InputError(
+            file, _dotted(prefix, "unit"), "a known unit" + did_you_mean(unit, UNITS), unit
+        )
+    for key, kind, name in (
+        ("uncertain", bool, "true or false"),
+        ("source", str, "a string"),
+        ("note", str, "a string"),
+    ):
         if key in data and not isinstance(data[key], kind):
             raise InputError(file, _dotted(prefix, key), name, data[key])
 
@@ -219,7 +237,7 @@ def _shape_ok(raw: Any, shape: str) -> bool:
         return False
     try:
         arr = np.asarray(raw, dtype=float)
-    except ValueError:                          # a ragged list of lists
+    except ValueError:  # a ragged list of lists
         return False
     if shape == "*":
         return True
@@ -254,13 +272,15 @@ def check_value(node: Any, spec: Any, file: Path, name: str) -> None:
     if kind == "Q":
         si, _, shape = arg.partition(":")
         if not isinstance(node, dict) or "value" not in node:
-            raise InputError(file, name, f"a table {{ value = ..., unit = \"{si}\", source = "
-                             "... }", node)
+            raise InputError(
+                file, name, f'a table {{ value = ..., unit = "{si}", source = ... }}', node
+            )
         if "unit" not in node:
             raise InputError(file, name, f"a unit convertible to {si}", "a value without its unit")
         if UNITS[node["unit"]][1] != si:
-            raise InputError(file, _dotted(name, "unit"), f"a unit convertible to {si}",
-                             node["unit"])
+            raise InputError(
+                file, _dotted(name, "unit"), f"a unit convertible to {si}", node["unit"]
+            )
         if not _shape_ok(node["value"], shape):
             raise InputError(file, _dotted(name, "value"), _shape_words(shape), node["value"])
     elif kind == "str":
@@ -279,10 +299,10 @@ def check_value(node: Any, spec: Any, file: Path, name: str) -> None:
     elif kind == "int":
         if isinstance(node, bool) or not isinstance(node, int):
             raise InputError(file, name, "a whole number", node)
-    elif kind == "scalar":    # a command-line option value in a run file
+    elif kind == "scalar":  # a command-line option value in a run file
         if isinstance(node, (dict, list)):
             raise InputError(file, name, "a string, number or boolean", node)
-    else:                                                   # a defect of the schema itself
+    else:  # a defect of the schema itself
         raise ValueError(f"unknown schema entry {spec!r} for {name}")
 
 
@@ -329,9 +349,12 @@ def check_table(data: dict, schema: Any, file: Path, prefix: str = "") -> None:
         else:
             listed = ", ".join(known[:14]) + (", ..." if len(known) > 14 else "")
             where = f"[{prefix}]" if prefix else "the top level"
-            raise InputError(file, name, f"a key known at {where}"
-                             + (did_you_mean(key, known) or f" (one of {listed})"),
-                             "an unknown key")
+            raise InputError(
+                file,
+                name,
+                f"a key known at {where}" + (did_you_mean(key, known) or f" (one of {listed})"),
+                "an unknown key",
+            )
 
 
 def file_sha256(path: str | Path) -> str:

@@ -38,23 +38,6 @@ PROFILE_KINDS: dict[str, dict] = {
         "track_spacing": "Q:m",
         "seed": "Q:1",
     },
-    # measured roads (models/road_opencrg.py, models/road_rpc3.py)
-    "opencrg": {
-        "file": "str",
-        "left_offset": "Q:m",
-        "right_offset": "Q:m",
-        "start": "Q:m",
-        "position": "Q:m",
-        "length": "Q:m",
-        "spacing": "Q:m",
-    },
-    "rpc3": {
-        "file": "str",
-        "channel": "str",
-        "left_channel": "str",
-        "right_channel": "str",
-        "position": "Q:m",
-    },
     "pave": {
         **_GRID,
         "course_min": "Q:m",

@@ -58,8 +58,7 @@ def check_option(
         raise InputError(
             file,
             field,
-            f"an option the run file may set (the plan gives "
-            f"--{key.replace('_', '-')} itself)",
+            f"an option the run file may set (the plan gives --{key.replace('_', '-')} itself)",
             "a plan-set option",
         )
     action = options.get(name)
@@ -89,9 +88,7 @@ def check_option(
         raise InputError(
             file,
             field,
-            "one of "
-            + ", ".join(map(str, action.choices))
-            + did_you_mean(text, action.choices),
+            "one of " + ", ".join(map(str, action.choices)) + did_you_mean(text, action.choices),
             value,
         )
 
@@ -101,9 +98,7 @@ def check_run_options(file: Path, options: Mapping[str, Mapping[str, Any]]) -> N
     parsers = _stage_parsers()
     for stage, table in options.items():
         if stage not in parsers:
-            raise InputError(
-                file, stage, "a stage of the run" + did_you_mean(stage, parsers)
-            )
+            raise InputError(file, stage, "a stage of the run" + did_you_mean(stage, parsers))
         opts = _options_of(parsers[stage])
         for key, value in table.items():
             check_option(file, stage, key, value, opts)

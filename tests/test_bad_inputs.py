@@ -1032,33 +1032,60 @@ ROWS = [
     (
         "mesh-overlapping-selectors",
         {
-            "parts.toml": "[beam]\ninterfaces = \"root, near\"\n"
-            "[beam.selectors.root]\nshape = \"sphere\"\n"
-            "centre = { value = [0, 20, 20], unit = \"mm\" }\nradius = { value = 40, unit = \"mm\" }\n"
-            "[beam.selectors.near]\nshape = \"sphere\"\n"
-            "centre = { value = [10, 20, 20], unit = \"mm\" }\nradius = { value = 40, unit = \"mm\" }\n"
+            "parts.toml": '[beam]\ninterfaces = "root, near"\n'
+            '[beam.selectors.root]\nshape = "sphere"\n'
+            'centre = { value = [0, 20, 20], unit = "mm" }\nradius = { value = 40, unit = "mm" }\n'
+            '[beam.selectors.near]\nshape = "sphere"\n'
+            'centre = { value = [10, 20, 20], unit = "mm" }\nradius = { value = 40, unit = "mm" }\n'
         },
-        ["mesh", "--input", "{w}/beam.vtu", "--units", "m", "--part", "beam", "--parts",
-         "{o}/parts.toml", "--out", "{o}/m.npz"],
+        [
+            "mesh",
+            "--input",
+            "{w}/beam.vtu",
+            "--units",
+            "m",
+            "--part",
+            "beam",
+            "--parts",
+            "{o}/parts.toml",
+            "--out",
+            "{o}/m.npz",
+        ],
         2,
         ["beam.vtu", "interface.root", "do not overlap", "shared with interface.near"],
     ),
     (
         "mission-misspelt-key",
         {
-            "m.toml": "description = \"m\"\ndistance = { value = 100, unit = \"km\" }\n"
-            "[events.kerb]\ncuont = { value = 10, unit = \"1\" }\n"
+            "m.toml": 'description = "m"\ndistance = { value = 100, unit = "km" }\n'
+            '[events.kerb]\ncuont = { value = 10, unit = "1" }\n'
         },
-        ["fatigue", "--cycles", "{w}/c.npz", "--flex", "{w}/flex.npz", "--mission",
-         "{o}/m.toml", "--out", "{o}/d.npz"],
+        [
+            "fatigue",
+            "--cycles",
+            "{w}/c.npz",
+            "--flex",
+            "{w}/flex.npz",
+            "--mission",
+            "{o}/m.toml",
+            "--out",
+            "{o}/d.npz",
+        ],
         2,
         ["events.kerb.cuont", "did you mean 'count'"],
     ),
     (
         "stress-sim-without-provenance",
         {},
-        ["stress", "--flex", "{w}/flex.npz", "--sim", "{w}/mpv-fvm-noprov.npz", "--out",
-         "{o}/s.npz"],
+        [
+            "stress",
+            "--flex",
+            "{w}/flex.npz",
+            "--sim",
+            "{w}/mpv-fvm-noprov.npz",
+            "--out",
+            "{o}/s.npz",
+        ],
         2,
         ["mpv-fvm-noprov.npz", "provenance beside it"],
     ),
@@ -1120,14 +1147,29 @@ def test_millimetre_mesh_declared_in_metres_warns(world, tmp_path, capfd):
 def test_metre_mesh_declared_in_millimetres_warns(world, tmp_path, capfd):
     """1000x too small (0.2 mm across): the warning names metres; reduce names the mass."""
     out = tmp_path / "m.npz"
-    assert main(["mesh", "--input", str(world / "beam.vtu"), "--units", "mm", "--out",
-                 str(out)]) == 0
+    assert (
+        main(["mesh", "--input", str(world / "beam.vtu"), "--units", "mm", "--out", str(out)]) == 0
+    )
     err = capfd.readouterr().err
     assert "implausible" in err and "in metres (--units m)" in err, err
     small = {k: v for k, v in read_npz(world / "mesh.npz").items()}
     small["nodes"] = small["nodes"] * 1e-3
     write_npz(tmp_path / "small.npz", small, provenance("mesh", {}, {}))
-    assert main(["reduce", "--mesh", str(tmp_path / "small.npz"), "--material", "steel",
-                 "--modes", "1", "--out", str(tmp_path / "f.npz")]) == 0
+    assert (
+        main(
+            [
+                "reduce",
+                "--mesh",
+                str(tmp_path / "small.npz"),
+                "--material",
+                "steel",
+                "--modes",
+                "1",
+                "--out",
+                str(tmp_path / "f.npz"),
+            ]
+        )
+        == 0
+    )
     err = capfd.readouterr().err
     assert "kg: implausible" in err and "metres read as millimetres" in err, err
