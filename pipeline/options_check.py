@@ -81,7 +81,8 @@ def check_option(
         raise InputError(
             file,
             field,
-            f"a value of --{key.replace('_', '-')}: {exc or 'the wrong type'}",
+            f"a value of --{key.replace('_', '-')}: "
+            + (str(exc).split(", got ")[0].removeprefix("expected ") or "of its type"),
             value,
         ) from None
     if action.choices is not None and converted not in action.choices:
