@@ -17,6 +17,7 @@ import pytest
 from fe_meshes import beam_mesh_artifact
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from hypothesis.configuration import set_hypothesis_home_dir
 
 from models.csv_table import _read_csv_module, read_csv_table
 from models.errors import InputError
@@ -24,7 +25,10 @@ from pipeline.artifacts import provenance, write_npz
 from pipeline.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
+# hypothesis keeps a cache (.hypothesis/) in the working folder: keep it out of the tree
+set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "durability-hypothesis")
 FUZZ = settings(
+    database=None,
     max_examples=40,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
@@ -296,6 +300,7 @@ spoil = st.sampled_from(
 
 
 @settings(
+    database=None,
     max_examples=18,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
