@@ -248,9 +248,16 @@ def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path):
             os.killpg(p.pid, signal.SIGKILL)
     assert p.returncode == 130, out.decode()[-2000:]
     assert b"interrupted" in out
-    time.sleep(1)
-    left = subprocess.run(["ps", "-o", "pid=", "-g", str(p.pid)], capture_output=True, text=True)
-    assert left.stdout.strip() == ""
+    left = "?"
+    for _ in range(100):       # the workers' processes end with their nannies (a few s at load)
+        left = subprocess.run(["ps", "-o", "pid=,args=", "-g", str(p.pid)], capture_output=True,
+                              text=True).stdout.strip()
+        if not left:
+            break
+        time.sleep(0.2)
+    if left:
+        os.killpg(p.pid, signal.SIGKILL)
+    assert left == "", left
     done = len(list((build / "store").glob("*/step.json")))
     assert 2 <= done < 12
     rerun = run_campaign(load_study(study_file), build, workers=0)
