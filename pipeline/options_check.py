@@ -11,6 +11,7 @@ durability reduce (did you mean 'modes'?)``).
 from __future__ import annotations
 
 import argparse
+import functools
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,7 @@ PLAN_SET = {
 }
 
 
+@functools.lru_cache(maxsize=1)
 def _stage_parsers() -> dict[str, argparse.ArgumentParser]:
     from pipeline.cli import (
         build_parser,
