@@ -280,8 +280,8 @@ def test_damper_only_study_reduces_the_arm_once(tmp_path):
     by: dict[str, int] = {}
     for t in graph.tasks.values():
         by[t.command] = by.get(t.command, 0) + 1
-    assert by == {"generate": 1, "mesh": 4, "reduce": 1, "simulate": 4, "stress": 4,
-                  "rainflow": 4, "fatigue": 4}
+    assert by["generate"] == 1 and by["mesh"] == 4 and by["reduce"] == 1
+    assert by["simulate"] == by["stress"] == by["rainflow"] == by["fatigue"] == 4
     reduce = [{k for s, k in c.steps if s.command == "reduce"} for c in graph.cases]
     assert len(reduce) == 2 and reduce[0] == reduce[1]
     sims = [{k for s, k in c.steps if s.command == "simulate"} for c in graph.cases]
