@@ -288,7 +288,7 @@ def run(args: argparse.Namespace) -> int:
         G, material.ultimate, material.support_a_G, material.support_b_G
     )
     rm = material.ultimate / 1e6
-    support_el = np.array([support_factor_bm(rm, g * 1e-3) for g in G])
+    support_el = support_factor_bm(rm, G * 1e-3)
 
     stress_life = assess(
         events, passes, material, miner=args.miner, mean_stress=args.mean_stress, support=support_sl

@@ -76,14 +76,15 @@ def cyclic_K_prime(R_m: float, c: dict) -> float:
     )
 
 
-def support_factor_bm(R_m: float, G: float, n_st: float = 1.0, c: dict | None = None) -> float:
-    """Fracture-mechanics support factor n_bm from the related stress gradient G (1/mm),
-    guideline eq. (2.5-33): n_bm = max(1, (5 + sqrt G) / (5 n_st + R_m / R_m,bm
-    sqrt((7.5 + sqrt G) / (1 + 0.2 sqrt G))))."""
+def support_factor_bm(R_m: float, G, n_st: float = 1.0, c: dict | None = None):
+    """Fracture-mechanics support factor n_bm from the related stress gradient G (1/mm, a
+    number or an array), guideline eq. (2.5-33): n_bm = max(1, (5 + sqrt G) / (5 n_st + R_m /
+    R_m,bm sqrt((7.5 + sqrt G) / (1 + 0.2 sqrt G))))."""
     c = c or constants()
-    g = math.sqrt(max(G, 0.0))
-    k = 5.0 * n_st + R_m / c["R_m_bm"] * math.sqrt((7.5 + g) / (1.0 + 0.2 * g))
-    return max(1.0, (5.0 + g) / k)
+    g = np.sqrt(np.maximum(np.asarray(G, dtype=float), 0.0))
+    k = 5.0 * n_st + R_m / c["R_m_bm"] * np.sqrt((7.5 + g) / (1.0 + 0.2 * g))
+    n = np.maximum(1.0, (5.0 + g) / k)
+    return float(n) if n.ndim == 0 else n
 
 
 def roughness_factor(R_m: float, R_z: float, c: dict | None = None) -> float:
