@@ -3,9 +3,9 @@ Masing/HCM hystereses with material memory -> damage parameter -> Miner sum, ove
 taken as a sequence of event passes.
 
 **How a mission is sequenced.** A mission of, say, 20 000 kerbs, 100 000 small steps, 1 000
-potholes and 850 pave passes is taken as R identical *rounds* (R = the smallest pass count,
-rounded down, at least 1); a round holds every event once in the mission file's order, each as
-a block of n_e / R consecutive passes (20000 / 850 = 23.5 kerbs, ...). The HCM state is
+potholes and 846 pave passes is taken as R identical *rounds* (R = the smallest pass count,
+rounded down, at least 1: 846); a round holds every event once in the mission file's order, each
+as a block of n_e / R consecutive passes (23.6 kerbs, 118 small steps, ...). The HCM state is
 periodic under repetition: after one pass of a block the residual stack (the block's extremes
 on top of what came before) is the same after every further pass, so every pass after the
 first closes the same hystereses. Hence a block of n passes costs two: its damage is
@@ -14,8 +14,8 @@ n < 1 counts n D(pass 1)). The same holds for the rounds: the first round starts
 unloaded material (the guideline's first run), the second carries its memory and repeats
 identically, so the mission damage is R D(round 2) -- the damage of every mission in service
 after the run-in of the first round. So 2 rounds x 2 passes per event are run, plus one pass of
-the first event to confirm the last reversal of round 2 (not counted): eight event passes for
-the default mission instead of 122 000. Interaction cycles between events (one event's peak
+the first event to confirm the last reversal of round 2 (not counted): 17 event passes for a
+four-event mission instead of 121 846. Interaction cycles between events (one event's peak
 against another's valley) are counted once per round, R times per mission.
 
 Damage per pass of an event (``damage.<event>``) is its share of the mission damage divided by
