@@ -40,6 +40,7 @@ from models.params import Params
 from models.tyre import RadialSpringTyre, TyreOnProfile
 
 _OUT = exu.OutputVariableType
+BUMP_LINE = 1.0    # m, length of the bump-stop element's line along the bumper's axis
 
 # -- data -------------------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -285,8 +286,9 @@ class DoubleWishboneCorner:
             return Al
         for name, marker, rates in (("front_bushing", arm.front_frame, self.rates.bushings[0]),
                                     ("rear_bushing", arm.rear_frame, self.rates.bushings[1])):
-            sensors[name] = _sensor(mbs, _bushing(mbs, chassis.frame(mbs, ap[name]), marker,
-                                                  Al, rates), _OUT.ForceLocal)
+            bushing = _bushing(mbs, chassis.frame(mbs, ap[name]), marker, Al, rates)
+            sensors[name] = _sensor(mbs, bushing, _OUT.ForceLocal)
+            sensors[name + "_torque"] = _sensor(mbs, bushing, _OUT.TorqueLocal)
         return Al
 
     def _damper_and_stops(self, mbs, chassis: Body, arm: ArmHandles, sensors) -> None:
@@ -308,8 +310,14 @@ class DoubleWishboneCorner:
         bump_length = float(np.linalg.norm(hp.bumpstop_body - self.arm.points["bumpstop_pad"]))
         if bump.gap >= bump_length:
             raise ValueError("bump-stop gap longer than the stop's line")
+        # The bumper acts along its own axis, fixed in the body (seat -> pad at design): the
+        # element runs from a point BUMP_LINE along that axis, so that its compression is the
+        # pad's travel along the axis and its force stays on the axis while the pad swings
+        # sideways on the arm's arc (a seat-to-pad line of a few cm would tilt by tens of deg).
+        pad = self.arm.points["bumpstop_pad"]
+        seat = pad + BUMP_LINE * unit(hp.bumpstop_body - pad)
         elements = [("damper", hp.damper_body, "damper_mount", damper_length, damper_fn),
-                    ("bumpstop", hp.bumpstop_body, "bumpstop_pad", bump_length - bump.gap, bump_fn)]
+                    ("bumpstop", seat, "bumpstop_pad", BUMP_LINE - bump.gap, bump_fn)]
         if rebound is not None:
             elements.append(("reboundstop", hp.damper_body, "damper_mount",
                              damper_length + rebound.gap, rebound_fn))

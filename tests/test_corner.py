@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 
 import exudyn as exu
 from models.arm_body import FlexibleArm, RigidArm, marker_subset
-from models.corner import DoubleWishboneCorner, Hardpoints, RigidPart, unit
+from models.corner import BUMP_LINE, DoubleWishboneCorner, Hardpoints, RigidPart, unit
 from models.corner_rates import CornerRates, Table, tyre_force
 from models.flexible_body import csr_from_arrays, interface_names
 from models.mpv_vehicle import _lock, build
@@ -236,6 +236,18 @@ def arm_forces(m) -> dict[str, np.ndarray]:
     return {k.split(".")[1]: v[0] for k, v in arm_channels(m).items() if k.endswith(".force")}
 
 
+def bushing_moments(m) -> dict[str, np.ndarray]:
+    """Moments (N m, arm axes) the rubber bushings exert on the arm at t = 0 (after
+    :func:`arm_forces`); none for ideal joints."""
+    if not m.corner.compliant_bushings:
+        return {}
+    stored = m.mbs.GetSensorStoredData
+    R_arm = np.asarray(stored(m.corner.arm.rotation_sensor))[0, 1:].reshape(3, 3)
+    R_ch = np.asarray(stored(m.chassis_rotation))[0, 1:].reshape(3, 3)
+    return {n: -R_arm.T @ R_ch @ np.asarray(stored(m.corner.sensors[n + "_torque"]))[0, 1:]
+            for n in ("front_bushing", "rear_bushing")}
+
+
 def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
     arm = hardpoint_arm(hp)
     m, _, corner = corner_model(vehicle, hp, arm=arm)
@@ -246,10 +258,11 @@ def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
     total = sum(F.values()) + weight
     scale = max(np.linalg.norm(f) for f in F.values())
     assert np.linalg.norm(total) < 1e-6 * scale
-    if not corner.rates.bushings:     # ideal joints transmit no moment (rubber bushings do)
-        moment = sum(np.cross(arm.points[n] - arm.points["front_bushing"], f) for n, f in F.items())
-        moment += np.cross(arm.centre_of_mass - arm.points["front_bushing"], weight)
-        assert np.linalg.norm(moment) < 1e-5 * scale * 0.35
+    # moments about the front eye: the forces', the weight's and (rubber bushings) the bushings'
+    moment = sum(np.cross(arm.points[n] - arm.points["front_bushing"], f) for n, f in F.items())
+    moment += np.cross(arm.centre_of_mass - arm.points["front_bushing"], weight)
+    moment += sum(bushing_moments(m).values(), np.zeros(3))
+    assert np.linalg.norm(moment) < 1e-5 * scale * 0.35
     # Upper arm: the torsion bar's torque balances the ball-joint force's and the weight's moment
     # about the pivot axis (virtual work of the bar = that of the wheel load).
     torque = -value(m, "torsion")[0]                  # TorqueLocal is the torque on the body
@@ -341,6 +354,72 @@ def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, ship
     assert np.abs(sigma_ffrf[crit] - sigma_fe[crit]).max() < 0.02 * vm_fe[crit]
 
 
+def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic, shipped_flex):
+    """The realistic corner with the flexible arm, body held, road raised until the tyre carries
+    3 times its static load (a 3 g jounce, the bump stop deep in contact): the arm's stress from
+    its modal coordinates equals ``durability static``'s full FE solution of the arm (front eye
+    clamped, the loads the corner puts on its other interfaces, rubber-bushing moment included)
+    at the critical node to 1 %. ``durability static`` has no body force, so the arm is
+    weightless in the corner too (its 57 N weight alone gives 37 MPa at the critical node, about
+    7 % at 1.6 g: measured with the full FE solve above)."""
+    from stages.static import solve_static
+
+    class WeightlessArm(FlexibleArm):
+        def add(self, mbs, gravity):
+            return super().add(mbs, 0.0)
+
+    flex = shipped_flex
+    hp = Hardpoints.from_params(realistic)
+    m, road, corner = corner_model(realistic, hp, arm=WeightlessArm(flex, 0.02), lock_body=True)
+    static(m)
+    W = -value(m, "tyre")[2]
+    def excess(height: float) -> float:
+        road.h = height
+        static(m)
+        return -value(m, "tyre")[2] - 3.0 * W
+
+    # continuation in the road height (each static solve starts from the last), then a secant
+    # inside the bracket
+    h0, f0 = 0.0, -2.0 * W
+    h1 = 0.01
+    f1 = excess(h1)
+    while f1 < 0.0:
+        h0, f0, h1 = h1, f1, h1 + 0.01
+        f1 = excess(h1)
+    for _ in range(12):
+        if abs(f1) < 2e-3 * W:                      # 0.07 % of the 3 g load
+            break
+        h = h1 - f1 * (h1 - h0) / (f1 - f0)
+        f = excess(h)
+        if f < 0.0:
+            h0, f0 = h, f
+        else:
+            h1, f1 = h, f
+        if abs(f0) < abs(f1):
+            h1, f1 = h0, excess(h0)
+    assert abs(f1) < 2e-3 * W
+    F = arm_forces(m)
+    M = bushing_moments(m)
+    assert F["bumpstop_pad"] @ F["bumpstop_pad"] > (1.5 * W) ** 2   # the stop carries the jounce
+    q = np.asarray(m.mbs.GetSensorStoredData(m.corner.arm.modal_sensor))[0, 1:]
+    vm_ffrf = von_mises_of(np.einsum("nkm,m->nk", flex["stress_modes"], q))
+    loads = {n: np.concatenate([F[n], M.get(n, np.zeros(3))])
+             for n in interface_names(flex) if n != "front_bushing"}
+    vm_fe = solve_static(flex, ["front_bushing"], [loads]).von_mises[0]
+    surf = flex["surface_nodes"]
+    crit = surf[np.argmax(vm_fe[surf])]
+    err = vm_ffrf[crit] / vm_fe[crit] - 1.0
+    print(f"3 g jounce: tyre {3 * W:.0f} N, pad {np.linalg.norm(F['bumpstop_pad']):.0f} N, "
+          f"critical von Mises {vm_fe[crit] / 1e6:.1f} MPa (FE) / {vm_ffrf[crit] / 1e6:.1f} MPa "
+          f"(corner), error {100 * err:.2f} %")
+    assert abs(err) < 0.01
+
+
+def von_mises_of(sigma: np.ndarray) -> np.ndarray:
+    from stages.reduce.stress_modes import von_mises
+    return von_mises(sigma, axis=1)
+
+
 def test_marker_subset_reproduces_interface_centre(shipped_flex):
     flex = shipped_flex
     for name in interface_names(flex):
@@ -378,7 +457,7 @@ def test_bump_stop_law_and_contact_in_the_model(vehicle, hp):
     static(m)
     L = value(m, "bumpstop_length")[0]
     f = -value(m, "bumpstop")[0]
-    L0 = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - stop.gap
+    L0 = BUMP_LINE - stop.gap                        # the element's line along the bumper axis
     compression = L0 - L
     assert compression > 1e-3
     assert f == pytest.approx(elastic(stop, compression), rel=1e-9)
@@ -415,7 +494,7 @@ def test_stops_first_contact_within_their_travel_ranges(realistic):
     hp = Hardpoints.from_params(realistic)
     m, road, corner = corner_model(realistic, hp, lock_body=True)
     stop = corner.rates.bump_stop
-    L0 = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - stop.gap
+    L0 = BUMP_LINE - stop.gap                        # the element's line along the bumper axis
     travel, compression = [], []
     for h in np.arange(0.0, 0.0501, 0.005):
         road.h = h
@@ -476,7 +555,7 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
           f"{ch['fr.reboundstop_force'].max():.0f} N, travel {travel.min():.1f} to "
           f"{travel.max():.1f} mm")
     assert share < 0.02
-    L_bump = np.linalg.norm(hp.bumpstop_body - hp.bumpstop_pad) - bump.gap
+    L_bump = BUMP_LINE - bump.gap
     stored = m.mbs.GetSensorStoredData
     compression = L_bump - np.asarray(stored(m.corner.sensors["bumpstop_length"]))[:, 1]
     assert np.all(compression[contact] > 0.0) and compression.max() < bump.table_end
@@ -499,9 +578,9 @@ def _simulate(capsys, *args: str) -> tuple[int, str]:
 @pytest.mark.parametrize("edit, field", [
     (("rate = { value = 46.74, unit = \"N m/deg\"", "rate = { value = 46.74, unit = \"kg\""),
      "torsion_bar.rate"),
-    (("gap = { value = 15, unit = \"mm\"", "gap = { value = -15, unit = \"mm\""), "bump_stop.gap"),
+    (("gap = { value = 14, unit = \"mm\"", "gap = { value = -14, unit = \"mm\""), "bump_stop.gap"),
     (("law = \"table\"\nvelocity", "law = \"tabel\"\nvelocity"), "damper.law"),
-    (("force = { value = [0, 200, 450,", "force = { value = [200, 450,"), "bump_stop.force"),
+    (("force = { value = [0, 100, 250,", "force = { value = [100, 250,"), "bump_stop.force"),
     (("radial = { value = [4000, 1500]", "radial = { value = [4000]"), "bushings.radial"),
     (("model = \"radial-spring\"",
       "model = \"radial-spring\"\nstiffness = { value = 1, unit = \"N/mm\" }"), "tyre.stiffness"),
