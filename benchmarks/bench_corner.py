@@ -1,8 +1,10 @@
-"""Benchmark: the MPV FVM with the flexible lower arm over the 12 mm kerb, 2 s at 1 ms output.
+"""Benchmark: the MPV FVM (the realistic corner of models/mpv.toml: radial-spring tyre, rubber
+bushings, tabulated damper and stops) with the flexible lower arm over the 12 mm kerb at 40 km/h,
+2 s at 1 ms output.
 
 Prints the wall time of the dynamic solve against the 2 s of simulated time (real-time factor,
 aim < 1), the same run with the rigid arm (the peer in the same run), the share of the solve spent
-in the Python user functions (tyre, bump stop, road, progress; measured with cProfile, which
+in the Python user functions (tyre fan, damper, stops, road; measured with cProfile, which
 inflates Python time a little, so the share is an upper bound). Exudyn's two-thread option
 (``parallel.numberOfThreads = 2``) is left out: on this shared 2-core machine it did not finish
 the 2 s in 10 minutes. Uses the shipped arm's flex artifact (built first if missing or stale).
@@ -29,19 +31,22 @@ from pipeline.artifacts import read_npz  # noqa: E402
 from models.corner_layout import RIGID_PARTS  # noqa: E402
 from pipeline.plan import Artifacts, default_plan, load_run  # noqa: E402
 from pipeline.runner import execute, steps_for  # noqa: E402
-from stages.simulate.corner import arm_model, rigid_parts  # noqa: E402
+from stages.simulate.corner import arm_model, profile_road, rigid_parts  # noqa: E402
 from models.corner import DoubleWishboneCorner  # noqa: E402
 
 DURATION, STEP = 2.0, 1e-3
-USER_FUNCTIONS = ("tyre", "bump", "z", "rate", "tyre_force", "bump_stop_force")
+USER_FUNCTIONS = ("tyre", "bump_fn", "damper_fn", "rebound_fn", "force", "z", "rate",
+                  "tyre_force", "__call__")
 
 
 def model(vehicle, arm, flex, parts):
     corner = DoubleWishboneCorner.from_params(vehicle, rigid_parts(vehicle, parts),
                                               arm_model(vehicle, arm, flex))
     gate = RoadGate()
-    roads = station_roads(Event.load("kerb"), ("fl", "fr", "rl", "rr"), "fr", 0.325, 2.85, gate)
-    m = build(vehicle, "fvm", corner, roads, gate)
+    kerb = Event.load("kerb")
+    roads = station_roads(kerb, ("fl", "fr", "rl", "rr"), "fr", 0.325, 2.85, gate)
+    tyre_road = profile_road(kerb, "fr", gate) if corner.rates.tyre.model != "point" else None
+    m = build(vehicle, "fvm", corner, roads, gate, tyre_road)
     m.mbs.Assemble()
     s = settings(STEP, DURATION)
     m.mbs.SolveStatic(s, updateInitialValues=True)
@@ -63,7 +68,7 @@ def solve(arm, flex, parts, vehicle, profile=False):
     if prof:
         st = pstats.Stats(prof)
         python = sum(v[2] for k, v in st.stats.items() if k[2] in USER_FUNCTIONS
-                     and k[0].endswith(("corner.py", "road.py")))
+                     and k[0].endswith(("corner.py", "road.py", "tyre.py", "corner_rates.py")))
         share = python / wall
     return wall, share
 
