@@ -404,3 +404,118 @@ def test_related_gradient_of_a_linear_field_on_a_box():
     G, vm = related_gradient(nodes, elements, tris, stress, top)
     np.testing.assert_allclose(vm, s0 * (1 + 0.05 / h), rtol=1e-12)
     np.testing.assert_allclose(G, (s0 / h) / (s0 * (1 + 0.05 / h)), rtol=1e-9)
+
+
+# --- the fatigue command: both routes, provenance refusals ------------------------------------
+def _tiny_chain(d, *, stress_flex=None, models=("fvm", "fvm")):
+    """Hand-made artifacts of two events on a small beam: flex, sims' provenance, stress
+    turning points (CSR) and rainflow cycles of each surface node."""
+    sys.path.insert(0, str(PACKAGE_DATA.parent / "tests"))
+    from fe_meshes import beam_mesh_artifact
+
+    from pipeline.artifacts import provenance, write_npz
+
+    flex = beam_mesh_artifact(0.2, 0.04, 0.03, 3, 1, 1, element_type="tet10")
+    write_npz(d / "flex.npz", flex, provenance("test", {}, {}))
+    other = dict(flex, volume=np.array(1.0))
+    write_npz(d / "other-flex.npz", other, provenance("test", {}, {}))
+    surf = flex["surface_nodes"]
+    n = surf.size
+    rng = np.random.default_rng(5)
+    for (event, amp), model in zip((("kerb", 300e6), ("pothole", 600e6)), models):
+        write_npz(
+            d / f"sim-{event}.npz",
+            {"time": np.zeros(2)},
+            provenance("simulate", {"model": model, "event": event}, {}),
+        )
+        peaks = amp * rng.uniform(0.2, 1.0, n)
+        tp = np.stack([np.zeros(n), peaks, -0.5 * peaks, 0.1 * peaks], axis=1).ravel()
+        offsets = np.arange(n + 1, dtype=np.int64) * 4
+        write_npz(
+            d / f"stress-{event}.npz",
+            {"turning_points": tp, "offsets": offsets, "event": np.array(event)},
+            provenance(
+                "stress", {}, {"flex": stress_flex or d / "flex.npz", "sim": d / f"sim-{event}.npz"}
+            ),
+        )
+        write_npz(
+            d / f"cycles-{event}.npz",
+            {
+                "range": 1.5 * peaks,
+                "mean": 0.25 * peaks,
+                "count": np.full(n, 0.5),
+                "offsets": np.arange(n + 1, dtype=np.int64),
+                "channel_node": surf,
+                "channel_plane": np.zeros(n, np.int64),
+                "max_abs_equivalent": peaks,
+                "event": np.array(event),
+                "duration": np.array(1.0),
+                "equivalent": np.array("abs-max-principal"),
+                "residue": np.array("half"),
+            },
+            provenance("rainflow", {}, {"stress": d / f"stress-{event}.npz"}),
+        )
+    mission = d / "mission.toml"
+    mission.write_text(
+        'description = "t"\ndistance = { value = 100, unit = "km", source = "t" }\n'
+        '[events.kerb]\ncount = { value = 50, unit = "1", source = "t" }\n'
+        '[events.pothole]\ncount = { value = 5, unit = "1", source = "t" }\n'
+    )
+    return [
+        "--quiet",
+        "fatigue",
+        "--cycles",
+        str(d / "cycles-kerb.npz"),
+        str(d / "cycles-pothole.npz"),
+        "--stress",
+        str(d / "stress-kerb.npz"),
+        str(d / "stress-pothole.npz"),
+        "--flex",
+        str(d / "flex.npz"),
+        "--mission",
+        str(mission),
+        "--out",
+        str(d / "out" / "dmg.npz"),
+    ]
+
+
+def test_fatigue_both_routes_on_a_small_chain(tmp_path):
+    argv = _tiny_chain(tmp_path)
+    assert main(argv) == 0
+    text = (tmp_path / "out" / "dmg.summary.json").read_text()
+    assert "Infinity" not in text and "NaN" not in text
+    s = json.loads(text)
+    assert s["method"]["name"] == "strain-life" and s["method"]["parameter"] == "swt"
+    assert s["alternative"]["method"]["name"] == "stress-life"
+    from pipeline.artifacts import read_npz
+
+    a = read_npz(tmp_path / "out" / "dmg.npz")
+    mission = 50 * a["damage.kerb"] + 5 * a["damage.pothole"]
+    np.testing.assert_allclose(a["damage"], mission, rtol=1e-12)
+    assert s["damage"] == pytest.approx(float(a["damage"].max()), rel=1e-12)
+    assert s["min_static_safety"] == pytest.approx(750e6 / float(a["max_equivalent_stress"].max()))
+    assert np.all(a["support_factor"] == 1.0)  # no --sim: no gradient
+    assert main(argv[:-1] + [str(tmp_path / "out" / "s.npz"), "--method", "stress-life"]) == 0
+    s2 = json.loads((tmp_path / "out" / "s.summary.json").read_text())
+    assert s2["alternative"]["at_its_critical_node"]["damage"] == pytest.approx(s["damage"])
+
+
+@pytest.mark.parametrize(
+    "case, field", [("stress", "inputs.stress"), ("flex", "inputs.flex"), ("models", "inputs.sim")]
+)
+def test_fatigue_refuses_artifacts_of_other_inputs(tmp_path, capsys, case, field):
+    kw = {
+        "flex": {"stress_flex": tmp_path / "other-flex.npz"},
+        "models": {"models": ("qvm", "fvm")},
+    }.get(case, {})
+    argv = _tiny_chain(tmp_path, **kw)
+    if case == "stress":  # the kerb's stress recomputed after its cycles were counted
+        from pipeline.artifacts import provenance, read_npz, write_npz
+
+        a = read_npz(tmp_path / "stress-kerb.npz")
+        a["turning_points"] = 2.0 * a["turning_points"]
+        write_npz(tmp_path / "stress-kerb.npz", a, provenance("stress", {}, {}))
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field in err[0]
+    assert not (tmp_path / "out").exists()

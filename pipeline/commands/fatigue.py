@@ -21,12 +21,12 @@ from models.progress import say
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_json, write_npz
 from pipeline.checks import bounded_int
 from pipeline.commands.damage import add_material_arguments, add_strain_life_arguments
-from stages.fatigue import EventCycles, assess, load_material, load_mission
-from stages.fatigue.assessment import assess_strain_life
-from stages.fatigue.fkm_nonlinear import support_factor_bm
+from pipeline.runner import PROJECT_ROOT
+from stages.fatigue import EventCycles, load_material, load_mission
+from stages.fatigue.assessment import both_routes
 from stages.fatigue.results import critical_cycles, damage_arrays, summary
 from stages.fatigue.strain_life import strain_life_model
-from stages.fatigue.support import fkm_support_factor, peak_state_gradient
+from stages.fatigue.support import peak_state_gradient
 from stages.rainflow import histogram_edges, range_mean_histogram
 
 HELP = "damage and life of every surface node over a mission profile (npz, JSON, VTU)"
@@ -159,6 +159,16 @@ def _recorded(path: Path, role: str) -> str | None:
     return read_json(j).get("inputs", {}).get(role, {}).get("sha256")
 
 
+def _resolve(recorded: str, artifact: Path) -> Path:
+    """An input path as a provenance records it (:func:`pipeline.artifacts.portable_path`):
+    relative to the artifact's folder, else to the project's root, else absolute."""
+    p = Path(recorded)
+    for candidate in (Path(artifact).parent / p, PROJECT_ROOT / p, p):
+        if candidate.exists():
+            return candidate
+    return p
+
+
 def _check_provenance(meta: dict, stresses: dict[str, Path], flex: Path) -> None:
     """Refuse cycles of another stress artifact, stress of another flex body, and events of
     different vehicle models (by the provenance recorded beside each artifact)."""
@@ -186,7 +196,7 @@ def _check_provenance(meta: dict, stresses: dict[str, Path], flex: Path) -> None
             if path.with_suffix(".json").exists()
             else {}
         )
-        sim_json = Path(sim.get("path", "")).with_suffix(".json")
+        sim_json = _resolve(sim.get("path", ""), path).with_suffix(".json")
         if sim and sim_json.is_file():
             models[e] = read_json(sim_json).get("options", {}).get("model")
     if len(set(models.values())) > 1:
@@ -284,50 +294,26 @@ def run(args: argparse.Namespace) -> int:
             hot,
             surface,
         )
-    support_sl = fkm_support_factor(
-        G, material.ultimate, material.support_a_G, material.support_b_G
-    )
-    rm = material.ultimate / 1e6
-    support_el = support_factor_bm(rm, G * 1e-3)
-
-    stress_life = assess(
-        events, passes, material, miner=args.miner, mean_stress=args.mean_stress, support=support_sl
-    )
-    strain_life, model = None, None
+    model = None
     if stress:
-        sl_data = load_strain_life(materials, args.material)
         model = strain_life_model(
-            sl_data,
+            load_strain_life(materials, args.material),
             load_fatigue(materials, args.material),
             args.parameter,
             args.notch_rule,
             args.k_p,
         )
-        if set(stress) == set(events):
-            strain_life = assess_strain_life(
-                events, tps, passes, list(events), model, material.yield_strength, support_el
-            )
-    res, alt = (strain_life, stress_life) if strain else (stress_life, strain_life)
-
-    methods = {
-        "stress-life": {
-            "name": "stress-life",
-            "miner": args.miner,
-            "mean_stress": args.mean_stress,
-            "allowable_damage_sum": material.allowable_damage_sum,
-        },
-        "strain-life": None
-        if model is None
-        else {
-            "name": "strain-life",
-            "parameter": model.parameter,
-            "notch_rule": model.notch_rule,
-            "k_p": model.k_p,
-            "allowable_damage_sum": model.allowable_damage_sum,
-            "cyclic_data": model.source,
-        },
-    }
-    other = "stress-life" if strain else "strain-life"
+    res, alt, this_method, other_method = both_routes(
+        events,
+        tps,
+        passes,
+        material,
+        model,
+        G,
+        method=args.method,
+        miner=args.miner,
+        mean_stress=args.mean_stress,
+    )
     crit_channel = res.critical * n_planes + int(res.plane[res.critical])
     crit_tp = {
         e: a["turning_points"][a["offsets"][crit_channel] : a["offsets"][crit_channel + 1]]
@@ -357,7 +343,7 @@ def run(args: argparse.Namespace) -> int:
     crit_node = int(res.nodes[res.critical])
     doc = summary(
         res,
-        method=methods[args.method],
+        method=this_method,
         options={
             "material": args.material,
             "equivalent": next(iter(meta.values()))["equivalent"],
@@ -369,7 +355,7 @@ def run(args: argparse.Namespace) -> int:
         passes=passes,
         position=flex["nodes"][crit_node].tolist(),
         alternative=alt,
-        alternative_method=methods[other],
+        alternative_method=other_method,
     )
     out = args.out
     write_vtu(

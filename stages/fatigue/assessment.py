@@ -171,3 +171,60 @@ def assess_strain_life(
         yield_strength,
         sup,
     )
+
+
+def both_routes(
+    events: dict[str, EventCycles],
+    turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
+    passes: dict[str, float],
+    material: FatigueMaterial,
+    model: StrainLifeModel | None,
+    G: np.ndarray,
+    *,
+    method: str,
+    miner: str,
+    mean_stress: str,
+) -> tuple[Assessment, Assessment | None, dict, dict | None]:
+    """The chosen route's assessment, the other one's (None: the strain-life route without
+    turning points of every event) and the description of each (the summaries' ``method``).
+
+    ``G`` (n_nodes,) the related stress gradient (1/m) of each node: the stress-life route
+    divides by the FKM n_sigma(G), the strain-life route by the FKM non-linear n_bm(G)."""
+    from stages.fatigue.fkm_nonlinear import support_factor_bm
+    from stages.fatigue.support import fkm_support_factor
+
+    sup_sl = fkm_support_factor(G, material.ultimate, material.support_a_G, material.support_b_G)
+    stress_life = assess(
+        events, passes, material, miner=miner, mean_stress=mean_stress, support=sup_sl
+    )
+    d_stress = {
+        "name": "stress-life",
+        "miner": miner,
+        "mean_stress": mean_stress,
+        "allowable_damage_sum": material.allowable_damage_sum,
+    }
+    strain_life, d_strain = None, None
+    if model is not None and set(turning_points) == set(events):
+        sup_el = support_factor_bm(material.ultimate / 1e6, np.asarray(G) * 1e-3)
+        strain_life = assess_strain_life(
+            events,
+            turning_points,
+            passes,
+            list(events),
+            model,
+            material.yield_strength,
+            np.broadcast_to(sup_el, np.shape(G)),
+        )
+        d_strain = {
+            "name": "strain-life",
+            "parameter": model.parameter,
+            "notch_rule": model.notch_rule,
+            "k_p": model.k_p,
+            "allowable_damage_sum": model.allowable_damage_sum,
+            "cyclic_data": model.source,
+        }
+    if method == "strain-life":
+        if strain_life is None:
+            raise ValueError("the strain-life route needs the turning points of every event")
+        return strain_life, stress_life, d_strain, d_stress
+    return stress_life, strain_life, d_stress, d_strain
