@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.materials import FatigueData, StrainLifeData
-from stages.fatigue import fkm_nonlinear
 from stages.fatigue.damage_parameter import N_MATERIAL, P_RAM, parameter_code
+from stages.fatigue.fkm_nonlinear import component_curve
 from stages.fatigue.hcm import plan_damage, run_sequence
 from stages.fatigue.notch import rule_code
 
@@ -70,7 +70,7 @@ def strain_life_model(
     rule = rule_code(notch_rule)
     mp = np.zeros(N_MATERIAL)
     if code == P_RAM:
-        c = fkm_nonlinear.component_curve(fatigue.ultimate / 1e6)
+        c = component_curve(fatigue.ultimate / 1e6)
         mp[:] = c.vector(rule, k_p, scale=1e6)
         source = (
             f"FKM non-linear guideline 2019 estimates from R_m = {fatigue.ultimate / 1e6:.0f}"
