@@ -25,7 +25,7 @@ os.chdir(ROOT)
 from models.mpv_vehicle import build  # noqa: E402
 from models.params import Params  # noqa: E402
 from models.progress import set_quiet  # noqa: E402
-from models.road import Event, RoadGate, station_roads  # noqa: E402
+from models.road import STATIONS, Event, RoadGate, station_roads  # noqa: E402
 from models.solve import settings  # noqa: E402
 from pipeline.artifacts import read_npz  # noqa: E402
 from models.corner_layout import RIGID_PARTS  # noqa: E402
@@ -44,7 +44,7 @@ def model(vehicle, arm, flex, parts):
                                               arm_model(vehicle, arm, flex))
     gate = RoadGate()
     kerb = Event.load("kerb")
-    roads = station_roads(kerb, ("fl", "fr", "rl", "rr"), "fr", 0.325, 2.85, gate)
+    roads = station_roads(kerb, STATIONS, "fr", 0.325, 2.85, gate)
     tyre_road = profile_road(kerb, "fr", gate) if corner.rates.tyre.model != "point" else None
     m = build(vehicle, "fvm", corner, roads, gate, tyre_road)
     m.mbs.Assemble()

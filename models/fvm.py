@@ -26,7 +26,7 @@ def station_positions(vehicle: Params) -> dict[str, tuple[float, float]]:
     a = f.quantity("cg_to_front_axle", "m", positive=True)
     b = f.quantity("cg_to_rear_axle", "m", positive=True)
     w = f.quantity("half_track", "m", positive=True)
-    return {"fl": (a, w), "fr": (a, -w), "rl": (-b, w), "rr": (-b, -w)}
+    return {c: (a if c[0] == "f" else -b, w if c[1] == "l" else -w) for c in STATIONS}
 
 
 def wheelbase(vehicle: Params) -> float:

@@ -24,6 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from models.road import STATIONS  # noqa: E402
+
 Channels = Mapping[str, np.ndarray]
 ARMS = ("flexible", "rigid")
 MODELS = ("qvm", "fvm")
@@ -64,7 +66,7 @@ def run_measures(ch: Channels) -> dict[str, float]:
         "tyre_airborne_s": float(np.count_nonzero(tyre <= 0.0) * dt),
         "damper_peak_n": float(np.abs(ch["fr.damper_force"]).max()),
     }
-    for c in ("fl", "rl", "rr"):
+    for c in (s for s in STATIONS if s != "fr"):
         if f"{c}.body_z" in ch:
             out[f"{c}_sprung_peak_m"] = float(ch[f"{c}.body_z"].max())
     if "arm.ball_joint.force" in ch:

@@ -24,7 +24,7 @@ from models.corner_rates import CornerRates, Table, tyre_force
 from models.flexible_body import csr_from_arrays, interface_names
 from models.mpv_vehicle import _lock, build
 from models.params import PACKAGE_DATA, Params
-from models.road import Event, RoadGate, station_roads
+from models.road import STATIONS, Event, RoadGate, station_roads
 from models.solve import settings
 from models.tyre import TyreOnProfile
 
@@ -118,7 +118,7 @@ def corner_model(vehicle, hp, model="qvm", arm=None, lock_body=False, **rates):
     corner = DoubleWishboneCorner(hp, r, design_parts(hp), arm or hardpoint_arm(hp))
     roads = {"fr": road}
     if model == "fvm":
-        roads.update({c: ConstRoad() for c in ("fl", "rl", "rr")})
+        roads.update({c: ConstRoad() for c in STATIONS if c != "fr"})
     gate = RoadGate()
     m = build(vehicle, model, corner, roads, gate, None if r.tyre.model == "point" else road)
     if lock_body:
@@ -542,7 +542,7 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
                                   hardpoint_arm(hp))
     event = Event.load("pave")
     gate = RoadGate()
-    stations = ("fr",) if model == "qvm" else ("fl", "fr", "rl", "rr")
+    stations = ("fr",) if model == "qvm" else STATIONS
     roads = station_roads(event, stations, "fr", 0.325, 2.85, gate)
     m = build(realistic, model, corner, roads, gate, profile_road(event, "fr", gate))
     ch, _ = solve(m, 1e-3, event.duration, label="pave")
