@@ -311,3 +311,30 @@ def test_one_interface_cantilever_every_solver_same_frequencies():
     for k, inertia in enumerate(sorted([WIDTH * HEIGHT**3 / 12, HEIGHT * WIDTH**3 / 12])):
         f = 1.8751**2 / (2 * np.pi * LENGTH**2) * np.sqrt(STEEL.E * inertia / (STEEL.rho * area))
         assert abs(ref["fixed_interface_hz"][k] / f - 1) < 0.03, (k, ref["fixed_interface_hz"], f)
+
+
+def test_traction_residual_flags_stress_that_loads_a_free_surface(capsys, monkeypatch):
+    """|sigma n| / max |sigma_i|: 0 for a stress along the surface (sigma_xx on the top face
+    z = H of the beam), 1 for the same stress acting across it (on the end face's normal x);
+    the reduce stage's warning names a hot-spot node whose residual exceeds 10 %."""
+    from models.stress_tensor import traction_residual
+    from stages.reduce import warn_unconverged_hot_spots
+    from stages.reduce.craig_bampton import make_interface
+
+    monkeypatch.setattr("models.progress._quiet", False)  # an earlier --quiet CLI call
+    along = traction_residual(np.array([[100e6, 0, 0, 0, 0, 0]]), np.array([[0, 0, 1.0]]))
+    across = traction_residual(np.array([[100e6, 0, 0, 0, 0, 0]]), np.array([[1.0, 0, 0]]))
+    np.testing.assert_allclose([along[0], across[0]], [0.0, 1.0], atol=1e-12)
+    mesh = _beam("tet10")
+    nodes = mesh["nodes"]
+    ifaces = [make_interface(n, nodes, mesh["surface_triangles"], mesh[f"interface.{n}"])
+              for n in ("root", "tip")]
+    S = np.zeros((len(nodes), 6, 1))
+    top = np.flatnonzero(np.abs(nodes[:, 2] - HEIGHT) < 1e-12)
+    S[top, 0, 0] = 100e6                       # bending stress along the top face: no traction
+    warn_unconverged_hot_spots(nodes, mesh, ifaces, S)
+    assert "warning" not in capsys.readouterr().err
+    S[top, 2, 0] = 30e6                        # a 30 % normal stress on the free top face
+    warn_unconverged_hot_spots(nodes, mesh, ifaces, S)
+    err = capsys.readouterr().err
+    assert "warning" in err and "traction" in err, err

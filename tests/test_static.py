@@ -7,12 +7,13 @@ References are independent of the code under test: Euler-Bernoulli/Timoshenko fo
 (Designing by Photoelasticity, 1952; quoted in Peterson's Stress Concentration Factors, 3rd ed.,
 Pilkey & Pilkey 2008, eq. 4.4 and Chart 4.1).
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from fe_meshes import beam_mesh_artifact
+
 from pipeline.artifacts import read_npz, write_npz
 from pipeline.cli import main
 from stages.reduce import reduce_body
@@ -20,10 +21,10 @@ from stages.reduce.assembly import Material
 from stages.static import interface_stiffness, solve_static
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
-L, B, H = 0.4, 0.02, 0.02          # m: a slender square cantilever (L / H = 20)
+L, B, H = 0.4, 0.02, 0.02  # m: a slender square cantilever (L / H = 20)
 E, NU = STEEL.E, STEEL.nu
 G_SHEAR = E / (2 * (1 + NU))
-I_AREA = B * H ** 3 / 12
+I_AREA = B * H**3 / 12
 AREA = B * H
 
 
@@ -36,8 +37,11 @@ def beam():
 
 def _mid_span_top(beam, x):
     nodes = beam["nodes"]
-    return np.flatnonzero((np.abs(nodes[:, 0] - x) < 1e-9) & (np.abs(nodes[:, 2] - H) < 1e-9)
-                          & (np.abs(nodes[:, 1] - B / 2) < 1e-9))   # the top face's centre line
+    return np.flatnonzero(
+        (np.abs(nodes[:, 0] - x) < 1e-9)
+        & (np.abs(nodes[:, 2] - H) < 1e-9)
+        & (np.abs(nodes[:, 1] - B / 2) < 1e-9)
+    )  # the top face's centre line
 
 
 def test_cantilever_tip_force_matches_beam_theory(beam):
@@ -45,10 +49,10 @@ def test_cantilever_tip_force_matches_beam_theory(beam):
     res = solve_static(beam, ["root"], [{"tip": np.array([0, 0, P, 0, 0, 0])}])
     tip = res.interface_motion["tip"][0]
     # Timoshenko: bending + shear deflection (kappa = 5/6)
-    expected = P * L ** 3 / (3 * E * I_AREA) + P * L / (5 / 6 * G_SHEAR * AREA)
+    expected = P * L**3 / (3 * E * I_AREA) + P * L / (5 / 6 * G_SHEAR * AREA)
     assert tip[2] == pytest.approx(expected, rel=0.01)
     # slope at the tip: P L^2 / (2 E I) about -y (a +z force tilts the tip's x axis up)
-    assert -tip[4] == pytest.approx(P * L ** 2 / (2 * E * I_AREA), rel=0.01)
+    assert -tip[4] == pytest.approx(P * L**2 / (2 * E * I_AREA), rel=0.01)
     # bending stress on the top face at mid-span: sigma_xx = -M c / I with M = P (L - x)
     x = L / 2
     top = _mid_span_top(beam, x)
@@ -63,11 +67,12 @@ def test_cantilever_tip_force_matches_beam_theory(beam):
 
 def test_cantilever_tip_moment_and_axial_force(beam):
     M, N = 50.0, 20e3
-    res = solve_static(beam, ["root"], [{"tip": np.array([0, 0, 0, 0, -M, 0])},
-                                        {"tip": np.array([N, 0, 0])}])
+    res = solve_static(
+        beam, ["root"], [{"tip": np.array([0, 0, 0, 0, -M, 0])}, {"tip": np.array([N, 0, 0])}]
+    )
     tip_m, tip_n = res.interface_motion["tip"]
     # a moment -M about y bends the tip up: w = M L^2 / (2 E I), rotation M L / (E I)
-    assert tip_m[2] == pytest.approx(M * L ** 2 / (2 * E * I_AREA), rel=0.01)
+    assert tip_m[2] == pytest.approx(M * L**2 / (2 * E * I_AREA), rel=0.01)
     assert -tip_m[4] == pytest.approx(M * L / (E * I_AREA), rel=0.01)
     top = _mid_span_top(beam, L / 2)
     np.testing.assert_allclose(res.stress[0, top, 0], -M * (H / 2) / I_AREA, rtol=0.01)
@@ -78,7 +83,7 @@ def test_cantilever_tip_moment_and_axial_force(beam):
 
 def test_interface_stiffness_is_the_inverse_compliance(beam):
     k = interface_stiffness(beam, ["root"], "tip", np.array([0, 0, 1.0]))
-    compliance = L ** 3 / (3 * E * I_AREA) + L / (5 / 6 * G_SHEAR * AREA)
+    compliance = L**3 / (3 * E * I_AREA) + L / (5 / 6 * G_SHEAR * AREA)
     assert k == pytest.approx(1 / compliance, rel=0.01)
 
 
@@ -86,8 +91,23 @@ def test_cli_writes_the_contract_keys(tmp_path, beam):
     flex = tmp_path / "beam.npz"
     write_npz(flex, beam, {"stage": "test"})
     out = tmp_path / "static.npz"
-    assert main(["--quiet", "static", "--flex", str(flex), "--fix", "root",
-                 "--load", "tip:0,0,1000", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "static",
+                "--flex",
+                str(flex),
+                "--fix",
+                "root",
+                "--load",
+                "tip:0,0,1000",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     art = read_npz(out)
     n = len(beam["nodes"])
     assert art["displacement"].shape == (n, 3) and art["stress"].shape == (n, 6)
@@ -97,12 +117,15 @@ def test_cli_writes_the_contract_keys(tmp_path, beam):
     np.testing.assert_allclose(art["stress"], direct.stress[0], rtol=1e-10, atol=1e-3)
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--fix", "nowhere", "--load", "tip:0,0,1"], ["--fix", "nowhere"]),
-    (["--fix", "root", "--load", "tip:0,0"], ["--load", "FX,FY,FZ"]),
-    (["--fix", "root", "--load", "tip:0,0,nan"], ["--load"]),
-    (["--fix", "root", "--load", "root:0,0,1"], ["--load", "root"]),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--fix", "nowhere", "--load", "tip:0,0,1"], ["--fix", "nowhere"]),
+        (["--fix", "root", "--load", "tip:0,0"], ["--load", "FX,FY,FZ"]),
+        (["--fix", "root", "--load", "tip:0,0,nan"], ["--load"]),
+        (["--fix", "root", "--load", "root:0,0,1"], ["--load", "root"]),
+    ],
+)
 def test_bad_input_exits_2_with_one_line(tmp_path, capsys, beam, argv, words):
     flex = tmp_path / "beam.npz"
     write_npz(flex, beam, {"stage": "test"})
@@ -116,7 +139,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, beam, argv, words):
 
 
 # -- a stress concentration through the whole chain: gmsh -> mesh -> reduce -> static ----------
-W, D, T_PLATE, L_PLATE = 0.040, 0.008, 0.004, 0.160     # m; d / W = 0.2, t / d = 0.5
+W, D, T_PLATE, L_PLATE = 0.040, 0.008, 0.004, 0.160  # m; d / W = 0.2, t / d = 0.5
 
 
 def test_plate_with_hole_kt_matches_heywood(tmp_path):
@@ -133,11 +156,43 @@ def test_plate_with_hole_kt_matches_heywood(tmp_path):
     plate_with_hole(msh, L_PLATE, W, T_PLATE, D, size=0.004, hole_size=D / 6)
     mesh, flex, static = tmp_path / "plate.npz", tmp_path / "flex.npz", tmp_path / "static.npz"
     assert main(["--quiet", "mesh", "--input", str(msh), "--out", str(mesh)]) == 0
-    assert main(["--quiet", "reduce", "--mesh", str(mesh), "--material", "steel", "--modes", "1",
-                 "--frame", "root", "--out", str(flex)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "reduce",
+                "--mesh",
+                str(mesh),
+                "--material",
+                "steel",
+                "--modes",
+                "1",
+                "--frame",
+                "root",
+                "--out",
+                str(flex),
+            ]
+        )
+        == 0
+    )
     force = 10e3
-    assert main(["--quiet", "static", "--flex", str(flex), "--fix", "root",
-                 "--load", f"tip:{force},0,0", "--out", str(static)]) == 0
+    assert (
+        main(
+            [
+                "--quiet",
+                "static",
+                "--flex",
+                str(flex),
+                "--fix",
+                "root",
+                "--load",
+                f"tip:{force},0,0",
+                "--out",
+                str(static),
+            ]
+        )
+        == 0
+    )
     art = read_npz(static)
     nodes = art["nodes"]
     wall = np.flatnonzero(np.abs(np.hypot(nodes[:, 0], nodes[:, 1]) - D / 2) < 1e-6)

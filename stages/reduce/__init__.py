@@ -19,7 +19,7 @@ from models.rigid_motion import rigid_properties
 from stages.reduce.assembly import (Material, NodePattern, mass_matrix, stiffness_matrix,
                                     straighten_inverted)
 from stages.reduce.craig_bampton import HCBResult, hcb_modes, make_interface
-from stages.reduce.stress_modes import stress_modes
+from stages.reduce.stress_modes import TRACTION_WARNING, hot_spot_residuals, stress_modes
 
 # Keys of the mesh artifact carried into the flex artifact unchanged.
 MESH_KEYS = ("nodes", "elements", "element_type", "surface_triangles", "surface_nodes", "volume")
@@ -43,6 +43,22 @@ def interface_order(mesh: Mapping[str, np.ndarray], frame: str | None = None) ->
             raise InputError(None, "--frame", f"one of the mesh's interfaces {names}", frame)
         names = [frame] + [n for n in names if n != frame]
     return names
+
+
+def warn_unconverged_hot_spots(nodes, mesh, interfaces, S) -> None:
+    """Say which hot-spot nodes of the modes' stress leave over ``TRACTION_WARNING`` of their
+    peak principal stress as traction on the free surface (a mesh too coarse there)."""
+    if "surface_nodes" not in mesh:
+        return
+    on_interface = np.concatenate([i.nodes for i in interfaces])
+    node, mode, res = hot_spot_residuals(nodes, np.asarray(mesh["surface_triangles"]),
+                                         np.asarray(mesh["surface_nodes"]), S, on_interface)
+    bad = res > TRACTION_WARNING
+    if bad.any():
+        worst = int(np.argmax(res))
+        say(f"reduce: warning: {len(np.unique(node[bad]))} hot-spot nodes leave over "
+            f"{TRACTION_WARNING:.0%} traction on their free surface (worst: node {node[worst]}, "
+            f"mode {mode[worst]}, {res[worst]:.0%}); refine the mesh there")
 
 
 def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int,
@@ -73,6 +89,7 @@ def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int
         raise InputError(None, "--modes", f"1 to {n_interior - 1} modes for this mesh", n_modes)
     hcb: HCBResult = hcb_modes(K, M, nodes, interfaces, n_modes, solver)
     S = stress_modes(nodes, elements, etype, material, hcb.basis)
+    warn_unconverged_hot_spots(nodes, mesh, interfaces, S)
 
     mass, com, _ = rigid_properties(M, nodes)
     out: dict[str, np.ndarray] = {k: np.asarray(mesh[k]) for k in MESH_KEYS if k in mesh}

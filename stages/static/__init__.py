@@ -17,6 +17,7 @@ with r' = -r), so a moment M enters as -M and the rotation reported is -r.
 Unit-load stress maps (one load case per column of ``loads``) are what quasi-static durability
 superposes: :func:`solve_static` takes several load cases at once and factorises once.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -27,6 +28,7 @@ import scipy.sparse as sp
 
 from models.errors import InputError
 from models.flexible_body import csr_from_arrays, interface_names
+
 # The FE kernels this stage shares with reduce (RBE2 columns, one SPD factorisation, nodal
 # stress recovery of a displacement field): one implementation each, in the reduce room, until
 # the stages' shared element module exists.
@@ -53,10 +55,15 @@ class StaticResult:
 
 
 def _interfaces(flex: Mapping[str, np.ndarray]) -> dict[str, Interface]:
-    return {n: Interface(n, np.asarray(flex[f"interface.{n}"], np.int64),
-                         np.asarray(flex[f"interface_weight.{n}"], float),
-                         np.asarray(flex[f"interface_centre.{n}"], float))
-            for n in interface_names(flex)}
+    return {
+        n: Interface(
+            n,
+            np.asarray(flex[f"interface.{n}"], np.int64),
+            np.asarray(flex[f"interface_weight.{n}"], float),
+            np.asarray(flex[f"interface_centre.{n}"], float),
+        )
+        for n in interface_names(flex)
+    }
 
 
 def _dofs(ids: np.ndarray) -> np.ndarray:
@@ -64,12 +71,17 @@ def _dofs(ids: np.ndarray) -> np.ndarray:
 
 
 def material_of(flex: Mapping[str, np.ndarray]) -> Material:
-    return Material(E=float(flex["material.E"]), nu=float(flex["material.nu"]),
-                    rho=float(flex["material.rho"]))
+    return Material(
+        E=float(flex["material.E"]), nu=float(flex["material.nu"]), rho=float(flex["material.rho"])
+    )
 
 
-def solve_static(flex: Mapping[str, np.ndarray], fixed: Sequence[str],
-                 loads: Sequence[Mapping[str, np.ndarray]], solver: str = "auto") -> StaticResult:
+def solve_static(
+    flex: Mapping[str, np.ndarray],
+    fixed: Sequence[str],
+    loads: Sequence[Mapping[str, np.ndarray]],
+    solver: str = "auto",
+) -> StaticResult:
     """Linear static solutions of the flex body's FE model (see the module doc).
 
     flex: the flex artifact's arrays (``durability reduce``). fixed: names of the clamped
@@ -89,8 +101,9 @@ def solve_static(flex: Mapping[str, np.ndarray], fixed: Sequence[str],
         vec = {}
         for n, v in case.items():
             if n not in ifaces:
-                raise InputError(None, "--load", f"an interface of the flex body, one of "
-                                 f"{names}", n)
+                raise InputError(
+                    None, "--load", f"an interface of the flex body, one of {names}", n
+                )
             if n in fixed:
                 raise InputError(None, "--load", "a load on an interface that is not clamped", n)
             v = np.asarray(v, float).ravel()
@@ -113,29 +126,31 @@ def solve_static(flex: Mapping[str, np.ndarray], fixed: Sequence[str],
     rows, cols, vals = [interior], [np.arange(len(interior))], [np.ones(len(interior))]
     col0 = len(interior)
     for k, n in enumerate(free):
-        T = rigid_mapping(nodes, ifaces[n])                      # (3 m, 6)
+        T = rigid_mapping(nodes, ifaces[n])  # (3 m, 6)
         d = _dofs(ifaces[n].nodes)
         rows.append(np.repeat(d, 6))
         cols.append(np.tile(col0 + 6 * k + np.arange(6), len(d)))
         vals.append(T.ravel())
-    P = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n_dof, col0 + 6 * len(free)))
+    P = sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(n_dof, col0 + 6 * len(free)),
+    )
     Kr = (P.T @ K @ P).tocsr()
     rhs = np.zeros((Kr.shape[0], len(cases)))
     for c, case in enumerate(cases):
         for k, n in enumerate(free):
             if n in case:
                 f = case[n]
-                rhs[col0 + 6 * k: col0 + 6 * k + 3, c] = f[:3]
-                rhs[col0 + 6 * k + 3: col0 + 6 * k + 6, c] = -f[3:]   # see the module doc
+                rhs[col0 + 6 * k : col0 + 6 * k + 3, c] = f[:3]
+                rhs[col0 + 6 * k + 3 : col0 + 6 * k + 6, c] = -f[3:]  # see the module doc
     factor = SPDFactor(Kr, solver)
     x = factor.solve(rhs).reshape(Kr.shape[0], len(cases))
     factor.release()
-    u = P @ x                                                       # (3n, cases)
+    u = P @ x  # (3n, cases)
 
     motion = {}
     for k, n in enumerate(free):
-        r = x[col0 + 6 * k: col0 + 6 * k + 6].T.copy()
+        r = x[col0 + 6 * k : col0 + 6 * k + 6].T.copy()
         r[:, 3:] *= -1.0
         motion[n] = r
     for n in fixed:
@@ -153,10 +168,14 @@ def solve_static(flex: Mapping[str, np.ndarray], fixed: Sequence[str],
         reaction[n] = np.hstack([F, M])
     etype = str(flex["element_type"])
     S = stress_modes(nodes, np.asarray(flex["elements"], np.int64), etype, material_of(flex), u)
-    stress = np.moveaxis(S, 2, 0)                                   # (cases, n, 6)
-    return StaticResult(displacement=u.T.reshape(len(cases), len(nodes), 3), stress=stress,
-                        von_mises=von_mises(stress, axis=-1), interface_motion=motion,
-                        reaction=reaction)
+    stress = np.moveaxis(S, 2, 0)  # (cases, n, 6)
+    return StaticResult(
+        displacement=u.T.reshape(len(cases), len(nodes), 3),
+        stress=stress,
+        von_mises=von_mises(stress, axis=-1),
+        interface_motion=motion,
+        reaction=reaction,
+    )
 
 
 def parse_load(text: str) -> tuple[str, np.ndarray]:
@@ -167,13 +186,19 @@ def parse_load(text: str) -> tuple[str, np.ndarray]:
     except ValueError:
         v = np.array([])
     if not name or v.size not in (3, 6) or not np.all(np.isfinite(v)):
-        raise InputError(None, "--load", "NAME:FX,FY,FZ[,MX,MY,MZ] with finite numbers (N, N m)",
-                         text)
+        raise InputError(
+            None, "--load", "NAME:FX,FY,FZ[,MX,MY,MZ] with finite numbers (N, N m)", text
+        )
     return name, np.concatenate([v, np.zeros(6 - v.size)])
 
 
-def interface_stiffness(flex: Mapping[str, np.ndarray], fixed: Sequence[str], name: str,
-                        direction: np.ndarray, solver: str = "auto") -> float:
+def interface_stiffness(
+    flex: Mapping[str, np.ndarray],
+    fixed: Sequence[str],
+    name: str,
+    direction: np.ndarray,
+    solver: str = "auto",
+) -> float:
     """Stiffness (N/m) of interface ``name``'s reference point along the unit ``direction``
     with the ``fixed`` interfaces clamped: 1 N along it, over the displacement along it."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)

@@ -22,6 +22,7 @@ balance about their pivot axes (2; the eyes take everything else), and the share
 torque fixed, or the stop's force zero in the static state). The state is the sum of the static
 state (W, stop out of contact) and the increment (2 W, bar torque unchanged).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,18 +39,20 @@ PARTS = ("hub", "upper_arm", "tie_rod", "lower_arm")
 class JounceCase:
     """Forces (N, vehicle axes = the arm's body axes at design) of the jounce case."""
 
-    corner_load: float            # W, the tyre's static force (N)
-    factor: float                 # the tyre force in units of W
-    ball_joint: np.ndarray        # force of the hub ON the lower arm at its ball joint (3,)
-    bumpstop_pad: np.ndarray      # force of the bump stop ON the pad (3,)
-    tie_rod: float                # tie rod axial force (N, tension positive)
-    bar_torque: float             # torsion bar torque about the upper pivot axis (N m)
+    corner_load: float  # W, the tyre's static force (N)
+    factor: float  # the tyre force in units of W
+    ball_joint: np.ndarray  # force of the hub ON the lower arm at its ball joint (3,)
+    bumpstop_pad: np.ndarray  # force of the bump stop ON the pad (3,)
+    tie_rod: float  # tie rod axial force (N, tension positive)
+    bar_torque: float  # torsion bar torque about the upper pivot axis (N m)
 
     def loads(self) -> dict[str, np.ndarray]:
         """The arm's interface loads (6,) for :func:`stages.static.solve_static` (no moments:
         a spherical joint and a pad contact)."""
-        return {"ball_joint": np.concatenate([self.ball_joint, np.zeros(3)]),
-                "bumpstop_pad": np.concatenate([self.bumpstop_pad, np.zeros(3)])}
+        return {
+            "ball_joint": np.concatenate([self.ball_joint, np.zeros(3)]),
+            "bumpstop_pad": np.concatenate([self.bumpstop_pad, np.zeros(3)]),
+        }
 
 
 def _skew(p: np.ndarray) -> np.ndarray:
@@ -67,9 +70,9 @@ def _solve(hp: dict[str, np.ndarray], tyre: float, bar_torque: float | None) -> 
     """x = (f_U (3), t, f_L (3), p, tau) for a vertical tyre force ``tyre`` (N, up on the hub);
     ``bar_torque`` None: the stop out of contact (p = 0), else the bar's torque is given."""
     e_t = (hp["tie_inner"] - hp["tie_outer"]) / np.linalg.norm(hp["tie_inner"] - hp["tie_outer"])
-    e_u = (hp["upper_front"] - hp["upper_rear"])
+    e_u = hp["upper_front"] - hp["upper_rear"]
     e_u /= np.linalg.norm(e_u)
-    e_l = (hp["lower_front"] - hp["lower_rear"])
+    e_l = hp["lower_front"] - hp["lower_rear"]
     e_l /= np.linalg.norm(e_l)
     d_s = (hp["pad"] - hp["stop_body"]) / np.linalg.norm(hp["pad"] - hp["stop_body"])
     o = hp["lower_ball"]
@@ -101,21 +104,29 @@ def _solve(hp: dict[str, np.ndarray], tyre: float, bar_torque: float | None) -> 
 def jounce_case(vehicle: Params, factor: float = 3.0) -> JounceCase:
     """The jounce case of ``factor`` W (see the module doc) from the vehicle file."""
     q = lambda f: np.asarray(vehicle.quantity(f, "m"), float)  # noqa: E731
-    hp = {"lower_front": q("hardpoints.lower_arm.front_pivot"),
-          "lower_rear": q("hardpoints.lower_arm.rear_pivot"),
-          "lower_ball": q("hardpoints.lower_arm.ball_joint"),
-          "pad": q("hardpoints.lower_arm.bumpstop_pad"),
-          "stop_body": q("hardpoints.bump_stop.body_mount"),
-          "upper_front": q("hardpoints.upper_arm.front_pivot"),
-          "upper_rear": q("hardpoints.upper_arm.rear_pivot"),
-          "upper_ball": q("hardpoints.upper_arm.ball_joint"),
-          "tie_outer": q("hardpoints.tie_rod.outer"),
-          "tie_inner": q("hardpoints.tie_rod.inner"),
-          "contact": q("hardpoints.hub.contact_patch")}
+    hp = {
+        "lower_front": q("hardpoints.lower_arm.front_pivot"),
+        "lower_rear": q("hardpoints.lower_arm.rear_pivot"),
+        "lower_ball": q("hardpoints.lower_arm.ball_joint"),
+        "pad": q("hardpoints.lower_arm.bumpstop_pad"),
+        "stop_body": q("hardpoints.bump_stop.body_mount"),
+        "upper_front": q("hardpoints.upper_arm.front_pivot"),
+        "upper_rear": q("hardpoints.upper_arm.rear_pivot"),
+        "upper_ball": q("hardpoints.upper_arm.ball_joint"),
+        "tie_outer": q("hardpoints.tie_rod.outer"),
+        "tie_inner": q("hardpoints.tie_rod.inner"),
+        "contact": q("hardpoints.hub.contact_patch"),
+    }
     w = corner_load(vehicle)
     static = _solve(hp, w, None)
     extra = _solve(hp, (factor - 1.0) * w, 0.0)
     x = static + extra
     d_s = (hp["pad"] - hp["stop_body"]) / np.linalg.norm(hp["pad"] - hp["stop_body"])
-    return JounceCase(corner_load=w, factor=factor, ball_joint=-x[4:7], bumpstop_pad=x[7] * d_s,
-                      tie_rod=float(x[3]), bar_torque=float(x[8]))
+    return JounceCase(
+        corner_load=w,
+        factor=factor,
+        ball_joint=-x[4:7],
+        bumpstop_pad=x[7] * d_s,
+        tie_rod=float(x[3]),
+        bar_torque=float(x[8]),
+    )
