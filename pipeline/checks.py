@@ -250,12 +250,13 @@ def check_corner_flex(flex: Mapping[str, np.ndarray], path: Path, vehicle) -> No
 
 
 def build_folder(text: str) -> Path:
-    """An argparse ``type`` for ``--build``: a folder (existing or not), never a file."""
+    """An argparse ``type`` for ``--build``, ``--out-dir``: a folder (existing or not), never a
+    file."""
     import argparse
 
     path = Path(text)
     if path.exists() and not path.is_dir():
         raise argparse.ArgumentTypeError(
-            f"expected a folder for the artifacts, got the file {text}"
+            f"expected a folder, got the file {text}"
         )
     return path

@@ -1089,6 +1089,37 @@ ROWS = [
         2,
         ["mpv-fvm-noprov.npz", "provenance beside it"],
     ),
+    (
+        "study1-out-dir-is-a-file",
+        {},
+        ["study1", "--sim-dir", "{w}", "--out-dir", "{w}/a-file"],
+        2,
+        ["--out-dir", "a folder, got the file"],
+    ),
+    (
+        "study2-out-dir-is-a-file",
+        {},
+        ["study2", "--sim-dir", "{w}/rigid-runs", "--rigid-dir", "{w}/flex-runs", "--out-dir",
+         "{w}/a-file"],
+        2,
+        ["--out-dir", "a folder, got the file"],
+    ),
+    (
+        "event-iso8608-unknown-class",
+        {
+            "e.toml": "[profile]\nkind = \"iso8608\"\nclass = \"Z\"\n"
+            "length = { value = 50, unit = \"m\" }\nspacing = { value = 0.05, unit = \"m\" }\n"
+            "position = { value = 2, unit = \"m\" }\ntaper = { value = 3, unit = \"m\" }\n"
+            "n_min = { value = 0.011, unit = \"1/m\" }\nn_max = { value = 10, unit = \"1/m\" }\n"
+            "track_spacing = { value = 1.55, unit = \"m\" }\nseed = { value = 1, unit = \"1\" }\n"
+            "[traverse]\nspeed = { value = 10, unit = \"m/s\" }\n"
+            "duration = { value = 1, unit = \"s\" }\ntyre = \"disc\"\n"
+        },
+        ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml",
+         "--out", "{o}/s.npz"],
+        2,
+        ["classes", "one of the classes", "'Z'"],
+    ),
 ]
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from models.params import Params
 from models.progress import say
 from models.road import Event
+from pipeline.checks import build_folder
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
 from stages import study1
 
@@ -24,7 +25,7 @@ MODELS = ("qvm", "fvm")
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sim-dir", type=Path, default=Path("build/sim"),
                    help="folder of the saloon runs (default build/sim)")
-    p.add_argument("--out-dir", type=Path, default=Path("build/study1"),
+    p.add_argument("--out-dir", type=build_folder, default=Path("build/study1"),
                    help="folder for the figures and the table (default build/study1)")
 
 

@@ -15,6 +15,7 @@ from models.errors import InputError
 from models.params import Params
 from models.progress import say
 from models.road import Event
+from pipeline.checks import build_folder
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
 from stages import study2
 
@@ -29,7 +30,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="folder of the flexible-arm MPV runs (default build/sim)")
     p.add_argument("--rigid-dir", type=Path, default=Path("build/sim-rigid"),
                    help="folder of the rigid-arm MPV runs (default build/sim-rigid)")
-    p.add_argument("--out-dir", type=Path, default=Path("build/study2"),
+    p.add_argument("--out-dir", type=build_folder, default=Path("build/study2"),
                    help="folder for the figures and the table (default build/study2)")
 
 
