@@ -16,12 +16,13 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
+from models.event_files import event_data_files
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
 from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
-from models.corner_layout import RIGID_PARTS
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
 from stages import study1, study2
 
@@ -336,7 +337,8 @@ def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
                  ("--vehicle", _vehicle_arg(run, a), "--model", m,
                   "--event", display_path(run.event_file(e)), *_flags(run.options["simulate"]),
                   "--out", display_path(a.sim(m, e))),
-                 (run.event_file(e), run.vehicle_file), (a.sim(m, e),), "simulate")
+                 (run.event_file(e), *event_data_files(run.event_file(e)), run.vehicle_file),
+                 (a.sim(m, e),), "simulate")
             for m in run.models for e in run.events]
 
 
@@ -374,7 +376,8 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
              ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
              (a.flex,), (a.flex_render,), "report"),
     ]
-    if full:   # the arm's strength and stiffness checks (summary.json arm_checks)
+    if full and not run.placement:   # the shipped arm's strength and stiffness checks
+        # (summary.json arm_checks; a user's arm has its own interfaces and load case)
         steps.append(Step("static jounce-3g", "static",
                           ("--flex", display_path(a.flex), "--fix", "front_bushing",
                            "--fix", "rear_bushing", "--jounce", "3",
@@ -401,7 +404,8 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
                 ("--vehicle", _vehicle_arg(run, a), "--model", m,
                  "--event", display_path(run.event_file(e)),
                  *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
-                (run.event_file(e), *corner), (a.sim(m, e),), "simulate"))
+                (run.event_file(e), *event_data_files(run.event_file(e)), *corner),
+                (a.sim(m, e),), "simulate"))
     if full:
         corner2, args2 = corner, corner_args
         if run.placement:   # a user's arm: the paper's study 2 keeps the paper's (shipped) arm
@@ -450,5 +454,6 @@ def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:
     for m in run.models:
         files += [a.damage(m), a.damage_summary(m)]
         files += [a.sim(m, e) for e in run.events]
-    files.append(a.arm_jounce)
+    if not run.placement:
+        files.append(a.arm_jounce)
     return tuple(files)

@@ -17,14 +17,22 @@ import shutil
 from pathlib import Path
 
 from models.errors import InputError
-from models.params import PACKAGE_DATA, Params, file_sha256
+from models.params import Params, file_sha256
 from models.progress import say
 from pipeline.artifacts import portable_path, read_json, read_npz, write_bytes, write_json
-from pipeline.plan import add_run_arguments, Artifacts, RunConfig, default_plan, load_run
+from pipeline.plan import Artifacts, RunConfig, add_run_arguments, default_plan, load_run
 from stages import study1, study2
 from stages.fatigue import load_material
-from stages.report.durability import (ExtraFigure, LoadHistory, ModelFatigue, RatioRange,
-                                      ReportData, damage_ratios, summary_json, write_report)
+from stages.report.durability import (
+    ExtraFigure,
+    LoadHistory,
+    ModelFatigue,
+    RatioRange,
+    ReportData,
+    damage_ratios,
+    summary_json,
+    write_report,
+)
 
 HELP = "the durability report (HTML + figures) and build/damage/summary.json"
 ORDER = 80
@@ -213,7 +221,8 @@ def run(args: argparse.Namespace) -> int:
         html = write_report(data, tmp)
         write_bytes(tmp / out.name, html.encode())
         summary = summary_json(data)
-        summary["arm_checks"] = arm_checks(a.arm_jounce, data.yield_strength)
+        if not config.placement:   # the plan checks the shipped arm only
+            summary["arm_checks"] = arm_checks(a.arm_jounce, data.yield_strength)
         write_json(a.summary, summary)
         _swap_in(tmp, out.parent)
     finally:
