@@ -29,7 +29,8 @@ from models.units import UNITS
 RPC3_DIR = PACKAGE_DATA / "data" / "rpc3"
 
 
-def _file(p: Params) -> Path:
+def rpc3_path(p: Params) -> Path:
+    """The profile's ``file``: absolute, beside the event file, or in models/data/rpc3/."""
     name = Path(p.text("file"))
     for path in (name, Path(p.file).parent / name, RPC3_DIR / name):
         if path.is_file():
@@ -63,7 +64,7 @@ def displacement(path: Path, spec: str, p: Params, field: str) -> tuple[np.ndarr
 @profile_kind("rpc3")
 def rpc3_profile(p: Params, seed: int) -> SampledProfile:
     """Two tracks from displacement channels (module doc); ``seed`` is unused (measured)."""
-    path = _file(p)
+    path = rpc3_path(p)
     if p.has("channel") == (p.has("left_channel") or p.has("right_channel")):
         raise InputError(
             p.file, f"{p.prefix}.channel", "channel, or left_channel and right_channel"
