@@ -167,6 +167,11 @@ class Artifacts:
     def flex_render(self) -> Path:
         return self.build / "flex" / f"{self.run.part}.png"
 
+    @property
+    def arm_jounce(self) -> Path:
+        """The arm's 3 g jounce check (durability static --jounce)."""
+        return self.build / "static" / f"{self.run.part}-jounce-3g.npz"
+
     def case(self, model: str, event: str) -> str:
         return f"{self.run.vehicle}-{model}-{event}"
 
@@ -371,6 +376,14 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
              ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
              (a.flex,), (a.flex_render,), "report"),
     ]
+    if full and not run.placement:   # the shipped arm's strength and stiffness checks
+        # (summary.json arm_checks; a user's arm has its own interfaces and load case)
+        steps.append(Step("static jounce-3g", "static",
+                          ("--flex", display_path(a.flex), "--fix", "front_bushing",
+                           "--fix", "rear_bushing", "--jounce", "3",
+                           "--vehicle", display_path(run.vehicle_file),
+                           "--out", display_path(a.arm_jounce)),
+                          (a.flex, run.vehicle_file), (a.arm_jounce,), "static"))
     for part in RIGID_PARTS:
         stl = PROJECT_ROOT / "meshes" / f"{part}.stl"
         steps.append(Step(f"mesh {part}", "mesh",
@@ -441,4 +454,6 @@ def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:
     for m in run.models:
         files += [a.damage(m), a.damage_summary(m)]
         files += [a.sim(m, e) for e in run.events]
+    if not run.placement:
+        files.append(a.arm_jounce)
     return tuple(files)
