@@ -95,9 +95,7 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
                   if ln.strip().startswith(str(DUR)) and "--make-rules" not in ln]
     assert sorted(make_lines) == sorted(plan.stdout.splitlines())
 
-    for d in ("mesh", "flex", "sim", "sim-paper", "sim-paper-rigid", "study1", "study2", "stress",
-              "cycles", "damage", "report"):
-        (tmp / "build" / d).mkdir(parents=True, exist_ok=True)     # touch makes no folders
+    _make_folders(tmp, run)
     touched = make(tmp, run, "-t")
     assert touched.returncode == 0, touched.stderr
     assert make(tmp, run, "-q").returncode == 0            # up to date: nothing to do
@@ -125,10 +123,16 @@ def make_goals(tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
 
 
+def _make_folders(tmp: Path, run: Path) -> None:
+    """Every folder the plan writes into (Make's touch mode makes no folders)."""
+    from pipeline.plan import default_plan, load_run
+    for s in default_plan(load_run(run), tmp / "build"):
+        for o in s.outputs:
+            o.parent.mkdir(parents=True, exist_ok=True)
+
+
 def _touch_all(tmp: Path, run: Path) -> None:
-    for d in ("mesh", "flex", "sim", "sim-paper", "sim-paper-rigid", "study1", "study2", "stress",
-              "cycles", "damage", "report"):
-        (tmp / "build" / d).mkdir(parents=True, exist_ok=True)     # touch makes no folders
+    _make_folders(tmp, run)
     touched = make(tmp, run, "-t")
     assert touched.returncode == 0, touched.stderr
     assert make(tmp, run, "-q").returncode == 0
