@@ -412,7 +412,6 @@ def _tiny_chain(d, *, stress_flex=None, models=("fvm", "fvm")):
     turning points (CSR) and rainflow cycles of each surface node."""
     sys.path.insert(0, str(PACKAGE_DATA.parent / "tests"))
     from fe_meshes import beam_mesh_artifact
-
     from pipeline.artifacts import provenance, write_npz
 
     flex = beam_mesh_artifact(0.2, 0.04, 0.03, 3, 1, 1, element_type="tet10")
@@ -519,3 +518,30 @@ def test_fatigue_refuses_artifacts_of_other_inputs(tmp_path, capsys, case, field
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and field in err[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_report_reads_the_convergence_table_or_says_it_is_missing(tmp_path):
+    from pipeline.commands.report import _convergence
+    from stages.report.durability import _convergence_section
+    from stages.report.page import _section
+
+    class Data:
+        convergence = None
+
+    assert "not present" in _section(_convergence_section(Data()), 2)
+    path = tmp_path / "convergence.json"
+    path.write_text(
+        json.dumps(
+            {
+                "columns": ["mesh", "peak (MPa)"],
+                "rows": [["coarse", 700], ["fine", 731]],
+                "caption": "three meshes",
+            }
+        )
+    )
+    Data.convergence = _convergence(path)
+    html = _section(_convergence_section(Data()), 2)
+    assert "<td>731</td>" in html and "three meshes" in html
+    path.write_text(json.dumps({"columns": ["a", "b"], "rows": [["only one"]]}))
+    with pytest.raises(InputError, match="columns, rows"):
+        _convergence(path)
