@@ -215,6 +215,7 @@ def test_view_towards_faces_the_node():
     import sys
     sys.path.insert(0, str(PROJECT_ROOT / "tests"))
     from fe_meshes import box_tet10, surface_triangles
+
     from stages.report.durability import view_towards
     nodes, elements = box_tet10(0.4, 0.2, 0.1, 4, 2, 2)
     tris = surface_triangles(elements)

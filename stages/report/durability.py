@@ -12,11 +12,15 @@ import math
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
+
 import numpy as np
 
 from models.progress import bar
-from stages.report.figures import (damage_per_event_figure, interface_forces_figure,
-                                   rainflow_matrix_figure)
+from stages.report.figures import (
+    damage_per_event_figure,
+    interface_forces_figure,
+    rainflow_matrix_figure,
+)
 from stages.report.page import Figure, Section, Table, render_page
 from stages.report.render import render_surface_field
 
