@@ -149,7 +149,7 @@ def test_plate_with_hole_kt_matches_heywood(tmp_path):
     the arm's hot-spot refinement: 1/3 of the hole radius on its wall), imported by durability
     mesh, assembled by durability reduce and solved by durability static; the peak sigma_xx on
     the hole's wall over the net-section stress F / ((W - d) t) is within 5 % (3-D plate with
-    t/d = 0.5: the mid-plane peak is about 1-2 % above the plane-stress value)."""
+    t/d = 0.5: the mid-plane peak lies above the plane-stress value; measured 2.602, +3.6 %)."""
     from meshes.specimens import plate_with_hole
 
     msh = tmp_path / "plate.msh"
