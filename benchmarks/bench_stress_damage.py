@@ -15,6 +15,7 @@ block by block on the same threads. Prints the ratio of our total to the floor (
 damage rate in cycle entries per second (aim >= 30 M/s) and the machine's load average before
 and after (the machine may be shared).
 """
+
 from __future__ import annotations
 
 import os
@@ -33,10 +34,10 @@ from stages.stress import recover_turning_points
 from stages.stress.recovery import BLOCK_ROWS, BLOCK_TIME
 
 N_NODES = int(os.environ.get("BENCH_NODES", 20_000))
-N_MODES = 44          # as the shipped arm: 20 fixed-interface modes + 4 x 6 interface modes
-RATE = 1000.0         # Hz
-DURATION = 30.0       # s
-GATE = 0.0            # Pa: every reversal (the stage's default 1 MPa would drop ripples only)
+N_MODES = 44  # as the shipped arm: 20 fixed-interface modes + 4 x 6 interface modes
+RATE = 1000.0  # Hz
+DURATION = 30.0  # s
+GATE = 0.0  # Pa: every reversal (the stage's default 1 MPa would drop ripples only)
 
 
 def band_limited(rng: np.random.Generator, n: int, m: int, f_max: float) -> np.ndarray:
@@ -54,13 +55,13 @@ def floor(modes: np.ndarray, q: np.ndarray) -> tuple[float, float, float]:
     flat = modes.reshape(-1, modes.shape[2])
 
     def node_block(r0: int) -> tuple[float, float]:
-        a = flat[r0:r0 + rows]
+        a = flat[r0 : r0 + rows]
         out = np.empty((a.shape[0], min(BLOCK_TIME, n_t)))
         t_prod = t_pass = 0.0
         for t0 in range(0, n_t, BLOCK_TIME):
             t1 = min(n_t, t0 + BLOCK_TIME)
             c0 = time.perf_counter()
-            block = np.matmul(a, qt[:, t0:t1], out=out[:, :t1 - t0])
+            block = np.matmul(a, qt[:, t0:t1], out=out[:, : t1 - t0])
             c1 = time.perf_counter()
             np.signbit(np.diff(block, axis=1))
             t_prod += c1 - c0
@@ -86,8 +87,9 @@ def main() -> None:
     load0 = os.getloadavg()
 
     # compile outside the timing (or load numba's cache)
-    small = recover_turning_points(modes[:20], q[:500], surface[:20],
-                                   equivalent="abs-max-principal", gate=GATE)
+    small = recover_turning_points(
+        modes[:20], q[:500], surface[:20], equivalent="abs-max-principal", gate=GATE
+    )
     c_small = count_cycles(small.turning_points, small.offsets)
     channel_damage(c_small.range, c_small.mean, c_small.count, c_small.offsets, steel)
 
@@ -95,32 +97,46 @@ def main() -> None:
 
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    tp = recover_turning_points(modes, q, surface, equivalent="abs-max-principal", gate=GATE,
-                                timings=timings)
+    tp = recover_turning_points(
+        modes, q, surface, equivalent="abs-max-principal", gate=GATE, timings=timings
+    )
     t1 = time.perf_counter()
     cyc = count_cycles(tp.turning_points, tp.offsets)
     t2 = time.perf_counter()
-    dmg = channel_damage(cyc.range, cyc.mean, cyc.count, cyc.offsets, steel,
-                         miner="haibach", mean_stress="fkm")
+    dmg = channel_damage(
+        cyc.range, cyc.mean, cyc.count, cyc.offsets, steel, miner="haibach", mean_stress="fkm"
+    )
     t3 = time.perf_counter()
     load1 = os.getloadavg()
 
     total = t3 - t0
     threads = timings["threads"]
-    print(f"{N_NODES} nodes x {n_t} samples x {N_MODES} modes, {threads} threads: "
-          f"{tp.turning_points.size / 1e6:.1f} M turning points, {cyc.range.size / 1e6:.1f} M "
-          f"cycle entries, max D {dmg.max():.3g}")
-    print(f"floor   {t_floor:7.2f} s   (products {floor_prod / threads:.2f} s + one pass "
-          f"{floor_pass / threads:.2f} s, wall shares)")
-    print(f"ours    {total:7.2f} s   stress {t1 - t0:.2f} s (products "
-          f"{timings['product_thread_s'] / threads:.2f} s, equivalent + turning points "
-          f"{timings['reduce_thread_s'] / threads:.2f} s)   rainflow {t2 - t1:.2f} s   "
-          f"damage {t3 - t2:.2f} s")
-    print(f"ratio to the floor: {total / t_floor:.2f} (aim <= 2); throughput "
-          f"{N_NODES * n_t / total / 1e6:.1f} M node-samples/s")
+    print(
+        f"{N_NODES} nodes x {n_t} samples x {N_MODES} modes, {threads} threads: "
+        f"{tp.turning_points.size / 1e6:.1f} M turning points, {cyc.range.size / 1e6:.1f} M "
+        f"cycle entries, max D {dmg.max():.3g}"
+    )
+    print(
+        f"floor   {t_floor:7.2f} s   (products {floor_prod / threads:.2f} s + one pass "
+        f"{floor_pass / threads:.2f} s, wall shares)"
+    )
+    print(
+        f"ours    {total:7.2f} s   stress {t1 - t0:.2f} s (products "
+        f"{timings['product_thread_s'] / threads:.2f} s, equivalent + turning points "
+        f"{timings['reduce_thread_s'] / threads:.2f} s)   rainflow {t2 - t1:.2f} s   "
+        f"damage {t3 - t2:.2f} s"
+    )
+    print(
+        f"ratio to the floor: {total / t_floor:.2f} (aim <= 2); throughput "
+        f"{N_NODES * n_t / total / 1e6:.1f} M node-samples/s"
+    )
     print(f"damage: {cyc.range.size / (t3 - t2) / 1e6:.1f} M cycle entries/s (aim >= 30)")
-    print("load average (1, 5, 15 min) before " + ", ".join(f"{v:.2f}" for v in load0)
-          + "; after " + ", ".join(f"{v:.2f}" for v in load1))
+    print(
+        "load average (1, 5, 15 min) before "
+        + ", ".join(f"{v:.2f}" for v in load0)
+        + "; after "
+        + ", ".join(f"{v:.2f}" for v in load1)
+    )
 
 
 if __name__ == "__main__":

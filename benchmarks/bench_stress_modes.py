@@ -3,6 +3,7 @@
 the same Craig-Bampton basis. Prints both times, their ratio (aim >= 100x) and the largest
 difference relative to the largest stress.
 """
+
 from __future__ import annotations
 
 import sys
@@ -14,7 +15,6 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from fe_meshes import beam_mesh_artifact  # noqa: E402
-
 from models.flexible_body import fem_from_arrays  # noqa: E402
 from models.progress import set_quiet  # noqa: E402
 from stages.reduce import reduce_body  # noqa: E402
@@ -40,8 +40,10 @@ def main() -> int:
 
     fem = fem_from_arrays(flex)
     t0 = time.perf_counter()
-    fem.ComputePostProcessingModes(material=KirchhoffMaterial(STEEL.E, STEEL.nu, STEEL.rho),
-                                   outputVariableType="OutputVariableType.StressLocal")
+    fem.ComputePostProcessingModes(
+        material=KirchhoffMaterial(STEEL.E, STEEL.nu, STEEL.rho),
+        outputVariableType="OutputVariableType.StressLocal",
+    )
     t_exu = time.perf_counter() - t0
     ref = np.asarray(fem.postProcessingModes["matrix"])
     n, m = len(nodes), basis.shape[1]

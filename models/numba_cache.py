@@ -13,6 +13,7 @@ tree in another folder reuses a cache only when every source is the same.
 
 Installed when :mod:`models` or :mod:`stages` is imported (before any kernel is decorated).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -54,6 +55,7 @@ def install() -> None:
     its private list ever moves)."""
     try:
         from numba.core.caching import CacheImpl, InTreeCacheLocator
+
         locators = CacheImpl._locator_classes
     except (ImportError, AttributeError):
         return

@@ -13,6 +13,7 @@ direction ``direction`` (+1 rising, -1 falling, 0 not yet moved more than the ga
 sample) and ``last`` (the first sample while the direction is 0). Feeding a history in blocks
 gives exactly the points of feeding it whole.
 """
+
 from __future__ import annotations
 
 import numba

@@ -22,6 +22,7 @@ Every cycle is returned as ``range`` (peak-to-valley, same unit as the samples; 
 ``mean`` ((peak + valley) / 2) and ``count`` (1.0 or 0.5). Channels are counted in parallel
 (numba ``prange``); each channel's count is sequential by nature.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -37,9 +38,9 @@ RESIDUE_POLICIES = ("half", "repeated")
 class Cycles(NamedTuple):
     """Cycles of many channels, CSR: channel ``c`` owns ``[offsets[c], offsets[c+1])``."""
 
-    range: np.ndarray    # (n_cycles,) peak-to-valley range, unit of the samples (Pa for stress)
-    mean: np.ndarray     # (n_cycles,) mean of peak and valley, unit of the samples
-    count: np.ndarray    # (n_cycles,) 1.0 full cycle, 0.5 half cycle
+    range: np.ndarray  # (n_cycles,) peak-to-valley range, unit of the samples (Pa for stress)
+    mean: np.ndarray  # (n_cycles,) mean of peak and valley, unit of the samples
+    count: np.ndarray  # (n_cycles,) 1.0 full cycle, 0.5 half cycle
     offsets: np.ndarray  # (n_channels + 1,) int64
 
 
@@ -73,7 +74,7 @@ def _three_point(rev, nrev, out_range, out_mean, out_count, pos, half, stack, re
     nstack = 0
     nres = 0
     for k in range(nrev):
-        top = rev[k]          # the newest point stays on top while ranges below it close
+        top = rev[k]  # the newest point stays on top while ranges below it close
         stack[nstack] = top
         nstack += 1
         while nstack >= 3:
@@ -121,20 +122,22 @@ def _count_channel(x, out_range, out_mean, out_count, pos, repeated, scratch):
     ranges are half cycles; with it true they are replaced by the cycles of the closed residue.
     """
     n = x.shape[0]
-    rev = scratch[:n + 1]
-    return _count_reversals(rev, _reversals(x, rev), out_range, out_mean, out_count, pos,
-                            repeated, scratch[n + 1:])
+    rev = scratch[: n + 1]
+    return _count_reversals(
+        rev, _reversals(x, rev), out_range, out_mean, out_count, pos, repeated, scratch[n + 1 :]
+    )
 
 
 @numba.njit(cache=True, nogil=True)
 def _count_reversals(rev, nrev, out_range, out_mean, out_count, pos, repeated, scratch):
     """Count the reversals ``rev[:nrev]`` (overwritten); ``scratch`` of ``2 * nrev + 2``."""
-    stack = scratch[:nrev + 1]
-    residue = scratch[nrev + 1:2 * nrev + 2]
+    stack = scratch[: nrev + 1]
+    residue = scratch[nrev + 1 : 2 * nrev + 2]
     # The stack never runs ahead of the reading position, so it may live in ``rev`` itself
     # (fewer memory pages touched).
-    pos, nres = _three_point(rev, nrev, out_range, out_mean, out_count, pos, not repeated,
-                             rev, residue)
+    pos, nres = _three_point(
+        rev, nrev, out_range, out_mean, out_count, pos, not repeated, rev, residue
+    )
     if not repeated or nres < 2:
         return pos
     # Rotate the residue to begin at its highest peak and close it on that peak (into ``rev``,
@@ -147,9 +150,8 @@ def _count_reversals(rev, nrev, out_range, out_mean, out_count, pos, repeated, s
     for i in range(nres):
         stack[i] = residue[(top + i) % nres]
     stack[nres] = residue[top]
-    nrev = _reversals(stack[:nres + 1], rev)
-    pos, nres = _three_point(rev, nrev, out_range, out_mean, out_count, pos, True,
-                             stack, residue)
+    nrev = _reversals(stack[: nres + 1], rev)
+    pos, nres = _three_point(rev, nrev, out_range, out_mean, out_count, pos, True, stack, residue)
     return pos
 
 
@@ -179,8 +181,9 @@ def _count_all(values, offsets, repeated, n_chunks):
         for c in range(c0, min(nch, (k + 1) * per_chunk)):
             a = offsets[c]
             b = offsets[c + 1]
-            end = _count_channel(values[a:b], rng, mean, cnt, pos, repeated,
-                                 scratch[:3 * (b - a) + 3])
+            end = _count_channel(
+                values[a:b], rng, mean, cnt, pos, repeated, scratch[: 3 * (b - a) + 3]
+            )
             used[c] = end - pos
             pos = end
     out_off = np.zeros(nch + 1, dtype=np.int64)
@@ -205,8 +208,9 @@ def _count_all(values, offsets, repeated, n_chunks):
     return out_rng, out_mean, out_cnt, out_off
 
 
-def count_cycles(values: np.ndarray, offsets: np.ndarray | None = None,
-                 residue: str = "half") -> Cycles:
+def count_cycles(
+    values: np.ndarray, offsets: np.ndarray | None = None, residue: str = "half"
+) -> Cycles:
     """Rainflow cycles of every channel (ASTM E1049-85, 5.4.4), residue by ``residue`` policy.
 
     ``values``: samples of all channels, flat (any unit; Pa for stress); ``offsets``: CSR
@@ -221,10 +225,9 @@ def count_cycles(values: np.ndarray, offsets: np.ndarray | None = None,
     if offsets.size == 2:
         # one channel: count straight into the output, no parallel launch and no compaction
         rev = np.empty(values.size + 1)
-        nrev = _reversals(values[offsets[0]:offsets[1]], rev)
+        nrev = _reversals(values[offsets[0] : offsets[1]], rev)
         r, m, c = (np.empty(max(nrev, 1)) for _ in range(3))
-        end = _count_reversals(rev, nrev, r, m, c, 0, residue == "repeated",
-                               np.empty(2 * nrev + 2))
+        end = _count_reversals(rev, nrev, r, m, c, 0, residue == "repeated", np.empty(2 * nrev + 2))
         return Cycles(r[:end], m[:end], c[:end], np.array([0, end], dtype=np.int64))
     # a few chunks per thread balance uneven channels
     n_chunks = max(1, min(offsets.size - 1, 8 * numba.get_num_threads()))
@@ -232,20 +235,27 @@ def count_cycles(values: np.ndarray, offsets: np.ndarray | None = None,
     return Cycles(r, m, c, off)
 
 
-def range_mean_histogram(cycle_range: np.ndarray, cycle_mean: np.ndarray, count: np.ndarray,
-                         range_edges: np.ndarray, mean_edges: np.ndarray) -> np.ndarray:
+def range_mean_histogram(
+    cycle_range: np.ndarray,
+    cycle_mean: np.ndarray,
+    count: np.ndarray,
+    range_edges: np.ndarray,
+    mean_edges: np.ndarray,
+) -> np.ndarray:
     """Rainflow matrix: cycle counts binned by range (rows) and mean (columns).
 
     Counts are summed (a half cycle adds 0.5); cycles outside the edges are left out, so pass
     edges that cover the data (e.g. from :func:`histogram_edges`).
     """
-    hist, _, _ = np.histogram2d(cycle_range, cycle_mean, bins=(range_edges, mean_edges),
-                                weights=count)
+    hist, _, _ = np.histogram2d(
+        cycle_range, cycle_mean, bins=(range_edges, mean_edges), weights=count
+    )
     return hist
 
 
-def histogram_edges(cycle_range: np.ndarray, cycle_mean: np.ndarray, bins: int
-                    ) -> tuple[np.ndarray, np.ndarray]:
+def histogram_edges(
+    cycle_range: np.ndarray, cycle_mean: np.ndarray, bins: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Bin edges covering all cycles: ranges from 0, means symmetric to the data's extent."""
     rmax = float(cycle_range.max()) if cycle_range.size else 1.0
     mlo = float(cycle_mean.min()) if cycle_mean.size else -1.0
@@ -253,5 +263,7 @@ def histogram_edges(cycle_range: np.ndarray, cycle_mean: np.ndarray, bins: int
     rmax = rmax if rmax > 0 else 1.0
     if mhi <= mlo:
         mlo, mhi = mlo - 0.5 * rmax, mhi + 0.5 * rmax
-    return (np.linspace(0.0, rmax * (1 + 1e-12), bins + 1),
-            np.linspace(mlo, mhi + (mhi - mlo) * 1e-12, bins + 1))
+    return (
+        np.linspace(0.0, rmax * (1 + 1e-12), bins + 1),
+        np.linspace(mlo, mhi + (mhi - mlo) * 1e-12, bins + 1),
+    )

@@ -1,4 +1,5 @@
 """Rainflow counting against ASTM E1049-85's worked example and the `rainflow` package."""
+
 from __future__ import annotations
 
 from collections import defaultdict
@@ -42,8 +43,11 @@ def test_identical_to_rainflow_package_on_random_signals(kind):
     for _ in range(400):
         n = int(rng.integers(2, 300))
         # small integers give many repeated samples and ties of ranges (the hard cases)
-        x = (rng.integers(-6, 7, n).astype(float) if kind == "integers"
-             else rng.standard_normal(n) * 100e6)
+        x = (
+            rng.integers(-6, 7, n).astype(float)
+            if kind == "integers"
+            else rng.standard_normal(n) * 100e6
+        )
         cyc = count_cycles(x)
         ref = [(r, m, c) for r, m, c, _, _ in rainflow.extract_cycles(x)]
         # identical cycles: same ranges, means and counts, bit for bit
@@ -77,7 +81,7 @@ def test_residue_repeated_equals_the_periodic_history():
     for _ in range(200):
         x = rng.integers(-20, 21, int(rng.integers(3, 120))).astype(float)
         k = int(np.argmax(x))
-        periodic = np.concatenate([x[k:], x[:k], x[k:k + 1]])
+        periodic = np.concatenate([x[k:], x[:k], x[k : k + 1]])
         ref = _aggregate(*zip(*[(r, m, c) for r, m, c, _, _ in rainflow.extract_cycles(periodic)]))
         got = count_cycles(x, residue="repeated")
         assert _aggregate(got.range, got.mean, got.count) == ref
@@ -94,8 +98,9 @@ def test_channels_in_parallel_equal_one_by_one():
         for c, s in enumerate(signals):
             one = count_cycles(s, residue=policy)
             sl = slice(allc.offsets[c], allc.offsets[c + 1])
-            assert _multiset(allc.range[sl], allc.mean[sl], allc.count[sl]) == \
-                _multiset(one.range, one.mean, one.count)
+            assert _multiset(allc.range[sl], allc.mean[sl], allc.count[sl]) == _multiset(
+                one.range, one.mean, one.count
+            )
 
 
 def test_histogram_holds_every_cycle():
@@ -109,8 +114,10 @@ def test_histogram_holds_every_cycle():
 
 def test_signal_contract_writes_range_mean_count(tmp_path):
     sig = tmp_path / "strain.csv"
-    sig.write_text("time,stress\n" + "".join(f"{i * 0.01},{v}\n" for i, v in
-                                           enumerate([-2, 1, -3, 5, -1, 3, -4, 4, -2])))
+    sig.write_text(
+        "time,stress\n"
+        + "".join(f"{i * 0.01},{v}\n" for i, v in enumerate([-2, 1, -3, 5, -1, 3, -4, 4, -2]))
+    )
     out = tmp_path / "cycles.csv"
     assert main(["--quiet", "rainflow", "--signal", f"{sig}:stress", "--out", str(out)]) == 0
     table = read_csv_table(out)
@@ -120,15 +127,19 @@ def test_signal_contract_writes_range_mean_count(tmp_path):
     assert _multiset(table["range"], table["mean"], table["count"]) == sorted(ref)
 
 
-@pytest.mark.parametrize("content, spec_suffix", [
-    ("stress\n1.0\nabc\n3.0\n", ""),          # text in a data row
-    ("stress\n1.0\nnan\n3.0\n", ""),          # NaN
-    ("stress\n1.0\n", ""),                    # fewer than two samples
-    ("a,b\n1,2\n3,4\n", ""),                  # several columns, none named
-    ("a,b\n1,2\n3,4\n", ":c"),                # an unknown column
-])
-def test_bad_signal_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, content,
-                                                             spec_suffix):
+@pytest.mark.parametrize(
+    "content, spec_suffix",
+    [
+        ("stress\n1.0\nabc\n3.0\n", ""),  # text in a data row
+        ("stress\n1.0\nnan\n3.0\n", ""),  # NaN
+        ("stress\n1.0\n", ""),  # fewer than two samples
+        ("a,b\n1,2\n3,4\n", ""),  # several columns, none named
+        ("a,b\n1,2\n3,4\n", ":c"),  # an unknown column
+    ],
+)
+def test_bad_signal_exits_2_with_one_line_and_writes_nothing(
+    tmp_path, capsys, content, spec_suffix
+):
     sig = tmp_path / "sig.csv"
     sig.write_text(content)
     out = tmp_path / "cycles.csv"

@@ -1,6 +1,7 @@
 """Stress recovery, equivalent stresses and turning points; the stress -> rainflow -> fatigue
 chain through the CLI on a small mesh; the recovered stress of a simulated state against an
 independent full-FE solve."""
+
 from __future__ import annotations
 
 import json
@@ -15,12 +16,23 @@ from models.params import PACKAGE_DATA, Params
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.cli import main
 from stages.fatigue import channel_damage, load_material
-from stages.stress import (TurningPointStream, equivalent_stress, normal_stress_coefficients,
-                           plane_normals, recover_turning_points, stress_history, vertex_normals)
+from stages.stress import (
+    TurningPointStream,
+    equivalent_stress,
+    normal_stress_coefficients,
+    plane_normals,
+    recover_turning_points,
+    stress_history,
+    vertex_normals,
+)
 
-METHODS = [("signed-von-mises", "hydrostatic"), ("signed-von-mises", "abs-max-principal"),
-           ("abs-max-principal", "hydrostatic"), ("max-principal", "hydrostatic"),
-           ("tresca", "hydrostatic")]
+METHODS = [
+    ("signed-von-mises", "hydrostatic"),
+    ("signed-von-mises", "abs-max-principal"),
+    ("abs-max-principal", "hydrostatic"),
+    ("max-principal", "hydrostatic"),
+    ("tresca", "hydrostatic"),
+]
 
 
 def voigt(t: np.ndarray) -> np.ndarray:
@@ -89,8 +101,9 @@ def test_normal_stress_on_a_plane():
     a = a + a.T
     n = rng.standard_normal((10, 3))
     n /= np.linalg.norm(n, axis=1, keepdims=True)
-    np.testing.assert_allclose(normal_stress_coefficients(n) @ voigt(a),
-                               np.einsum("ni,ij,nj->n", n, a, n), rtol=1e-13)
+    np.testing.assert_allclose(
+        normal_stress_coefficients(n) @ voigt(a), np.einsum("ni,ij,nj->n", n, a, n), rtol=1e-13
+    )
 
 
 def test_turning_points_with_a_gate_across_blocks():
@@ -100,7 +113,7 @@ def test_turning_points_with_a_gate_across_blocks():
         s = TurningPointStream(1, gate=2.0, capacity=1)
         t0 = 0
         for k in split:
-            s.feed(x[None, t0:t0 + k], 0, 1)
+            s.feed(x[None, t0 : t0 + k], 0, 1)
             t0 += k
         tp, off = s.result()
         assert tp.tolist() == [0, 10, -3, 1] and off.tolist() == [0, 4]
@@ -111,10 +124,10 @@ def test_turning_points_without_gate_equal_the_reversals():
     h = np.round(np.cumsum(rng.standard_normal((5, 700)), axis=1))  # ties and flats
     s = TurningPointStream(5, gate=0.0, capacity=4)
     for t0 in range(0, 700, 97):
-        s.feed(np.ascontiguousarray(h[:, t0:t0 + 97]), 0, 1)
+        s.feed(np.ascontiguousarray(h[:, t0 : t0 + 97]), 0, 1)
     tp, off = s.result()
     for c in range(5):
-        assert tp[off[c]:off[c + 1]].tolist() == [v for _, v in rainflow.reversals(h[c])]
+        assert tp[off[c] : off[c + 1]].tolist() == [v for _, v in rainflow.reversals(h[c])]
 
 
 @pytest.mark.parametrize("method, sign", METHODS)
@@ -123,12 +136,13 @@ def test_recovery_in_small_blocks_equals_the_direct_product(method, sign):
     modes = rng.standard_normal((40, 6, 7)) * 1e7
     q = np.cumsum(rng.standard_normal((900, 7)), axis=0) * 1e-2
     surf = np.arange(3, 40, 3)
-    res = recover_turning_points(modes, q, surf, equivalent=method, sign=sign,
-                                 block_rows=13, block_time=101)  # blocks of 2 nodes x 101 steps
+    res = recover_turning_points(
+        modes, q, surf, equivalent=method, sign=sign, block_rows=13, block_time=101
+    )  # blocks of 2 nodes x 101 steps
     for c, node in enumerate(surf):
         h = equivalent_stress(stress_history(modes, q, node), method, sign)
         ref = np.array([v for _, v in rainflow.reversals(h)])
-        got = res.turning_points[res.offsets[c]:res.offsets[c + 1]]
+        got = res.turning_points[res.offsets[c] : res.offsets[c + 1]]
         assert got.size == ref.size
         np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-6)
         assert res.max_abs_equivalent[c] == pytest.approx(np.abs(h).max(), rel=1e-12)
@@ -138,26 +152,33 @@ def test_critical_plane_on_a_uniaxial_surface_state():
     mesh = beam_mesh_artifact(0.4, 0.04, 0.03, 8, 2, 2, element_type="tet4")
     nodes, tris = mesh["nodes"], mesh["surface_triangles"]
     normals = vertex_normals(nodes, tris)
-    top = np.flatnonzero((np.abs(nodes[:, 2] - 0.03) < 1e-12) & (nodes[:, 0] > 0.01)
-                         & (nodes[:, 0] < 0.39) & (np.abs(nodes[:, 1] - 0.02) < 1e-12))
+    top = np.flatnonzero(
+        (np.abs(nodes[:, 2] - 0.03) < 1e-12)
+        & (nodes[:, 0] > 0.01)
+        & (nodes[:, 0] < 0.39)
+        & (np.abs(nodes[:, 1] - 0.02) < 1e-12)
+    )
     np.testing.assert_allclose(normals[top], np.tile([0, 0, 1.0], (top.size, 1)), atol=1e-12)
     # one mode: sigma_xx = 200 MPa per unit q at every node; q(t) a sine
     modes = np.zeros((nodes.shape[0], 6, 1))
     modes[:, 0, 0] = 200e6
     q = np.sin(np.linspace(0, 4 * np.pi, 401))[:, None]
-    res = recover_turning_points(modes, q, top, equivalent="critical-plane", n_planes=12,
-                                 nodes=nodes, surface_triangles=tris)
+    res = recover_turning_points(
+        modes, q, top, equivalent="critical-plane", n_planes=12, nodes=nodes, surface_triangles=tris
+    )
     dirs, theta = plane_normals(normals[top], 12)
     assert res.channel_plane.tolist() == list(range(12)) * top.size
     amp = res.max_abs_equivalent.reshape(top.size, 12)
     # sigma_n = sigma_xx (n.x)^2 on each plane; the plane with normal x carries the whole stress
-    np.testing.assert_allclose(amp, 200e6 * dirs[..., 0] ** 2 * np.abs(q).max(), rtol=1e-12,
-                               atol=1e-3)
+    np.testing.assert_allclose(
+        amp, 200e6 * dirs[..., 0] ** 2 * np.abs(q).max(), rtol=1e-12, atol=1e-3
+    )
     assert np.allclose(amp.max(axis=1), 200e6 * np.abs(q).max(), rtol=1e-12)
     assert theta.size == 12
 
 
 # -- the compiled kernels against plain numpy references of the former code ---------------------
+
 
 def principal_extremes_reference(t6):
     """The former closed form in numpy: phi = arccos(r) / 3, s1 = q + 2 p cos(phi),
@@ -177,14 +198,20 @@ def principal_extremes_reference(t6):
 
 def equivalent_reference(t6, method, sign="hydrostatic"):
     xx, yy, zz, yz, xz, xy = np.moveaxis(np.asarray(t6, float), -1, 0)
-    vm = np.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-                 + 3.0 * (yz * yz + xz * xz + xy * xy))
+    vm = np.sqrt(
+        0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
+        + 3.0 * (yz * yz + xz * xz + xy * xy)
+    )
     if method == "signed-von-mises" and sign == "hydrostatic":
         return np.where(xx + yy + zz >= 0.0, vm, -vm)
     s1, s3 = principal_extremes_reference(t6)
     absmax = np.where(np.abs(s1) >= np.abs(s3), s1, s3)
-    return {"signed-von-mises": np.where(absmax >= 0.0, vm, -vm), "abs-max-principal": absmax,
-            "max-principal": s1, "tresca": s1 - s3}[method]
+    return {
+        "signed-von-mises": np.where(absmax >= 0.0, vm, -vm),
+        "abs-max-principal": absmax,
+        "max-principal": s1,
+        "tresca": s1 - s3,
+    }[method]
 
 
 def peak_valley_reference(x, gate):
@@ -226,8 +253,8 @@ def test_compiled_equivalent_equals_the_former_closed_form(method, sign):
     rng = np.random.default_rng(8)
     t = rng.standard_normal((50_000, 6)) * 10.0 ** rng.uniform(4, 9, (50_000, 1))
     t[:100, 3:] = 0.0
-    t[:100, 1:3] = t[:100, :1]                 # hydrostatic
-    t[100:200, 1:] = 0.0                       # uniaxial
+    t[:100, 1:3] = t[:100, :1]  # hydrostatic
+    t[100:200, 1:] = 0.0  # uniaxial
     ref = equivalent_reference(t, method, sign)
     s1, s3 = principal_extremes_reference(t)
     scale = np.maximum(np.abs(s1), np.abs(s3))
@@ -240,6 +267,7 @@ def test_compiled_equivalent_equals_the_former_closed_form(method, sign):
     assert np.all(err <= 3e-8 * scale + 1e-300)
     # and the compiled rows of the recovery give the same values as the vectorised call
     from stages.stress.equivalent import equivalent_rows, method_code
+
     rows = np.ascontiguousarray(t[:1000].T)
     out = np.empty(1000)
     equivalent_rows(method_code(method, sign), rows, 0, out, np.empty((4, 1000)))
@@ -259,8 +287,18 @@ def test_cube_root_cos_sin_to_a_few_ulp():
             c[i], s[i] = cos_sin_third_acos(r[i])
 
     rng = np.random.default_rng(1)
-    r = np.clip(np.concatenate([rng.uniform(-1, 1, 100_000), 1 - 10 ** rng.uniform(-17, -1, 20_000),
-                                -1 + 10 ** rng.uniform(-17, -1, 20_000), [-1.0, 0.0, 1.0]]), -1, 1)
+    r = np.clip(
+        np.concatenate(
+            [
+                rng.uniform(-1, 1, 100_000),
+                1 - 10 ** rng.uniform(-17, -1, 20_000),
+                -1 + 10 ** rng.uniform(-17, -1, 20_000),
+                [-1.0, 0.0, 1.0],
+            ]
+        ),
+        -1,
+        1,
+    )
     c, s = np.empty_like(r), np.empty_like(r)
     both(r, c, s)
     phi = np.arccos(r.astype(np.longdouble)) / 3
@@ -278,15 +316,18 @@ def test_turning_point_kernel_equals_the_former_filter_in_any_blocks():
     rng = np.random.default_rng(9)
     for trial in range(60):
         n = int(rng.integers(1, 400))
-        x = (np.round(np.cumsum(rng.standard_normal(n))) if trial % 2
-             else rng.standard_normal(n) * 1e8)
+        x = (
+            np.round(np.cumsum(rng.standard_normal(n)))
+            if trial % 2
+            else rng.standard_normal(n) * 1e8
+        )
         gate = float(rng.choice([0.0, 0.5, 2.0, 3e7]))
         ref = peak_valley_reference(x, gate)
         s = TurningPointStream(1, gate=gate, capacity=1)
         t0 = 0
         while t0 < n:
             k = int(rng.integers(1, 50))
-            s.feed(np.ascontiguousarray(x[None, t0:t0 + k]), 0, 1)
+            s.feed(np.ascontiguousarray(x[None, t0 : t0 + k]), 0, 1)
             t0 += k
         tp, off = s.result()
         np.testing.assert_array_equal(tp, ref)
@@ -304,12 +345,13 @@ def test_recovery_equals_the_former_numpy_chain(method, sign):
     spec[300:] = 0.0
     q = np.fft.irfft(spec, n=3000, axis=0) * 5.0
     surf = np.arange(0, 30, 2)
-    res = recover_turning_points(modes, q, surf, equivalent=method, sign=sign, gate=1e6,
-                                 block_rows=24, block_time=256)
+    res = recover_turning_points(
+        modes, q, surf, equivalent=method, sign=sign, gate=1e6, block_rows=24, block_time=256
+    )
     for c, node in enumerate(surf):
         h = equivalent_reference(q @ modes[node].T, method, sign)
         ref = peak_valley_reference(h, 1e6)
-        got = res.turning_points[res.offsets[c]:res.offsets[c + 1]]
+        got = res.turning_points[res.offsets[c] : res.offsets[c + 1]]
         assert got.size == ref.size
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(h).max())
 
@@ -319,13 +361,15 @@ def miner_reference(cycle_range, cycle_mean, count, offsets, m):
     guideline 2012, 4.4.2.2, the four R regimes), Haibach's S-N curve (k2 = 2k - 1 below the
     component's knee S_D = S_D,material K_R K_d), damage = count / N."""
     sa, sm, M = 0.5 * cycle_range, cycle_mean, m.mean_stress_sensitivity
-    sa_eq = np.select([sm < -sa, sm <= sa, sm < 3 * sa],
-                      [sa * (1 - M), sa + M * sm, (1 + M) * (sa + M * sm / 3) / (1 + M / 3)],
-                      3 * sa * (1 + M) ** 2 / (3 + M))
+    sa_eq = np.select(
+        [sm < -sa, sm <= sa, sm < 3 * sa],
+        [sa * (1 - M), sa + M * sm, (1 + M) * (sa + M * sm / 3) / (1 + M / 3)],
+        3 * sa * (1 + M) ** 2 / (3 + M),
+    )
     s = sa_eq / (m.fatigue_strength * m.surface_factor * m.size_factor)
     k = m.basquin_slope
     with np.errstate(divide="ignore"):
-        n = m.knee_cycles * np.where(s >= 1, s ** -k, s ** -(2 * k - 1))
+        n = m.knee_cycles * np.where(s >= 1, s**-k, s ** -(2 * k - 1))
     d = np.where(s > 0, count / n, 0.0)
     return np.array([d[a:b].sum() for a, b in zip(offsets[:-1], offsets[1:])])
 
@@ -347,8 +391,11 @@ def test_channel_damage_in_chunks_equals_the_whole_array_sum_and_the_arithmetic(
     cnt = np.where(rng.random(n) < 0.3, 0.5, 1.0)
     got = channel_damage(r, mean, cnt, offsets, steel, miner="haibach", mean_stress="fkm")
     owner = np.repeat(np.arange(sizes.size), sizes)
-    former = np.bincount(owner, weights=cycle_damage(r, mean, cnt, steel, miner="haibach",
-                                                     mean_stress="fkm"), minlength=sizes.size)
+    former = np.bincount(
+        owner,
+        weights=cycle_damage(r, mean, cnt, steel, miner="haibach", mean_stress="fkm"),
+        minlength=sizes.size,
+    )
     np.testing.assert_array_equal(got, former)
     np.testing.assert_allclose(got, miner_reference(r, mean, cnt, offsets, steel), rtol=1e-12)
     assert got[5] == 0.0 and np.all(got[sizes > 0] > 0)
@@ -356,38 +403,79 @@ def test_channel_damage_in_chunks_equals_the_whole_array_sum_and_the_arithmetic(
 
 # -- the chain through the CLI ------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def chain(tmp_path_factory):
     d = tmp_path_factory.mktemp("chain")
     rng = np.random.default_rng(21)
     mesh = beam_mesh_artifact(0.4, 0.04, 0.03, 6, 1, 1, element_type="tet10")
     n_modes = 5
-    flex = dict(mesh, stress_modes=rng.standard_normal((mesh["nodes"].shape[0], 6, n_modes))
-                * 40e6)
+    flex = dict(mesh, stress_modes=rng.standard_normal((mesh["nodes"].shape[0], 6, n_modes)) * 40e6)
     write_npz(d / "flex.npz", flex, provenance("test", {}, {}))
     t = np.arange(0, 2.0, 1e-3)
     for event, amp in (("kerb", 1.0), ("pothole", 2.0), ("pave", 0.5)):
         q = amp * np.cumsum(rng.standard_normal((t.size, n_modes)), axis=0) * 0.02
-        write_npz(d / f"mpv-fvm-{event}.npz", {"time": t, "arm.modal_q": q},
-                  provenance("test", {}, {"flex": d / "flex.npz"}))
+        write_npz(
+            d / f"mpv-fvm-{event}.npz",
+            {"time": t, "arm.modal_q": q},
+            provenance("test", {}, {"flex": d / "flex.npz"}),
+        )
     mission = d / "mission.toml"
     mission.write_text(
         'description = "test mission"\n'
         'distance = { value = 100, unit = "km", source = "test" }\n'
         '[events.kerb]\ncount = { value = 10, unit = "1", source = "test" }\n'
         '[events.pothole]\ncount = { value = 2, unit = "1", source = "test" }\n'
-        '[events.pave]\ndistance = { value = 1, unit = "km", source = "test" }\n')
+        '[events.pave]\ndistance = { value = 1, unit = "km", source = "test" }\n'
+    )
     for event in ("kerb", "pothole", "pave"):
-        assert main(["--quiet", "stress", "--flex", str(d / "flex.npz"),
-                     "--sim", str(d / f"mpv-fvm-{event}.npz"),
-                     "--out", str(d / f"stress-{event}.npz")]) == 0
-        assert main(["--quiet", "rainflow", "--stress", str(d / f"stress-{event}.npz"),
-                     "--out", str(d / f"cycles-{event}.npz")]) == 0
-    assert main(["--quiet", "fatigue", "--cycles"] + [str(d / f"cycles-{e}.npz")
-                                                      for e in ("kerb", "pothole", "pave")]
-                + ["--stress"] + [str(d / f"stress-{e}.npz") for e in ("kerb", "pothole", "pave")]
-                + ["--flex", str(d / "flex.npz"), "--mission", str(mission),
-                   "--method", "stress-life", "--out", str(d / "mpv-fvm.npz")]) == 0
+        assert (
+            main(
+                [
+                    "--quiet",
+                    "stress",
+                    "--flex",
+                    str(d / "flex.npz"),
+                    "--sim",
+                    str(d / f"mpv-fvm-{event}.npz"),
+                    "--out",
+                    str(d / f"stress-{event}.npz"),
+                ]
+            )
+            == 0
+        )
+        assert (
+            main(
+                [
+                    "--quiet",
+                    "rainflow",
+                    "--stress",
+                    str(d / f"stress-{event}.npz"),
+                    "--out",
+                    str(d / f"cycles-{event}.npz"),
+                ]
+            )
+            == 0
+        )
+    assert (
+        main(
+            ["--quiet", "fatigue", "--cycles"]
+            + [str(d / f"cycles-{e}.npz") for e in ("kerb", "pothole", "pave")]
+            + ["--stress"]
+            + [str(d / f"stress-{e}.npz") for e in ("kerb", "pothole", "pave")]
+            + [
+                "--flex",
+                str(d / "flex.npz"),
+                "--mission",
+                str(mission),
+                "--method",
+                "stress-life",
+                "--out",
+                str(d / "mpv-fvm.npz"),
+            ]
+        )
+        == 0
+    )
     return d, flex
 
 
@@ -402,7 +490,7 @@ def test_chain_damage_equals_damage_recomputed_from_the_stored_cycles(chain):
     for e, n in passes.items():
         c = read_npz(d / f"cycles-{e}.npz")
         per_pass = miner_reference(c["range"], c["mean"], c["count"], c["offsets"], steel)
-        per_pass = per_pass / steel.allowable_damage_sum       # FKM D_M
+        per_pass = per_pass / steel.allowable_damage_sum  # FKM D_M
         np.testing.assert_allclose(dmg[f"damage.{e}"], per_pass, rtol=1e-12)
         assert float(dmg[f"passes.{e}"]) == pytest.approx(n, rel=1e-12)
         total = total + n * per_pass
@@ -416,8 +504,10 @@ def test_chain_damage_equals_damage_recomputed_from_the_stored_cycles(chain):
     assert summary["critical_node"] == int(dmg["critical_node"])
     # the critical node's turning points are those of its stress channel
     s = read_npz(d / "stress-kerb.npz")
-    np.testing.assert_array_equal(dmg["critical.turning_points.kerb"],
-                                  s["turning_points"][s["offsets"][crit]:s["offsets"][crit + 1]])
+    np.testing.assert_array_equal(
+        dmg["critical.turning_points.kerb"],
+        s["turning_points"][s["offsets"][crit] : s["offsets"][crit + 1]],
+    )
 
 
 def test_chain_vtu_holds_the_fields(chain):
@@ -426,8 +516,11 @@ def test_chain_vtu_holds_the_fields(chain):
     dmg = read_npz(d / "mpv-fvm.npz")
     assert vtu.points.shape == flex["nodes"].shape
     assert vtu.cells[0].type == "tetra10"
-    for name, key in (("damage", "damage"), ("life", "life_missions"),
-                      ("max_equivalent_stress", "max_equivalent_stress")):
+    for name, key in (
+        ("damage", "damage"),
+        ("life", "life_missions"),
+        ("max_equivalent_stress", "max_equivalent_stress"),
+    ):
         field = vtu.point_data[name]
         np.testing.assert_allclose(field[flex["surface_nodes"]], dmg[key], rtol=1e-15)
         interior = np.setdiff1d(np.arange(flex["nodes"].shape[0]), flex["surface_nodes"])
@@ -437,11 +530,27 @@ def test_chain_vtu_holds_the_fields(chain):
 def test_stress_bad_modal_coordinates_exit_2_and_write_nothing(chain, tmp_path, capsys):
     d, _ = chain
     t = np.arange(0, 0.1, 1e-3)
-    write_npz(tmp_path / "mpv-fvm-kerb.npz", {"time": t, "arm.modal_q": np.zeros((t.size, 3))},
-              provenance("test", {}, {"flex": d / "flex.npz"}))
+    write_npz(
+        tmp_path / "mpv-fvm-kerb.npz",
+        {"time": t, "arm.modal_q": np.zeros((t.size, 3))},
+        provenance("test", {}, {"flex": d / "flex.npz"}),
+    )
     out = tmp_path / "out" / "s.npz"
-    assert main(["--quiet", "stress", "--flex", str(d / "flex.npz"),
-                 "--sim", str(tmp_path / "mpv-fvm-kerb.npz"), "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "--quiet",
+                "stress",
+                "--flex",
+                str(d / "flex.npz"),
+                "--sim",
+                str(tmp_path / "mpv-fvm-kerb.npz"),
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "arm.modal_q" in err[0]
     assert not out.parent.exists() or not any(out.parent.iterdir())
@@ -450,8 +559,21 @@ def test_stress_bad_modal_coordinates_exit_2_and_write_nothing(chain, tmp_path, 
 def test_fatigue_refuses_a_mission_without_cycles_for_its_events(chain, tmp_path, capsys):
     d, _ = chain
     out = tmp_path / "dmg.npz"
-    assert main(["--quiet", "fatigue", "--cycles", str(d / "cycles-kerb.npz"),
-                 "--flex", str(d / "flex.npz"), "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "--quiet",
+                "fatigue",
+                "--cycles",
+                str(d / "cycles-kerb.npz"),
+                "--flex",
+                str(d / "flex.npz"),
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert not any(tmp_path.iterdir())
 
@@ -472,19 +594,22 @@ def tet10_nodal_stress(nodes, elements, u, E, nu):
     lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
     corners = nodes[elements[:, :4]]
     A = np.concatenate([np.ones(corners.shape[:2] + (1,)), corners], axis=2)
-    grad_l = np.linalg.inv(A)[:, 1:, :].transpose(0, 2, 1)         # (ne, 4 L_i, 3)
-    points = np.vstack([np.eye(4), [0.5 * (np.eye(4)[i] + np.eye(4)[j])
-                                    for i, j in TET10_EDGE_PAIRS]])  # the ten nodes' L
-    ue = u[elements]                                                # (ne, 10, 3)
+    grad_l = np.linalg.inv(A)[:, 1:, :].transpose(0, 2, 1)  # (ne, 4 L_i, 3)
+    points = np.vstack(
+        [np.eye(4), [0.5 * (np.eye(4)[i] + np.eye(4)[j]) for i, j in TET10_EDGE_PAIRS]]
+    )  # the ten nodes' L
+    ue = u[elements]  # (ne, 10, 3)
     acc = np.zeros((nodes.shape[0], 6))
     for a, lp in enumerate(points):
         dn = [(4 * lp[i] - 1) * grad_l[:, i] for i in range(4)]
         dn += [4 * (lp[j] * grad_l[:, i] + lp[i] * grad_l[:, j]) for i, j in TET10_EDGE_PAIRS]
-        g = np.einsum("enk,eni->eik", np.stack(dn, axis=1), ue)    # du_i/dx_k
+        g = np.einsum("enk,eni->eik", np.stack(dn, axis=1), ue)  # du_i/dx_k
         eps = 0.5 * (g + g.transpose(0, 2, 1))
         sig = 2 * mu * eps + lam * np.trace(eps, axis1=1, axis2=2)[:, None, None] * np.eye(3)
-        voigt6 = np.stack([sig[:, 0, 0], sig[:, 1, 1], sig[:, 2, 2], sig[:, 1, 2], sig[:, 0, 2],
-                           sig[:, 0, 1]], axis=1)
+        voigt6 = np.stack(
+            [sig[:, 0, 0], sig[:, 1, 1], sig[:, 2, 2], sig[:, 1, 2], sig[:, 0, 2], sig[:, 0, 1]],
+            axis=1,
+        )
         np.add.at(acc, elements[:, a], voigt6)
     return acc / np.bincount(elements.ravel(), minlength=nodes.shape[0])[:, None]
 
@@ -502,24 +627,26 @@ def full_fe_static(K, nodes, root, tip, centre, force, torque):
     free = np.flatnonzero(~tied)
     n_free = 3 * free.size
     rows, cols, vals = [], [], []
-    for d in range(3):                      # free nodes: their own three DoFs
+    for d in range(3):  # free nodes: their own three DoFs
         rows.append(3 * free + d)
         cols.append(3 * np.arange(free.size) + d)
         vals.append(np.ones(free.size))
     r = nodes[tip] - centre
-    for d in range(3):                      # tip nodes: t_d + (theta x r)_d
+    for d in range(3):  # tip nodes: t_d + (theta x r)_d
         rows.append(3 * tip + d)
         cols.append(np.full(tip.size, n_free + d))
         vals.append(np.ones(tip.size))
-        e1, e2 = (d + 1) % 3, (d + 2) % 3   # (theta x r)_d = theta_e1 r_e2 - theta_e2 r_e1
+        e1, e2 = (d + 1) % 3, (d + 2) % 3  # (theta x r)_d = theta_e1 r_e2 - theta_e2 r_e1
         rows += [3 * tip + d, 3 * tip + d]
         cols += [np.full(tip.size, n_free + 3 + e1), np.full(tip.size, n_free + 3 + e2)]
         vals += [r[:, e2], -r[:, e1]]
-    T = sps.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                       shape=(3 * n, n_free + 6))
+    T = sps.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(3 * n, n_free + 6),
+    )
     f = np.zeros(n_free + 6)
-    f[n_free:n_free + 3] = force
-    f[n_free + 3:] = torque
+    f[n_free : n_free + 3] = force
+    f[n_free + 3 :] = torque
     y = spsolve((T.T @ K @ T).tocsc(), f)
     return (T @ y).reshape(n, 3)
 
@@ -534,11 +661,19 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
     so the two agree to the solvers' round-off."""
     import exudyn as exu
     from exudyn.FEM import ObjectFFRFreducedOrderInterface
-    from exudyn.itemInterface import LoadForceVector, MarkerBodyRigid, ObjectGround, \
-        ObjectJointGeneric
+    from exudyn.itemInterface import (
+        LoadForceVector,
+        MarkerBodyRigid,
+        ObjectGround,
+        ObjectJointGeneric,
+    )
 
-    from models.flexible_body import (add_interface_markers, csr_from_arrays, fem_from_arrays,
-                                      interface_centres)
+    from models.flexible_body import (
+        add_interface_markers,
+        csr_from_arrays,
+        fem_from_arrays,
+        interface_centres,
+    )
     from stages.reduce import reduce_body
     from stages.reduce.assembly import Material
 
@@ -556,14 +691,16 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
     fem = fem_from_arrays(flex)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    body = ObjectFFRFreducedOrderInterface(fem).AddObjectFFRFreducedOrder(mbs,
-                                                                          positionRef=[0, 0, 0])
+    body = ObjectFFRFreducedOrderInterface(fem).AddObjectFFRFreducedOrder(
+        mbs, positionRef=[0, 0, 0]
+    )
     markers = add_interface_markers(mbs, body["oFFRFreducedOrder"], flex)
     centres = interface_centres(flex)
     ground = mbs.AddObject(ObjectGround())
     m_ground = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=centres["root"]))
-    mbs.AddObject(ObjectJointGeneric(markerNumbers=[m_ground, markers["root"]],
-                                     constrainedAxes=[1] * 6))
+    mbs.AddObject(
+        ObjectJointGeneric(markerNumbers=[m_ground, markers["root"]], constrainedAxes=[1] * 6)
+    )
     mbs.AddLoad(LoadForceVector(markerNumber=markers["tip"], loadVector=force.tolist()))
     mbs.Assemble()
     settings = exu.SimulationSettings()
@@ -577,20 +714,32 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
 
     nodes = flex["nodes"]
     K = csr_from_arrays(flex, "stiffness_matrix", 3 * nodes.shape[0])
-    u = full_fe_static(K, nodes, flex["interface.root"], flex["interface.tip"], centres["tip"],
-                       force, torque)
+    u = full_fe_static(
+        K, nodes, flex["interface.root"], flex["interface.tip"], centres["tip"], force, torque
+    )
     ref = tet10_nodal_stress(nodes, flex["elements"], u, E, nu)
     surf = flex["surface_nodes"]
     ours = np.stack([stress_history(flex["stress_modes"], q[None, :], int(n))[0] for n in surf])
     scale = np.abs(ref[surf]).max()
     err = np.abs(ours - ref[surf]).max() / scale
-    print(f"full-FE check: {surf.size} surface nodes, peak {scale / 1e6:.1f} MPa, "
-          f"largest difference {err:.1e} of it")
-    assert scale > 50e6      # bending: tens of MPa, not round-off
-    assert err < 1e-9        # measured 2.7e-11
+    print(
+        f"full-FE check: {surf.size} surface nodes, peak {scale / 1e6:.1f} MPa, "
+        f"largest difference {err:.1e} of it"
+    )
+    assert scale > 50e6  # bending: tens of MPa, not round-off
+    assert err < 1e-9  # measured 2.7e-11
     # and the blocked recovery's equivalent stress of that state is the reference's
-    res = recover_turning_points(flex["stress_modes"], np.vstack([0 * q, q]), surf,
-                                 equivalent="abs-max-principal", block_rows=60, block_time=1)
-    np.testing.assert_allclose(res.max_abs_equivalent,
-                               np.abs(equivalent_stress(ref[surf], "abs-max-principal")),
-                               rtol=0, atol=1e-8 * scale)
+    res = recover_turning_points(
+        flex["stress_modes"],
+        np.vstack([0 * q, q]),
+        surf,
+        equivalent="abs-max-principal",
+        block_rows=60,
+        block_time=1,
+    )
+    np.testing.assert_allclose(
+        res.max_abs_equivalent,
+        np.abs(equivalent_stress(ref[surf], "abs-max-principal")),
+        rtol=0,
+        atol=1e-8 * scale,
+    )

@@ -25,6 +25,7 @@ long-double numpy), and sin(phi) keeps its full relative precision where phi is 
 sqrt(1 - cos^2) would lose it). Every criterion is then branch-free, so the recovery's loops over
 time run in SIMD lanes.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,12 +35,16 @@ import numpy as np
 
 from models.stress_tensor import von_mises_scalar
 
-EQUIVALENTS = ("abs-max-principal", "signed-von-mises", "max-principal", "tresca",
-               "critical-plane")
+EQUIVALENTS = ("abs-max-principal", "signed-von-mises", "max-principal", "tresca", "critical-plane")
 SIGNS = ("hydrostatic", "abs-max-principal")
 # integer codes of the compiled loop (critical-plane has no tensor reduction: code -1)
-CODES = {("signed-von-mises", "hydrostatic"): 0, ("signed-von-mises", "abs-max-principal"): 1,
-         ("abs-max-principal", None): 2, ("max-principal", None): 3, ("tresca", None): 4}
+CODES = {
+    ("signed-von-mises", "hydrostatic"): 0,
+    ("signed-von-mises", "abs-max-principal"): 1,
+    ("abs-max-principal", None): 2,
+    ("max-principal", None): 3,
+    ("tresca", None): 4,
+}
 
 
 def method_code(equivalent: str, sign: str = "hydrostatic") -> int:
@@ -59,8 +64,15 @@ SQRT3 = math.sqrt(3.0)
 # polynomial (chosen: least-squares fit to acos(x) / sqrt(1 - x^2) at 4001 Chebyshev points,
 # largest error 4e-6; only the first guess of the Newton steps, which square any error twice),
 # highest power first
-ACOS_H = (0.042751087602, -0.195832306057, 0.421757410589, -0.618092869262, 0.778213415959,
-          -0.999586217828, 1.570792350427)
+ACOS_H = (
+    0.042751087602,
+    -0.195832306057,
+    0.421757410589,
+    -0.618092869262,
+    0.778213415959,
+    -0.999586217828,
+    1.570792350427,
+)
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -74,7 +86,7 @@ def cos_sin_third_acos(r):
     z / w^2 = z conj(w^2) / |w|^4 and 1 / |w|^4 = 1 - d + d^2 with d = |w|^4 - 1 (|d| <= 2e-6, so
     the series' error d^3 is below round-off).
     """
-    zi = math.sqrt((1.0 - r) * (1.0 + r))   # sin(3 phi) >= 0, accurate near r = +-1
+    zi = math.sqrt((1.0 - r) * (1.0 + r))  # sin(3 phi) >= 0, accurate near r = +-1
     ax = abs(r)
     h = ACOS_H[0]
     for k in range(1, 7):
@@ -85,8 +97,9 @@ def cos_sin_third_acos(r):
     f2 = f * f
     # (constants as products: a division by a constant stays a division without fast-math)
     a = 1.0 - f2 * (0.5 - f2 * (1.0 / 24.0 - f2 * (1.0 / 720.0 - f2 * (1.0 / 40320.0))))
-    b = f * (1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0 - f2 * (1.0 / 5040.0
-                                                                - f2 * (1.0 / 362880.0)))))
+    b = f * (
+        1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0 - f2 * (1.0 / 5040.0 - f2 * (1.0 / 362880.0))))
+    )
     for _ in range(2):
         u = a * a - b * b
         v = 2.0 * a * b
@@ -108,7 +121,7 @@ def invariants(xx, yy, zz, yz, xz, xy):
     p2 = a * a + b * b + c * c + 2.0 * p1
     p = math.sqrt(p2 * (1.0 / 6.0))
     pp = p if p > 0.0 else 1.0
-    det = (a * (b * c - yz * yz) - xy * (xy * c - yz * xz) + xz * (xy * yz - b * xz))
+    det = a * (b * c - yz * yz) - xy * (xy * c - yz * xz) + xz * (xy * yz - b * xz)
     r = 0.5 * det / (pp * pp * pp)
     return q, p, min(1.0, max(-1.0, r))
 
@@ -158,7 +171,14 @@ def equivalent_rows(code, rows, r, out, qpr):
     shorter loop bodies let the processor overlap consecutive iterations (one long dependent
     chain per sample left it waiting on latencies; 7.0 against 9.1 ns a sample measured).
     """
-    xx, yy, zz, yz, xz, xy = rows[r], rows[r + 1], rows[r + 2], rows[r + 3], rows[r + 4], rows[r + 5]
+    xx, yy, zz, yz, xz, xy = (
+        rows[r],
+        rows[r + 1],
+        rows[r + 2],
+        rows[r + 3],
+        rows[r + 4],
+        rows[r + 5],
+    )
     nt = out.shape[0]
     if code == 0:
         for t in range(nt):
@@ -184,8 +204,9 @@ def equivalent_rows(code, rows, r, out, qpr):
         _extremes_loop(4, qpr, out)
 
 
-def equivalent_stress(tensors: np.ndarray, equivalent: str, sign: str = "hydrostatic"
-                      ) -> np.ndarray:
+def equivalent_stress(
+    tensors: np.ndarray, equivalent: str, sign: str = "hydrostatic"
+) -> np.ndarray:
     """Equivalent stress (Pa) of tensors (..., 6) in Voigt order xx, yy, zz, yz, xz, xy (the
     recovery's own compiled loops, so the values are the stage's to the last bit)."""
     code = method_code(equivalent, sign)

@@ -5,6 +5,7 @@ start on planes that contain the surface normal. The planes of a node are those 
 outward normal, their own normals at angles theta_p = p pi / n_planes (p = 0..n_planes-1) in
 the tangent plane; the normal stress on each is n.sigma.n.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -44,6 +45,8 @@ def plane_normals(normals: np.ndarray, n_planes: int) -> tuple[np.ndarray, np.nd
     angles theta_p (rad) from the first tangent."""
     theta = np.arange(n_planes) * np.pi / n_planes
     t1, t2 = tangent_basis(normals)
-    dirs = (np.cos(theta)[None, :, None] * t1[:, None, :]
-            + np.sin(theta)[None, :, None] * t2[:, None, :])
+    dirs = (
+        np.cos(theta)[None, :, None] * t1[:, None, :]
+        + np.sin(theta)[None, :, None] * t2[:, None, :]
+    )
     return dirs, theta

@@ -6,6 +6,7 @@ next, so a history never has to be held whole) is the project's one turning-poin
 channel's tensor rows to the equivalent stress first (into a buffer of one block's length that
 stays in cache), all compiled.
 """
+
 from __future__ import annotations
 
 import numba
@@ -37,8 +38,9 @@ def feed_block(rows, code, ncomp, t_start, gate, cand, direction, last, cnt, buf
             x = eq
         else:
             x = rows[r]
-        n, c, d, la = tp_kernel.feed(x, gate, t_start == 0, cand[ch], direction[ch], last[ch],
-                                     buf[ch], cnt[ch])
+        n, c, d, la = tp_kernel.feed(
+            x, gate, t_start == 0, cand[ch], direction[ch], last[ch], buf[ch], cnt[ch]
+        )
         cand[ch] = c
         direction[ch] = d
         last[ch] = la
@@ -69,17 +71,27 @@ class TurningPointStream:
         need = int(self.cnt.max(initial=0)) + rows.shape[1] + 1
         if need > self.buf.shape[1]:
             grown = np.empty((self.buf.shape[0], max(need, 2 * self.buf.shape[1])))
-            grown[:, :self.buf.shape[1]] = self.buf
+            grown[:, : self.buf.shape[1]] = self.buf
             self.buf = grown
-        feed_block(rows, code, ncomp, self.t, self.gate, self.cand, self.direction, self.last,
-                   self.cnt, self.buf)
+        feed_block(
+            rows,
+            code,
+            ncomp,
+            self.t,
+            self.gate,
+            self.cand,
+            self.direction,
+            self.last,
+            self.cnt,
+            self.buf,
+        )
         self.t += rows.shape[1]
 
     def result(self) -> tuple[np.ndarray, np.ndarray]:
         """Flat turning points and their CSR offsets (n_channels + 1,)."""
         if self.buf.shape[1] < int(self.cnt.max(initial=0)) + 1:
             grown = np.empty((self.buf.shape[0], int(self.cnt.max()) + 1))
-            grown[:, :self.buf.shape[1]] = self.buf
+            grown[:, : self.buf.shape[1]] = self.buf
             self.buf = grown
         finish(self.cand, self.direction, self.cnt, self.buf)
         offsets = np.concatenate([[0], np.cumsum(self.cnt)]).astype(np.int64)
