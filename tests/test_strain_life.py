@@ -133,6 +133,37 @@ def test_fkm_nonlinear_example_2_7_1_p_ram():
     assert ours.curve.P_RAM_D == pytest.approx(149.3838, rel=1e-4)
 
 
+def test_fkm_nonlinear_example_2_7_1_p_raj():
+    """P_RAJ (Seeger-Beste rule, crack-opening memory, falling fatigue limit) against pyLife's
+    life (54,868 in its tests) and its damage parameter per hysteresis."""
+    from pylife.strength.fkm_nonlinear.assessment_nonlinear_standard import (
+        perform_fkm_nonlinear_assessment,
+    )
+
+    from stages.fatigue import p_raj
+
+    ours = fkm_nonlinear.assess(LOADS_271, **EXAMPLE_271, parameter="p-raj")
+    ap = pd.Series(
+        {"MatGroupFKM": "Steel", "FinishingFKM": "none", "x_Einsatz": 1, "r": 1, **EXAMPLE_271}
+    )
+    ref = perform_fkm_nonlinear_assessment(
+        ap, pd.Series(np.asarray(LOADS_271, float)), calculate_P_RAM=False, calculate_P_RAJ=True
+    )
+    assert ours.life_cycles == pytest.approx(54868, rel=0.01)
+    assert ours.life_cycles == pytest.approx(float(ref["P_RAJ_lifetime_n_cycles"]), rel=0.01)
+    assert not ours.infinite and not bool(ref["P_RAJ_is_life_infinite"])
+    c = ours.curve
+    assert c.P_RAJ_Z == pytest.approx(float(ref["assessment_parameters"]["P_RAJ_Z"]), rel=1e-9)
+    assert c.P_RAJ_D_0 == pytest.approx(float(ref["assessment_parameters"]["P_RAJ_D_0"]), rel=1e-9)
+    P, _, _ = p_raj.sequence_damage(
+        ours.records, c.E, c.K_prime, c.n_prime, c.M, c.S_F, c.P_RAJ_Z, c.P_RAJ_D_0, c.d,
+        c.a_0, c.a_end, c.dJ_th,
+    )  # fmt: skip
+    coll = ref["P_RAJ_damage_parameter"].collective
+    # pyLife's Seeger-Beste Newton stops at 1e-4 (MPa): P_RAJ agree to ~1e-4 relative
+    np.testing.assert_allclose(P, coll["P_RAJ"].to_numpy(), rtol=1e-3, atol=1e-6)
+
+
 def test_fkm_nonlinear_example_2_7_2_p_ram():
     ours = fkm_nonlinear.assess(LOADS_272, **EXAMPLE_272)
     ref = _pylife_fkm(EXAMPLE_272, LOADS_272)

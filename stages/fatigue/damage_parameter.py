@@ -20,6 +20,11 @@ The support factor (stress gradient, surface, see :mod:`stages.fatigue.support`)
 and P_RAM (the same as scaling their Woehler curves by it, as the guideline does with n_P K_R,P);
 Morrow's strain-based relation takes none.
 
+- ``p-raj`` (FKM non-linear guideline 2019, 2.8): its damage depends on the sequence of
+  hystereses (crack-opening memory, a fatigue limit that falls with the damage), so it is not
+  a function of one hysteresis: here it gives no damage, and :mod:`stages.fatigue.p_raj`
+  evaluates the recorded hystereses in the order they closed.
+
 Material vector ``mp`` (float64): E, K', n', sigma_f', eps_f', b, c, P_RAM,Z, P_RAM,D, d_1, d_2,
 M (Pa where a stress), then the notch rule's code and K_p (0: classic Neuber), see
 :mod:`stages.fatigue.notch`.
@@ -32,8 +37,8 @@ import math
 import numba
 import numpy as np
 
-DAMAGE_PARAMETERS = ("swt", "p-ram", "morrow")
-SWT, P_RAM, MORROW = 0, 1, 2
+DAMAGE_PARAMETERS = ("swt", "p-ram", "morrow", "p-raj")
+SWT, P_RAM, MORROW, P_RAJ = 0, 1, 2, 3
 (E_, K_, N_, SF_, EF_, B_, C_, PZ_, PD_, D1_, D2_, M_, RULE_, KP_) = range(14)
 N_MATERIAL = 14
 
@@ -68,6 +73,8 @@ def parameter_value(code, smax, smin, emax, emin, zero_mean, mp, support):
     if ea <= 0.0:
         return 0.0
     E = mp[E_]
+    if code == P_RAJ:
+        return 0.0  # evaluated over the sequence, stages.fatigue.p_raj
     if code == SWT:
         if smax <= 0.0:
             return 0.0

@@ -1,8 +1,10 @@
-"""The FKM non-linear guideline's assessment with the damage parameter P_RAM (FKM guideline
+"""The FKM non-linear guideline's assessment with the damage parameters P_RAM and P_RAJ (FKM guideline
 "Rechnerischer Festigkeitsnachweis unter expliziter Erfassung nichtlinearen
 Werkstoffverformungsverhaltens", 1st ed. 2019, chapter 2): material data estimated from R_m, the
 component P_RAM Woehler curve with its safety and support factors, the extended Neuber rule,
-HCM counting over two runs of the load sequence and the life.
+HCM counting over two runs of the load sequence and the life; for P_RAJ (2.8) the component
+P_RAJ Woehler curve, the Seeger-Beste rule and the crack-opening damage of
+:mod:`stages.fatigue.p_raj`.
 
 Constants: ``models/strain_life_estimates.toml [fkm_nonlinear.steel]`` (R_m in MPa in the
 fits). Every function takes and returns MPa, mm and the guideline's symbols, so that the
@@ -19,8 +21,10 @@ import numpy as np
 from scipy.stats import norm
 
 from models.params import PACKAGE_DATA, Params
-from stages.fatigue.damage_parameter import N_MATERIAL, P_RAM
+from stages.fatigue import p_raj
+from stages.fatigue.damage_parameter import N_MATERIAL, P_RAJ, P_RAM
 from stages.fatigue.hcm import run_sequence
+from stages.fatigue.notch import ro_strain, rule_code
 
 ESTIMATES = PACKAGE_DATA / "strain_life_estimates.toml"
 # beta of the guideline's failure probabilities P_A (FKM non-linear 2019, Table 2.3)
@@ -125,6 +129,66 @@ def component_curve(
     )
 
 
+@dataclass(frozen=True)
+class CurveRAJ:
+    """Cyclic curve, component P_RAJ Woehler curve (N = (P_RAJ / P_RAJ,Z)^(1/d), P_RAJ,Z at
+    N = 1) and the crack-opening constants, MPa and mm."""
+
+    E: float
+    K_prime: float
+    n_prime: float
+    P_RAJ_Z: float
+    P_RAJ_D_0: float
+    d: float
+    M: float  # mean-stress sensitivity M_sigma (Table 2.14)
+    S_F: float  # flow stress (R_p0.2 + R_m) / 2, eq. (2.8-64)
+    a_0: float  # initial crack length, eq. (2.9-120)
+    a_end: float  # technical crack length
+    dJ_th: float  # Delta J_eff,th, eq. (2.9-118), MPa mm
+    n_classes: int
+
+
+def gamma_M_RAJ(P_A: float) -> float:
+    """Material safety factor of P_RAJ, guideline eq. (2.8-38): max(10^((0.8 beta - 2) 0.155),
+    1.2), beta = -Phi^-1(P_A); 1 for P_A = 0.5."""
+    if math.isclose(P_A, 0.5):
+        return 1.0
+    beta = -norm.ppf(P_A)
+    return max(10.0 ** ((0.8 * beta - 2.0) * 0.155), 1.2)
+
+
+def component_curve_raj(
+    R_m: float, *, P_A: float = 0.5, n_P: float = 1.0, K_RP: float = 1.0, group: str = "steel"
+) -> CurveRAJ:
+    """Cyclic curve and component P_RAJ Woehler curve from R_m (MPa), guideline 2.8.5-2.8.6:
+    P_RAJ,Z,WS = a R_m^b, P_RAJ,D,WS = a' R_m^b' (x f_2.5% unless P_A = 0.5, eqs. 2.8-20/21),
+    f_RAJ = gamma_M / (n_P^2 K_R,P^2) (eq. 2.8-22), component values = material / f_RAJ
+    (eqs. 2.8-23/24)."""
+    c = constants(group)
+    z = c["a_PZ_RAJ"] * R_m ** c["b_PZ_RAJ"]
+    d0 = c["a_PD_RAJ"] * R_m ** c["b_PD_RAJ"]
+    if not math.isclose(P_A, 0.5):
+        z, d0 = z * c["f_2_5_percent_RAJ"], d0 * c["f_2_5_percent_RAJ"]
+    f_raj = gamma_M_RAJ(P_A) / (n_P**2 * K_RP**2)
+    K = cyclic_K_prime(R_m, c)
+    z, d0 = z / f_raj, d0 / f_raj
+    a_0, dJ = p_raj.crack_constants(c["E"], z, c["d_RAJ"], c["a_end_RAJ"])
+    return CurveRAJ(
+        E=c["E"],
+        K_prime=K,
+        n_prime=c["n_prime"],
+        P_RAJ_Z=z,
+        P_RAJ_D_0=d0,
+        d=c["d_RAJ"],
+        M=c["a_M"] * 1e-3 * R_m + c["b_M"],
+        S_F=0.5 * (K * 0.002 ** c["n_prime"] + R_m),
+        a_0=a_0,
+        a_end=c["a_end_RAJ"],
+        dJ_th=dJ,
+        n_classes=int(c["n_classes_RAJ"]),
+    )
+
+
 def load_factor(loads: np.ndarray, P_A: float, P_L: float, s_L: float | None) -> float:
     """gamma_L, guideline 2.3: normal load distribution with standard deviation s_L (MPa),
     alpha_L = (0.7 beta - 2) s_L for P_L = 2.5 % (0.7 beta s_L for 50 %), gamma_L =
@@ -143,9 +207,49 @@ def load_factor(loads: np.ndarray, P_A: float, P_L: float, s_L: float | None) ->
     return (l_max + alpha) / l_max
 
 
+def raj_life(rec: np.ndarray, curve: CurveRAJ) -> tuple[np.ndarray, np.ndarray, float, float, bool]:
+    """P_RAJ damage of the hystereses of two HCM runs (``rec``: hcm records in MPa, column 5
+    the run 0 / 1) and the life, guideline 2.9.8-2.9.9. Returns (P_RAJ per hysteresis, damage
+    per hysteresis, life in repetitions of the sequence, in hystereses, whether the second run's
+    largest P_RAJ <= P_RAJ,D,0 (infinite life)). Where the running damage sum reaches 1 within
+    the two runs, the life is the hystereses up to there (0 repetitions); otherwise x = 2 +
+    (x - 2) of :func:`stages.fatigue.p_raj.repetitions_after_two_runs` repetitions of the
+    second run's H_0 hystereses (eq. 2.9-141)."""
+    c = curve
+    P, dh, p_d = p_raj.sequence_damage(
+        rec, c.E, c.K_prime, c.n_prime, c.M, c.S_F, c.P_RAJ_Z, c.P_RAJ_D_0, c.d, c.a_0,
+        c.a_end, c.dJ_th,
+    )  # fmt: skip
+    run2 = rec[:, 5] == 1
+    n2 = int(run2.sum())
+    infinite = bool(P[run2].max() <= c.P_RAJ_D_0) if n2 else True
+    reached = int(np.searchsorted(np.cumsum(dh), 1.0))
+    if reached < rec.shape[0]:
+        return P, dh, 0.0, float(reached), infinite
+    s_big = float(np.abs(rec[:, :2]).max())  # eq. (2.9-125): the largest stress range
+    ds = 2.0 * s_big
+    p_max = float(
+        p_raj.p_raj_value(ds, 2.0 * ro_strain(s_big, c.E, c.K_prime, c.n_prime), c.E, c.n_prime)
+    )
+    rest = p_raj.repetitions_after_two_runs(
+        P[run2],
+        float(p_d[-1]),
+        P_Z=c.P_RAJ_Z,
+        P_D0=c.P_RAJ_D_0,
+        d=c.d,
+        a_0=c.a_0,
+        a_end=c.a_end,
+        dJ_th=c.dJ_th,
+        p_klass_max=p_max,
+        n_classes=c.n_classes,
+    )
+    x = 2.0 + rest
+    return P, dh, x, x * n2, infinite
+
+
 @dataclass(frozen=True)
 class Result:
-    curve: Curve
+    curve: Curve | CurveRAJ
     gamma_L: float
     n_P: float
     K_RP: float
@@ -154,7 +258,7 @@ class Result:
     hystereses_second_run: int
     life_sequences: float  # repeats of the load sequence to crack initiation
     life_cycles: float  # hystereses to crack initiation
-    infinite: bool  # the largest P_RAM of the second run <= P_RAM,D
+    infinite: bool  # the largest P_RAM (P_RAJ) of the second run <= P_RAM,D (P_RAJ,D,0)
     records: np.ndarray  # hystereses of both runs (stages.fatigue.hcm record layout)
 
 
@@ -172,9 +276,12 @@ def assess(
     K_p: float,
     s_L: float | None = None,
     group: str = "steel",
+    parameter: str = "p-ram",
 ) -> Result:
-    """The guideline's P_RAM assessment of one point: ``loads`` the load sequence (N), ``c``
-    (MPa/N) the transfer to elastic notch stress, G (1/mm), areas mm^2, R_z um, R_m MPa.
+    """The guideline's P_RAM (``parameter`` "p-ram", extended Neuber rule) or P_RAJ ("p-raj",
+    Seeger-Beste rule, :func:`raj_life`) assessment of one point: ``loads`` the load sequence
+    (N), ``c`` (MPa/N) the transfer to elastic notch stress, G (1/mm), areas mm^2, R_z um, R_m
+    MPa.
 
     Two HCM runs over the sequence (the first from the unloaded state, the second carrying
     its memory, guideline 2.9.4); damage sums D_1, D_2 (closed hystereses 1/N, memory-3 half
@@ -188,9 +295,36 @@ def assess(
     n_bm = support_factor_bm(R_m, G, n_st, cst)
     n_P = n_bm * n_st
     k_rp = roughness_factor(R_m, R_z, cst)
-    curve = component_curve(R_m, P_A=P_A, n_P=n_P, K_RP=k_rp, group=group)
     samples = np.concatenate([[0.0], local, local])
     segment = np.concatenate([[0], np.zeros(local.size, np.int64), np.ones(local.size, np.int64)])
+    if parameter == "p-raj":
+        if not K_p > 1.0:
+            raise ValueError(f"P_RAJ (Seeger-Beste rule) needs K_p > 1, got {K_p}")
+        cr = component_curve_raj(R_m, P_A=P_A, n_P=n_P, K_RP=k_rp, group=group)
+        mp = np.zeros(N_MATERIAL)
+        mp[0], mp[1], mp[2] = cr.E, cr.K_prime, cr.n_prime
+        mp[12], mp[13] = rule_code("seeger-beste"), K_p
+        _, rec = run_sequence(samples, segment, 2, True, P_RAJ, mp, 1.0, True)
+        _, dh, life_seq, life_cyc, infinite = raj_life(rec, cr)
+        run2 = rec[:, 5] == 1
+        return Result(
+            curve=cr,
+            gamma_L=g_l,
+            n_P=n_P,
+            K_RP=k_rp,
+            damage_first_run=float(dh[~run2].sum()),
+            damage_second_run=float(dh[run2].sum()),
+            hystereses_second_run=int(run2.sum()),
+            life_sequences=life_seq,
+            life_cycles=life_cyc,
+            infinite=infinite,
+            records=rec,
+        )
+    if parameter != "p-ram":
+        raise ValueError(
+            f"FKM non-linear damage parameter must be p-ram or p-raj, got {parameter!r}"
+        )
+    curve = component_curve(R_m, P_A=P_A, n_P=n_P, K_RP=k_rp, group=group)
     _, rec = run_sequence(samples, segment, 2, True, P_RAM, curve.vector(0, K_p), 1.0, True)
     from stages.fatigue.damage_parameter import hysteresis_damage, parameter_value
 

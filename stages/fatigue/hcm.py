@@ -30,12 +30,14 @@ from stages.fatigue.damage_parameter import hysteresis_damage
 from stages.fatigue.notch import branch, notch_stress, ro_strain
 
 # rows of the hysteresis record: sigma_max, sigma_min, eps_max, eps_min, closed (1) or half (0),
-# segment, load_max, load_min
-N_RECORD = 8
+# segment, load_max, load_min, then the smallest and largest local strain of the history up to
+# the reversal before the closing one (from the unloaded 0; the guideline's eps_min,LF and
+# eps_max,LF of the P_RAJ crack-opening memory, FKM non-linear 2019, 2.9.7)
+N_RECORD = 10
 
 
 @numba.njit(cache=True, nogil=True)
-def _close(smax, smin, emax, emin, closed, seg, lmax, lmin, code, mp, support, dmg, rec, nrec):
+def _close(smax, smin, emax, emin, closed, seg, lmax, lmin, st, code, mp, support, dmg, rec, nrec):
     d = hysteresis_damage(code, smax, smin, emax, emin, not closed, mp, support)
     dmg[seg] += d if closed else 0.5 * d
     if rec.shape[0] > 0:
@@ -47,12 +49,15 @@ def _close(smax, smin, emax, emin, closed, seg, lmax, lmin, code, mp, support, d
         rec[nrec, 5] = seg
         rec[nrec, 6] = lmax
         rec[nrec, 7] = lmin
+        rec[nrec, 8] = st[3]
+        rec[nrec, 9] = st[4]
     return nrec + 1
 
 
 @numba.njit(cache=True, nogil=True)
 def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
-    """Process one reversal of elastic notch stress ``L``; ``st`` = [iz, ir, L_max]."""
+    """Process one reversal of elastic notch stress ``L``; ``st`` = [iz, ir, L_max, smallest
+    and largest local strain so far]."""
     E, K, n = mp[0], mp[1], mp[2]
     rule = int(mp[12])
     k_p = mp[13]
@@ -66,7 +71,21 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
                 t = iz - 1
                 a_s, a_e, a_l = abs(sS[t]), abs(sE[t]), abs(sL[t])
                 nrec = _close(
-                    a_s, -a_s, a_e, -a_e, False, seg, a_l, -a_l, code, mp, support, dmg, rec, nrec
+                    a_s,
+                    -a_s,
+                    a_e,
+                    -a_e,
+                    False,
+                    seg,
+                    a_l,
+                    -a_l,
+                    st,
+                    code,
+                    mp,
+                    support,
+                    dmg,
+                    rec,
+                    nrec,
                 )
                 ir += 1
                 primary = True
@@ -94,6 +113,7 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
             seg,
             sL[hi],
             sL[lo],
+            st,
             code,
             mp,
             support,
@@ -121,6 +141,8 @@ def _reversal(L, seg, st, sL, sS, sE, code, mp, support, dmg, rec, nrec):
     st[0] = iz
     st[1] = ir
     st[2] = lmax
+    st[3] = min(st[3], e)
+    st[4] = max(st[4], e)
     return nrec
 
 
@@ -133,7 +155,7 @@ def run_sequence(samples, segment, n_segments, flush, code, mp, support, record)
     sL = np.empty(nmax)
     sS = np.empty(nmax)
     sE = np.empty(nmax)
-    st = np.array([0.0, 1.0, 0.0])
+    st = np.array([0.0, 1.0, 0.0, 0.0, 0.0])
     dmg = np.zeros(n_segments)
     rec = np.empty((nmax if record else 0, N_RECORD))
     nrec = 0

@@ -14,18 +14,26 @@ loading (the primary curve) and a branch is the same rule at half the range, dou
   classic rule, used when K_p is not known: ``k_p`` = 0 here).
 - ``glinka`` (Molski & Glinka 1981, equivalent strain energy density):
   sigma^2 / (2E) + sigma / (1 + n') (sigma / K')^(1/n') = L^2 / (2E).
+- ``seeger-beste`` (Seeger & Beste 1977, the rule of the guideline's P_RAJ route, FKM non-linear
+  guideline 2019, eq. (2.8-42)): with x = sigma / L, u = pi/2 (1/x - 1) / (K_p - 1) and
+  e* = eps_RO(L / K_p): eps_RO(sigma) = (2/u^2 ln(1/cos u) + x^2 - x) K_p e* / x; needs
+  K_p > 1. Its root lies in L / K_p < sigma <= L (the residual is >= 0 at sigma = L and tends
+  to -inf at L / K_p, where u -> pi/2); it is found by bisection on that bracket.
 
-Both are solved by Newton's method from sigma = |L|, where the (convex, increasing) residual is
-non-negative: the iterates fall monotonically onto the root, to a relative 1e-14.
+Neuber and Glinka are solved by Newton's method from sigma = |L|, where the (convex,
+increasing) residual is non-negative: the iterates fall monotonically onto the root, to a
+relative 1e-14.
 """
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
-NOTCH_RULES = ("neuber", "glinka")
-_NEUBER, _GLINKA = 0, 1
+NOTCH_RULES = ("neuber", "glinka", "seeger-beste")
+_NEUBER, _GLINKA, _SEEGER_BESTE = 0, 1, 2
 
 
 @numba.njit(cache=True, nogil=True)
@@ -37,13 +45,37 @@ def ro_strain(sigma, E, K, n):
 
 
 @numba.njit(cache=True, nogil=True)
+def _seeger_beste(a, E, K, n, k_p):
+    """sigma > 0 of the Seeger-Beste rule for the elastic notch stress a > 0 (Pa)."""
+    e_star = ro_strain(a / k_p, E, K, n)
+    lo, hi = a / k_p, a
+    for _ in range(200):
+        s = 0.5 * (lo + hi)
+        x = s / a
+        u = 0.5 * math.pi * (1.0 / x - 1.0) / (k_p - 1.0)
+        # 2/u^2 ln(1/cos u) -> 1 for u -> 0 (the elastic limit)
+        w = 1.0 + u * u / 6.0 if u < 1e-4 else -2.0 / (u * u) * math.log(math.cos(u))
+        g = ro_strain(s, E, K, n) - (w + x * x - x) * k_p * e_star / x
+        if g > 0.0:
+            hi = s
+        else:
+            lo = s
+        if hi - lo <= 1e-15 * hi:
+            break
+    return 0.5 * (lo + hi)
+
+
+@numba.njit(cache=True, nogil=True)
 def notch_stress(load, E, K, n, rule, k_p):
     """Local stress (Pa, with the sign of ``load``) on the primary curve for the elastic notch
-    stress ``load`` (Pa); ``rule`` 0 Neuber, 1 Glinka; ``k_p`` > 1 the plastic notch factor
-    of the extended Neuber rule (0: classic)."""
+    stress ``load`` (Pa); ``rule`` 0 Neuber, 1 Glinka, 2 Seeger-Beste; ``k_p`` > 1 the plastic
+    notch factor of the extended Neuber rule (0: classic) and of Seeger-Beste (required)."""
     a = abs(load)
     if a == 0.0:
         return 0.0
+    if rule == _SEEGER_BESTE:
+        s = _seeger_beste(a, E, K, n, k_p)
+        return s if load >= 0.0 else -s
     inv_n = 1.0 / n
     if rule == _NEUBER:
         if k_p > 0.0:

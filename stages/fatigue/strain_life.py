@@ -67,6 +67,8 @@ def strain_life_model(
     curve estimated from R_m (the guideline's assessment is calibrated with its own estimates),
     with the material's surface factor as K_R,P."""
     code = parameter_code(parameter)
+    if parameter == "p-raj":
+        raise ValueError("p-raj is assessed by stages.fatigue.fkm_nonlinear only (yet)")
     rule = rule_code(notch_rule)
     mp = np.zeros(N_MATERIAL)
     if code == P_RAM:
