@@ -4,17 +4,21 @@ Run ``python -m meshes.generate`` (``make meshes``); ``--size MM --out FILE.msh`
 coarser arm mesh for benchmarks. gmsh's OpenCASCADE kernel builds the solids headless
 (:mod:`meshes.arm`, :mod:`meshes.rigid_parts`); one thread (``General.NumThreads=1``).
 """
+
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
+import numpy as np
+
 from meshes.arm import build_arm, interface_surfaces
 from meshes.fillets import SKIPPED_SEAMS
+from meshes.refine import set_hot_spot_field
 from meshes.rigid_parts import write_rigid_parts
+from models import schemas
 from models.corner_layout import ARM_INTERFACES, RIGID_PARTS
 from models.params import Params
-from models import schemas
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -28,9 +32,19 @@ RIGID_PARAMS = HERE / "rigid_parts.toml"
 INTERFACE_ORDER = ARM_INTERFACES
 
 
-def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
-                 vehicle_file: Path = VEHICLE, arm_file: Path = ARM_PARAMS) -> dict:
-    """The arm from the hardpoints of ``vehicle_file`` and the sections of ``arm_file``."""
+def generate_arm(
+    out_msh: Path,
+    out_stl: Path | None,
+    size: float | None = None,
+    vehicle_file: Path = VEHICLE,
+    arm_file: Path = ARM_PARAMS,
+    refine: bool = True,
+) -> dict:
+    """The arm from the hardpoints of ``vehicle_file`` and the sections of ``arm_file``.
+
+    ``size`` (m) overrides the global element size; the hot spots' size stays the fraction
+    ``refinement.size_ratio`` of it (``refine=False``: one size everywhere).
+    """
     import gmsh
 
     vehicle = Params.load(vehicle_file, schemas.VEHICLE)
@@ -49,9 +63,24 @@ def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
             gmsh.model.addPhysicalGroup(2, faces[name], name=name)
         gmsh.model.addPhysicalGroup(3, [body], name="lower_arm")
         mass_props = {"volume": gmsh.model.occ.getMass(3, body)}
+        h_spot = h * arm.number("refinement.size_ratio") if refine else h
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
-        gmsh.option.setNumber("Mesh.MeshSizeMin", h / 4)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", min(h / 4, h_spot))
         gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
+        if refine:  # fine elements on the hot spots' fillets only (meshes/refine.py)
+            interface_faces = {t for tags in faces.values() for t in tags}
+            mass_props.update(
+                set_hot_spot_field(
+                    gmsh,
+                    body,
+                    np.atleast_2d(arm.quantity("refinement.spots", "m")),
+                    arm.quantity("refinement.radius", "m", positive=True),
+                    h_spot,
+                    h,
+                    arm.quantity("refinement.grow", "m", positive=True),
+                    interface_faces,
+                )
+            )
         # MeshAdapt surfaces (1), not Frontal-Delaunay (6): on the narrow fillet strips (5 mm wide,
         # 38 mm long) Frontal-Delaunay fanned triangles along the strip (36 mm edges), and the
         # tetrahedra resting on them were slivers (corner-tet shape quality 0.0015) that no volume
@@ -60,14 +89,16 @@ def generate_arm(out_msh: Path, out_stl: Path | None, size: float | None = None,
         gmsh.option.setNumber("Mesh.Algorithm", 1)
         gmsh.option.setNumber("Mesh.Algorithm3D", 1)
         gmsh.model.mesh.generate(3)
-        gmsh.model.mesh.optimize("Netgen")   # on the linear mesh; deterministic with one thread
+        gmsh.model.mesh.optimize("Netgen")  # on the linear mesh; deterministic with one thread
         gmsh.model.mesh.setOrder(2)
         mass_props.update(straighten_inverted(gmsh))
         out_msh.parent.mkdir(parents=True, exist_ok=True)
         gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
         gmsh.option.setNumber("Mesh.Binary", 1)
         gmsh.write(str(out_msh))
-        if out_stl is not None:   # the arm's skin as linear triangles (for viewing, or as a rigid part)
+        if (
+            out_stl is not None
+        ):  # the arm's skin as linear triangles (for viewing, or as a rigid part)
             gmsh.model.mesh.setOrder(1)
             gmsh.model.removePhysicalGroups()
             skin = [abs(s) for _, s in gmsh.model.getBoundary([(3, body)], oriented=False)]
@@ -107,8 +138,11 @@ def straighten_inverted(gmsh) -> dict:
     for i in np.flatnonzero(moved):
         gmsh.model.mesh.setNode(int(tags[i]), x[i].tolist(), [])
     shift = np.linalg.norm(x - original, axis=1)
-    return {"folded_elements": int(folded_first), "straightened_nodes": int(moved.sum()),
-            "max_chord_shift": float(shift.max())}
+    return {
+        "folded_elements": int(folded_first),
+        "straightened_nodes": int(moved.sum()),
+        "max_chord_shift": float(shift.max()),
+    }
 
 
 def write_parts_file(path: Path, rigid: dict[str, dict], arm_volume: float) -> None:
@@ -129,31 +163,46 @@ def write_parts_file(path: Path, rigid: dict[str, dict], arm_volume: float) -> N
     notes = {
         "hub": "effective density of the hub-with-wheel composite: Table 2 mass / STL volume",
         "upper_arm": "steel (models/materials.toml); the generator sized the {sized} for the "
-                     "Table 2 mass",
+        "Table 2 mass",
         "tie_rod": "steel (models/materials.toml); the generator sized the {sized} for the "
-                   "Table 2 mass",
+        "Table 2 mass",
     }
     for name in RIGID_PARTS:
         r = rigid[name]
-        lines += ["", f"[{name}]", f'description = "rigid part, meshes/{name}.stl"',
-                  f'density = {{ value = {r["density"]!r}, unit = "kg/m^3", source = "'
-                  + notes[name].format(**r) + '" }',
-                  f'mass = {{ value = {r["mass"]!r}, unit = "kg", source = "paper Table 2" }}']
+        lines += [
+            "",
+            f"[{name}]",
+            f'description = "rigid part, meshes/{name}.stl"',
+            f'density = {{ value = {r["density"]!r}, unit = "kg/m^3", source = "'
+            + notes[name].format(**r)
+            + '" }',
+            f'mass = {{ value = {r["mass"]!r}, unit = "kg", source = "paper Table 2" }}',
+        ]
     path.write_text("\n".join(lines) + "\n")
 
 
 def _report_arm(props: dict, path: Path) -> None:
-    print(f"lower arm -> {path}: CAD volume {props['volume'] * 1e6:.1f} cm^3; "
-          f"{props['folded_elements']} folded Tet10 straightened ({props['straightened_nodes']} "
-          f"mid nodes moved onto chords, at most {props['max_chord_shift'] * 1e3:.2f} mm); "
-          f"{len(SKIPPED_SEAMS)} short seams left unfilleted")
+    print(
+        f"lower arm -> {path}: CAD volume {props['volume'] * 1e6:.1f} cm^3; "
+        f"{props['folded_elements']} folded Tet10 straightened ({props['straightened_nodes']} "
+        f"mid nodes moved onto chords, at most {props['max_chord_shift'] * 1e3:.2f} mm); "
+        f"{len(SKIPPED_SEAMS)} short seams left unfilleted"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m meshes.generate", description=__doc__.splitlines()[0])
-    parser.add_argument("--size", type=float, help="arm mesh size in mm (default: meshes/lower_arm.toml)")
-    parser.add_argument("--out", type=Path, help="arm .msh to write (default: meshes/lower_arm.msh; "
-                        "with --out no STL or rigid parts are written)")
+    parser = argparse.ArgumentParser(
+        prog="python -m meshes.generate", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument(
+        "--size", type=float, help="arm mesh size in mm (default: meshes/lower_arm.toml)"
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        help="arm .msh to write (default: meshes/lower_arm.msh; "
+        "with --out no STL or rigid parts are written)",
+    )
     args = parser.parse_args(argv)
     size = args.size * 1e-3 if args.size is not None else None
     if args.out is not None:
@@ -162,10 +211,15 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     props = generate_arm(HERE / "lower_arm.msh", HERE / "lower_arm.stl", size)
     _report_arm(props, HERE / "lower_arm.msh")
-    steel = Params.load(ROOT / "models" / "materials.toml").quantity("steel.rho", "kg/m^3",
-                                                                      positive=True)
-    rigid = write_rigid_parts(HERE, Params.load(VEHICLE, schemas.VEHICLE),
-                              Params.load(RIGID_PARAMS, schemas.RIGID_PARTS_GEOMETRY), steel)
+    steel = Params.load(ROOT / "models" / "materials.toml").quantity(
+        "steel.rho", "kg/m^3", positive=True
+    )
+    rigid = write_rigid_parts(
+        HERE,
+        Params.load(VEHICLE, schemas.VEHICLE),
+        Params.load(RIGID_PARAMS, schemas.RIGID_PARTS_GEOMETRY),
+        steel,
+    )
     write_parts_file(PARTS, rigid, props["volume"])
     for name, r in rigid.items():
         print(f"{name}: density {r['density']:.6g} kg/m^3 {r.get('sized', '')}")

@@ -15,6 +15,7 @@ the minimum over the spots. Plane faces are left out of the distance (gmsh sampl
 distance on a parametric grid, too coarse on the arm's large plane faces); the elements on a
 plane face next to a refined fillet are graded by their distance to it.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -27,16 +28,30 @@ def _near(gmsh, dim: int, tag: int, centre: np.ndarray, radius: float) -> bool:
     return float(np.linalg.norm(nearest - centre)) <= radius
 
 
-def hot_spot_faces(gmsh, body: int, centre: np.ndarray, radius: float,
-                   exclude: set[int]) -> list[int]:
+def hot_spot_faces(
+    gmsh, body: int, centre: np.ndarray, radius: float, exclude: set[int]
+) -> list[int]:
     """Curved boundary faces of the body (not planes, not in ``exclude``) near ``centre``."""
     faces = sorted(abs(s) for _, s in gmsh.model.getBoundary([(3, body)], oriented=False))
-    return [s for s in faces if s not in exclude and gmsh.model.getType(2, s) != "Plane"
-            and _near(gmsh, 2, s, centre, radius)]
+    return [
+        s
+        for s in faces
+        if s not in exclude
+        and gmsh.model.getType(2, s) != "Plane"
+        and _near(gmsh, 2, s, centre, radius)
+    ]
 
 
-def set_hot_spot_field(gmsh, body: int, spots: np.ndarray, radius: float, size: float,
-                       h: float, grow: float, exclude: set[int] = frozenset()) -> dict:
+def set_hot_spot_field(
+    gmsh,
+    body: int,
+    spots: np.ndarray,
+    radius: float,
+    size: float,
+    h: float,
+    grow: float,
+    exclude: set[int] = frozenset(),
+) -> dict:
     """Install the background size field (see the module doc); all lengths in m.
 
     spots: (k, 3) hot-spot centres in the model's axes. Returns what was refined: the number of
@@ -47,8 +62,10 @@ def set_hot_spot_field(gmsh, body: int, spots: np.ndarray, radius: float, size: 
     for c in np.atleast_2d(spots):
         faces = hot_spot_faces(gmsh, body, c, radius, set(exclude))
         if not faces:
-            raise RuntimeError(f"generator: no curved face within {radius * 1e3:.0f} mm of the "
-                               f"hot spot {np.round(c * 1e3, 1).tolist()} mm")
+            raise RuntimeError(
+                f"generator: no curved face within {radius * 1e3:.0f} mm of the "
+                f"hot spot {np.round(c * 1e3, 1).tolist()} mm"
+            )
         n_faces += len(faces)
         d = field.add("Distance")
         field.setNumbers(d, "SurfacesList", faces)

@@ -1,0 +1,227 @@
+"""Mesh convergence of the shipped arm's hot spots: ``python -m meshes.convergence``.
+
+Three meshes of the same geometry (``meshes/lower_arm.toml``) that differ only in the element
+size on the hot spots' fillets (``refinement.size_ratio`` of the global size, times 2, 1 and
+2/3), each through the mesh stage's import and the static stage's full FE solve under the arm's
+3 g jounce case with both bushing eyes clamped (:mod:`stages.static.jounce`). Per hot spot
+(``refinement.spots``) it records the peak von Mises stress on the surface within the spot's
+radius and the traction residual |sigma n| / max |sigma_i| at the spot's highest-stressed
+surface nodes (0 on an exact free surface), and writes ``meshes/convergence.json`` (the README
+and the report show it). The middle mesh is the shipped ``meshes/lower_arm.msh`` itself (the
+generator is deterministic). About 15 minutes on 2 cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm
+from models import schemas
+from models.params import Params
+from models.stress_tensor import traction_residual
+from models.tet10 import vertex_normals
+
+HERE = Path(__file__).resolve().parent
+OUT = HERE / "convergence.json"
+LEVELS = (("coarse", 2.0), ("shipped", 1.0), ("fine", 0.7))  # x refinement.size_ratio
+TOP_NODES = 5  # surface nodes per hot spot at which the traction residual is reported
+
+
+def flex_body(msh: Path, material) -> dict:
+    """The arrays ``durability static`` needs (nodes, elements, K, RBE2 interfaces) of a mesh,
+    through the mesh stage's import (as ``durability mesh``) and the reduce stage's assembly."""
+    from models.flexible_body import csr_to_arrays
+    from stages.mesh_import import prepare, read_volume
+    from stages.reduce.assembly import NodePattern, stiffness_matrix, straighten_inverted
+    from stages.reduce.craig_bampton import make_interface
+
+    part = Params.load(HERE / "parts.toml").section("lower_arm")
+    mesh, _ = prepare(read_volume(msh), msh, None, None)
+    order = [n.strip() for n in part.text("interfaces").split(",")]
+    nodes = np.asarray(mesh["nodes"], float)
+    elements = np.asarray(mesh["elements"], np.int64)
+    nodes, _, _ = straighten_inverted(nodes, elements, "tet10")
+    K = stiffness_matrix(nodes, elements, "tet10", material, NodePattern(elements, len(nodes)))
+    flex = {
+        "nodes": nodes,
+        "elements": elements,
+        "element_type": np.array("tet10"),
+        "surface_triangles": mesh["surface_triangles"],
+        "surface_nodes": mesh["surface_nodes"],
+        "interface_names": np.array(order),
+        "material.E": np.array(material.E),
+        "material.nu": np.array(material.nu),
+        "material.rho": np.array(material.rho),
+        "volume": mesh["volume"],
+    }
+    for name in order:
+        i = make_interface(name, nodes, mesh["surface_triangles"], mesh[f"interface.{name}"])
+        flex[f"interface.{name}"] = i.nodes
+        flex[f"interface_weight.{name}"] = i.weights
+        flex[f"interface_centre.{name}"] = i.centre
+    flex.update(csr_to_arrays(K, "stiffness_matrix"))
+    return flex
+
+
+def hot_spot_table(
+    flex: dict, von_mises: np.ndarray, stress: np.ndarray, spots: np.ndarray, radius: float
+) -> list[dict]:
+    """Per spot: peak von Mises (Pa) on the surface within ``radius``, its node, and the traction
+    residual at that node and the largest over the spot's TOP_NODES highest nodes."""
+    surf = np.asarray(flex["surface_nodes"])
+    x = flex["nodes"][surf]
+    normals = vertex_normals(flex["nodes"], flex["surface_triangles"])
+    rows = []
+    for c in spots:
+        near = surf[np.linalg.norm(x - c, axis=1) <= radius]
+        top = near[np.argsort(von_mises[near])[::-1][:TOP_NODES]]
+        res = traction_residual(stress[top], normals[top])
+        rows.append(
+            {
+                "spot_mm": np.round(c * 1e3, 1).tolist(),
+                "node": int(top[0]),
+                "peak_von_mises": float(von_mises[top[0]]),
+                "traction_residual": float(res[0]),
+                "traction_residual_top": float(res.max()),
+            }
+        )
+    return rows
+
+
+def study(out: Path = OUT) -> dict:
+    from stages.reduce.assembly import Material
+    from stages.static import interface_stiffness, solve_static
+    from stages.static.jounce import jounce_case
+
+    arm = Params.load(ARM_PARAMS, schemas.LOWER_ARM_GEOMETRY)
+    vehicle = Params.load(VEHICLE, schemas.VEHICLE)
+    spots = np.atleast_2d(arm.quantity("refinement.spots", "m"))
+    radius = arm.quantity("refinement.radius", "m")
+    ratio = arm.number("refinement.size_ratio")
+    h = arm.quantity("mesh.size", "m")
+    steel = Params.load(HERE.parent / "models" / "materials.toml").section("steel")
+    material = Material(
+        E=steel.quantity("E", "Pa"), nu=steel.number("nu"), rho=steel.quantity("rho", "kg/m^3")
+    )
+    case = jounce_case(vehicle)
+    fixed = ["front_bushing", "rear_bushing"]
+    meshes = []
+    with tempfile.TemporaryDirectory() as tmp:
+        # the other levels' meshes are generated in parallel processes (gmsh is single-threaded
+        # here for determinism); the middle level is the shipped mesh itself
+        jobs = {}
+        for label, factor in LEVELS:
+            if factor == 1.0:
+                continue
+            text = ARM_PARAMS.read_text().replace(
+                f"size_ratio = {{ value = {ratio!r}", f"size_ratio = {{ value = {ratio * factor!r}"
+            )
+            if text == ARM_PARAMS.read_text():
+                raise RuntimeError("refinement.size_ratio not found in the arm's file")
+            toml = Path(tmp) / f"{label}.toml"
+            toml.write_text(text)
+            jobs[label] = (Path(tmp) / f"{label}.msh", toml)
+        with ProcessPoolExecutor(max_workers=2) as pool:
+            for fut in [pool.submit(generate_arm, m, None, arm_file=t) for m, t in jobs.values()]:
+                fut.result()
+        for label, factor in LEVELS:
+            t0 = time.time()
+            msh = jobs[label][0] if label in jobs else HERE / "lower_arm.msh"
+            flex = flex_body(msh, material)
+            res = solve_static(flex, fixed, [case.loads()])
+            k = interface_stiffness(flex, fixed, "ball_joint", np.array([0.0, 0.0, 1.0]))
+            meshes.append(
+                {
+                    "mesh": label,
+                    "hot_spot_size_mm": h * ratio * factor * 1e3,
+                    "nodes": int(len(flex["nodes"])),
+                    "elements": int(len(flex["elements"])),
+                    "max_von_mises": float(res.von_mises[0][flex["surface_nodes"]].max()),
+                    "ball_joint_stiffness": k,
+                    "hot_spots": hot_spot_table(
+                        flex, res.von_mises[0], res.stress[0], spots, radius
+                    ),
+                    "seconds": round(time.time() - t0, 1),
+                }
+            )
+            print(
+                f"{label}: {meshes[-1]['nodes']} nodes, max von Mises "
+                f"{meshes[-1]['max_von_mises'] / 1e6:.1f} MPa, k {k / 1e6:.3f} kN/mm",
+                flush=True,
+            )
+    last, prev = meshes[-1], meshes[-2]
+    change = [
+        abs(a["peak_von_mises"] / b["peak_von_mises"] - 1.0)
+        for a, b in zip(last["hot_spots"], prev["hot_spots"])
+    ]
+    result = {
+        "description": "peak von Mises stress at the arm's hot spots under the 3 g jounce case "
+        "(stages/static/jounce.py), both bushing eyes clamped, on three meshes "
+        "that differ only in the hot spots' element size; written by "
+        "python -m meshes.convergence",
+        "load_case": {
+            "ball_joint_N": case.ball_joint.tolist(),
+            "bumpstop_pad_N": case.bumpstop_pad.tolist(),
+            "fixed": fixed,
+        },
+        "spot_radius_mm": radius * 1e3,
+        "global_size_mm": h * 1e3,
+        "meshes": meshes,
+        "change_last_two": change,
+        "max_change_last_two": max(change),
+    }
+    # the table the report shows (columns, rows, caption)
+    result["columns"] = ["mesh", "hot-spot size (mm)", "nodes", "ball joint (kN/mm)"] + [
+        f"spot {k + 1} peak (MPa) / residual (%)" for k in range(len(spots))
+    ]
+    result["rows"] = [
+        [
+            m["mesh"],
+            round(m["hot_spot_size_mm"], 2),
+            m["nodes"],
+            round(m["ball_joint_stiffness"] / 1e6, 3),
+        ]
+        + [
+            f"{s['peak_von_mises'] / 1e6:.0f} / {100 * s['traction_residual_top']:.1f}"
+            for s in m["hot_spots"]
+        ]
+        for m in meshes
+    ]
+    result["caption"] = (
+        "von Mises peak within {:.0f} mm of each hot spot under the 3 g jounce "
+        "case, and the largest traction residual |sigma n| / max |sigma_i| at "
+        "its {} highest nodes; change of the peaks between the last two meshes "
+        "at most {:.1f} %. Spots (mm): ".format(radius * 1e3, TOP_NODES, 100 * max(change))
+        + "; ".join(
+            f"{k + 1} {np.round(c * 1e3).astype(int).tolist()}" for k, c in enumerate(spots)
+        )
+    )
+    out.write_text(json.dumps(result, indent=1) + "\n")
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m meshes.convergence", description=__doc__.splitlines()[0]
+    )
+    p.add_argument(
+        "--out", type=Path, default=OUT, help="JSON to write (default meshes/convergence.json)"
+    )
+    args = p.parse_args(argv)
+    r = study(args.out)
+    print(
+        f"largest change of a hot spot's peak between the last two meshes: "
+        f"{100 * r['max_change_last_two']:.1f} %"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
