@@ -101,7 +101,9 @@ def write_format(path: Path, nodes, elements, kind, root):
             lines.append("+       " + "".join(f"{f:<8}" for f in row) + ("+" if rest else ""))
         # the spider's independent grid: a GRID of its own at the face's centre
         lines.append(f"GRID,{len(nodes) + 1},,0.,0.1,0.05")
-        text = path.read_text().replace("ENDDATA", "\n".join(lines) + "\nENDDATA")
+        # meshio names its 10-node tetrahedron "CTETRA_", which no Nastran reads: CTETRA it is
+        text = path.read_text().replace("CTETRA_ ", "CTETRA  ")
+        text = text.replace("ENDDATA", "\n".join(lines) + "\nENDDATA")
         path.write_text(text)
     elif suffix == ".vtu":
         meshio.write(path, meshio.Mesh(nodes, [(cell, elements)]))

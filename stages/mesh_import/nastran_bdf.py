@@ -159,7 +159,15 @@ def read(path: Path) -> VolumeMesh:
             path, "elements", "CTETRA elements only (4 or 10 grids)", _counts(other + extra)
         )
     if not elements:
-        raise InputError(path, "CTETRA", "CTETRA elements (a tetrahedral volume mesh)", "none")
+        other_cards = ", ".join(
+            f"{k} {n}" for k, n in sorted(model.card_count.items()) if k not in IGNORED_QUIETLY
+        )
+        raise InputError(
+            path,
+            "CTETRA",
+            "CTETRA elements (a tetrahedral volume mesh)",
+            "none" + (f" (other cards: {other_cards})" if other_cards else ""),
+        )
     sizes = {len(e.nodes) for e in elements}
     if len(sizes) > 1:
         raise InputError(
