@@ -340,6 +340,58 @@ def test_constant_amplitude_equals_neuber_masing_swt_by_hand(tmp_path):
     assert res["hystereses_per_pass"] == n
 
 
+def test_damage_p_raj_of_a_signal_against_pylife(tmp_path):
+    """``durability damage --parameter p-raj --notch-rule seeger-beste``: the life in passes
+    (1 / (damage D_M)) is pyLife's P_RAJ life in repetitions of the sequence, without the
+    statistics (P_A 50 %, P_L 50 %), n_P = 1 and the material's surface factor as K_R,P."""
+    from pylife.strength.fkm_nonlinear.assessment_nonlinear_standard import (
+        perform_fkm_nonlinear_assessment,
+    )
+
+    loads = 3.0 * np.array(LOADS_271, float)  # MPa
+    res = _run_damage(
+        tmp_path, list(loads * MPA), "--parameter", "p-raj", "--notch-rule", "seeger-beste",
+        "--k-p", "3.5",
+    )  # fmt: skip
+    d = _steel()
+    ap = pd.Series(
+        {
+            "MatGroupFKM": "Steel", "FinishingFKM": "none", "R_m": 1000.0, "K_RP":
+            d.surface_factor, "P_A": 0.5, "P_L": 50, "c": 1.0, "A_sigma": 500.0, "A_ref": 500.0,
+            "G": 0.0, "K_p": 3.5, "x_Einsatz": 1, "r": 1,
+        }
+    )  # fmt: skip
+    ref = perform_fkm_nonlinear_assessment(
+        ap, pd.Series(loads), calculate_P_RAM=False, calculate_P_RAJ=True
+    )
+    life = 1.0 / (res["damage"] * res["allowable_damage_sum"])
+    assert life == pytest.approx(float(ref["P_RAJ_lifetime_n_times_load_sequence"]), rel=0.01)
+
+
+def test_mission_p_raj_equals_the_signal_route_for_one_event():
+    """The mission route's P_RAJ (rounds of passes, per channel) of a one-event mission is its
+    passes times the signal route's damage per pass (the same two guideline runs)."""
+    from stages.fatigue.strain_life import mission_damage, signal_damage, strain_life_model
+
+    fat = _fatigue_steel()
+    model = strain_life_model(_steel(), fat, "p-raj", "seeger-beste", 3.5)
+    base = 3.0 * MPA * np.array(LOADS_271, float)
+    chans = [base, 0.8 * base, 1.2 * base]
+    tp = (np.concatenate(chans), np.array([0, 8, 16, 24]))
+    total, per_pass, _ = mission_damage({"a": tp}, {"a": 50.0}, ["a"], model, np.ones(3))
+    for c, x in enumerate(chans):
+        d, _, _ = signal_damage(x, model)
+        assert total[c] == pytest.approx(50.0 * d, rel=1e-9)
+        assert per_pass["a"][c] == pytest.approx(d, rel=1e-9)
+    assert total[2] > total[0] > total[1] > 0.0
+
+
+def _fatigue_steel():
+    from models.materials import load_fatigue
+
+    return load_fatigue(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+
+
 def test_two_blocks_equal_neuber_masing_swt_by_hand(tmp_path):
     d = _steel()
     S1, n1, S2, n2 = 700 * MPA, 20, 250 * MPA, 300

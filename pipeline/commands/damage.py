@@ -66,21 +66,36 @@ def add_strain_life_arguments(p: argparse.ArgumentParser) -> None:
         "--parameter",
         choices=DAMAGE_PARAMETERS,
         default="swt",
-        help="strain-life damage parameter: swt (default), p-ram (FKM non-linear), morrow",
+        help="strain-life damage parameter: swt (default), p-ram (FKM non-linear), morrow, "
+        "p-raj (FKM non-linear crack-opening parameter; the guideline pairs it with "
+        "--notch-rule seeger-beste and --k-p)",
     )
     p.add_argument(
         "--notch-rule",
         choices=NOTCH_RULES,
         default="neuber",
-        help="notch rule from elastic to elastic-plastic notch stress: neuber (default) or glinka",
+        help="notch rule from elastic to elastic-plastic notch stress: neuber (default), glinka "
+        "or seeger-beste (needs --k-p > 1)",
     )
     p.add_argument(
         "--k-p",
         type=float,
         default=0.0,
-        help="plastic notch factor K_p > 1 of the extended Neuber rule (default 0: "
-        "the classic rule)",
+        help="plastic notch factor K_p > 1 of the extended Neuber and the Seeger-Beste rules "
+        "(default 0: the classic Neuber rule)",
     )
+
+
+def check_strain_life_arguments(args: argparse.Namespace) -> None:
+    """--k-p: 0 or > 1, and > 1 for the Seeger-Beste rule (an InputError otherwise)."""
+    if args.k_p != 0.0 and not args.k_p > 1.0:
+        raise InputError(
+            None, "--k-p", "a plastic notch factor > 1 (or 0: classic Neuber)", args.k_p
+        )
+    if args.notch_rule == "seeger-beste" and not args.k_p > 1.0:
+        raise InputError(
+            None, "--k-p", "a plastic notch factor > 1 for --notch-rule seeger-beste", args.k_p
+        )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -143,10 +158,7 @@ def run(args: argparse.Namespace) -> int:
         }
         what = f"{count.sum():g} cycles"
     else:
-        if args.k_p != 0.0 and not args.k_p > 1.0:
-            raise InputError(
-                None, "--k-p", "a plastic notch factor > 1 (or 0: classic Neuber)", args.k_p
-            )
+        check_strain_life_arguments(args)
         sig = read_signal(args.signal)
         model = strain_life_model(
             load_strain_life(materials, args.material),

@@ -20,7 +20,11 @@ from models.params import PACKAGE_DATA, Params, file_sha256
 from models.progress import say
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_json, write_npz
 from pipeline.checks import bounded_int
-from pipeline.commands.damage import add_material_arguments, add_strain_life_arguments
+from pipeline.commands.damage import (
+    add_material_arguments,
+    add_strain_life_arguments,
+    check_strain_life_arguments,
+)
 from pipeline.runner import PROJECT_ROOT
 from stages.fatigue import EventCycles, load_material, load_mission
 from stages.fatigue.assessment import both_routes
@@ -296,6 +300,7 @@ def run(args: argparse.Namespace) -> int:
         )
     model = None
     if stress:
+        check_strain_life_arguments(args)
         model = strain_life_model(
             load_strain_life(materials, args.material),
             load_fatigue(materials, args.material),

@@ -207,24 +207,31 @@ def load_factor(loads: np.ndarray, P_A: float, P_L: float, s_L: float | None) ->
     return (l_max + alpha) / l_max
 
 
-def raj_life(rec: np.ndarray, curve: CurveRAJ) -> tuple[np.ndarray, np.ndarray, float, float, bool]:
+def raj_life(
+    rec: np.ndarray, curve: CurveRAJ, weights: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, float, float, bool]:
     """P_RAJ damage of the hystereses of two HCM runs (``rec``: hcm records in MPa, column 5
     the run 0 / 1) and the life, guideline 2.9.8-2.9.9. Returns (P_RAJ per hysteresis, damage
     per hysteresis, life in repetitions of the sequence, in hystereses, whether the second run's
     largest P_RAJ <= P_RAJ,D,0 (infinite life)). Where the running damage sum reaches 1 within
     the two runs, the life is the hystereses up to there (0 repetitions); otherwise x = 2 +
     (x - 2) of :func:`stages.fatigue.p_raj.repetitions_after_two_runs` repetitions of the
-    second run's H_0 hystereses (eq. 2.9-141)."""
+    second run's H_0 hystereses (eq. 2.9-141). ``weights`` (one per record): how many times
+    each second-run hysteresis stands in one repetition (a compressed sequence of passes);
+    then the running-sum check is skipped (the life is at least the two runs)."""
     c = curve
     P, dh, p_d = p_raj.sequence_damage(
         rec, c.E, c.K_prime, c.n_prime, c.M, c.S_F, c.P_RAJ_Z, c.P_RAJ_D_0, c.d, c.a_0,
         c.a_end, c.dJ_th,
     )  # fmt: skip
     run2 = rec[:, 5] == 1
-    n2 = int(run2.sum())
-    infinite = bool(P[run2].max() <= c.P_RAJ_D_0) if n2 else True
+    w = np.ones(rec.shape[0]) if weights is None else np.asarray(weights, dtype=float)
+    n2 = float(w[run2].sum())
+    infinite = bool(P[run2].max() <= c.P_RAJ_D_0) if run2.any() else True
+    if infinite:
+        return P, dh, math.inf, math.inf, True
     reached = int(np.searchsorted(np.cumsum(dh), 1.0))
-    if reached < rec.shape[0]:
+    if weights is None and reached < rec.shape[0]:
         return P, dh, 0.0, float(reached), infinite
     s_big = float(np.abs(rec[:, :2]).max())  # eq. (2.9-125): the largest stress range
     ds = 2.0 * s_big
@@ -242,6 +249,7 @@ def raj_life(rec: np.ndarray, curve: CurveRAJ) -> tuple[np.ndarray, np.ndarray, 
         dJ_th=c.dJ_th,
         p_klass_max=p_max,
         n_classes=c.n_classes,
+        weights=w[run2],
     )
     x = 2.0 + rest
     return P, dh, x, x * n2, infinite

@@ -192,10 +192,12 @@ def repetitions_after_two_runs(
     dJ_th: float,
     p_klass_max: float,
     n_classes: int,
+    weights: np.ndarray | None = None,
 ) -> float:
     """x - 2 of eq. (2.9-138): repetitions of the sequence after the two HCM runs until the
-    crack reaches a_end, from the second run's P_RAJ values ``p_run2`` and the fatigue limit
-    ``p_d_last`` after it (inf when no class ever damages)."""
+    crack reaches a_end, from the second run's P_RAJ values ``p_run2`` (each counted
+    ``weights`` times, default once) and the fatigue limit ``p_d_last`` after it (inf when no
+    class ever damages)."""
     m = -1.0 / d
     l_star = dJ_th / P_D0 - a_0  # eq. (2.9-124)
     p_d_e = P_D0 * (a_0 + l_star) / (a_end + l_star)  # eq. (2.9-123)
@@ -203,20 +205,22 @@ def repetitions_after_two_runs(
     mid = 0.5 * (edges[:-1] + edges[1:])  # eq. (2.9-131)
     asc = edges[::-1]
     # class i holds edges[i + 1] < P <= edges[i]; P <= P_RAJ,D,e is in no class
-    cls = n_classes - np.searchsorted(asc, p_run2[p_run2 > p_d_e])
-    h = np.bincount(cls[(cls >= 0) & (cls < n_classes)], minlength=n_classes).astype(float)
+    w = np.ones(p_run2.size) if weights is None else np.asarray(weights, dtype=float)
+    above = p_run2 > p_d_e
+    cls = n_classes - np.searchsorted(asc, p_run2[above])
+    inside = (cls >= 0) & (cls < n_classes)
+    h = np.bincount(cls[inside], weights=w[above][inside], minlength=n_classes)
     q = int(n_classes - np.searchsorted(asc, p_d_last))
 
-    def f(j):  # damage at which P_RAJ,D reaches the class centre, eq. (2.9-139)
-        a_j = P_D0 / mid[j] * (a_0 + l_star * (1.0 - mid[j] / P_D0))
-        return (a_0 ** (1 - m) - a_j ** (1 - m)) / (a_0 ** (1 - m) - a_end ** (1 - m))
-
-    # eq. (2.9-140): damage rate of the classes above the current fatigue limit
-    rate = np.where(mid > p_d_last, h / (mid / P_Z) ** (1.0 / d), 0.0)
-    cum = np.cumsum(rate)
-    x = 0.0
-    for j in range(max(q, 0), n_classes - 1):
-        if cum[j] <= 0.0:
-            return math.inf
-        x += (f(j + 1) - f(j)) / cum[j]
-    return x
+    # damage at which P_RAJ,D reaches each class centre, eq. (2.9-139)
+    a_j = P_D0 / mid * (a_0 + l_star * (1.0 - mid / P_D0))
+    f = (a_0 ** (1 - m) - a_j ** (1 - m)) / (a_0 ** (1 - m) - a_end ** (1 - m))
+    # eq. (2.9-140): damage per repetition of the classes at and above class j (those above the
+    # fatigue limit while it falls through class j)
+    cum = np.cumsum(h / (mid / P_Z) ** (1.0 / d))
+    j = np.arange(max(q, 0), n_classes - 1)
+    if j.size == 0:
+        return 0.0
+    if np.any(cum[j] <= 0.0):
+        return math.inf
+    return float(np.sum((f[j + 1] - f[j]) / cum[j]))

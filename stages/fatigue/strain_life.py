@@ -26,15 +26,16 @@ stress-life route.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from models.materials import FatigueData, StrainLifeData
-from stages.fatigue.damage_parameter import N_MATERIAL, P_RAM, parameter_code
-from stages.fatigue.fkm_nonlinear import component_curve
+from stages.fatigue.damage_parameter import N_MATERIAL, P_RAJ, P_RAM, parameter_code
+from stages.fatigue.fkm_nonlinear import CurveRAJ, component_curve, component_curve_raj, raj_life
 from stages.fatigue.hcm import plan_damage, run_sequence
 from stages.fatigue.notch import rule_code
+from stages.fatigue.p_raj import crack_constants
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ class StrainLifeModel:
     allowable_damage_sum: float
     ultimate: float  # R_m, Pa (support factor)
     source: str  # where the cyclic data come from
+    raj: CurveRAJ | None = None  # p-raj: the guideline's curve at n_P = K_R,P = 1 (MPa)
 
     @property
     def code(self) -> int:
@@ -63,15 +65,27 @@ def strain_life_model(
     k_p: float = 0.0,
 ) -> StrainLifeModel:
     """The route's model. SWT and Morrow use the material's cyclic and strain-life data;
-    P_RAM uses the FKM non-linear guideline's cyclic curve and mean (P_A = 0.5) P_RAM Woehler
+    P_RAJ the guideline's cyclic curve and mean P_RAJ Woehler curve from R_m (its P_RAJ,D
+    falling with the damage, :mod:`stages.fatigue.p_raj`; the guideline pairs it with the
+    Seeger-Beste rule, ``notch_rule="seeger-beste"`` with K_p); P_RAM uses the FKM non-linear guideline's cyclic curve and mean (P_A = 0.5) P_RAM Woehler
     curve estimated from R_m (the guideline's assessment is calibrated with its own estimates),
     with the material's surface factor as K_R,P."""
     code = parameter_code(parameter)
-    if parameter == "p-raj":
-        raise ValueError("p-raj is assessed by stages.fatigue.fkm_nonlinear only (yet)")
     rule = rule_code(notch_rule)
+    if notch_rule == "seeger-beste" and not k_p > 1.0:
+        raise ValueError("the Seeger-Beste notch rule needs a plastic notch factor K_p > 1")
     mp = np.zeros(N_MATERIAL)
-    if code == P_RAM:
+    raj = None
+    if code == P_RAJ:
+        raj = component_curve_raj(fatigue.ultimate / 1e6)
+        mp[0], mp[1], mp[2] = raj.E * 1e6, raj.K_prime * 1e6, raj.n_prime
+        mp[12], mp[13] = rule, k_p
+        source = (
+            f"FKM non-linear guideline 2019 estimates from R_m = {fatigue.ultimate / 1e6:.0f}"
+            f" MPa: K' = {raj.K_prime:.0f} MPa, n' = {raj.n_prime}, P_RAJ,Z = "
+            f"{raj.P_RAJ_Z:.0f} MPa, P_RAJ,D = {raj.P_RAJ_D_0:.4f} MPa"
+        )
+    elif code == P_RAM:
         c = component_curve(fatigue.ultimate / 1e6)
         mp[:] = c.vector(rule, k_p, scale=1e6)
         source = (
@@ -106,6 +120,7 @@ def strain_life_model(
         allowable_damage_sum=data.allowable_damage_sum,
         ultimate=fatigue.ultimate,
         source=source,
+        raj=raj,
     )
 
 
@@ -172,7 +187,10 @@ def mission_damage(
     divisor = np.asarray(support, dtype=float) * model.surface_factor
     if divisor.shape != (n_ch,):
         raise ValueError("one support factor per channel")
-    per_seg = plan_damage(tp_all, offsets, plan.seg_event, model.code, model.mp, divisor)
+    if model.code == P_RAJ:
+        per_seg = _plan_damage_raj(tp_all, offsets, plan, model, divisor)
+    else:
+        per_seg = plan_damage(tp_all, offsets, plan.seg_event, model.code, model.mp, divisor)
     scaled = per_seg * plan.weight[None, :] / model.allowable_damage_sum
     per_pass = {}
     for e in order:
@@ -182,6 +200,69 @@ def mission_damage(
         cols = [k for k, name in enumerate(plan.event_of_segment) if name == e]
         per_pass[e] = scaled[:, cols].sum(axis=1) / passes[e]
     return scaled.sum(axis=1), per_pass, plan
+
+
+def _scaled_curve(curve: CurveRAJ, factor: float) -> CurveRAJ:
+    """The component P_RAJ curve with the support and surface factors (n_P K_R,P = ``factor``):
+    P_RAJ,Z and P_RAJ,D scale by factor^2 (f_RAJ, FKM non-linear 2019, eq. 2.8-22), and a_0
+    follows P_RAJ,Z (eq. 2.9-120)."""
+    z, d0 = curve.P_RAJ_Z * factor**2, curve.P_RAJ_D_0 * factor**2
+    a_0, _ = crack_constants(curve.E, z, curve.d, curve.a_end)
+    return replace(curve, P_RAJ_Z=z, P_RAJ_D_0=d0, a_0=a_0)
+
+
+def _raj_damage(rec: np.ndarray, run: np.ndarray, weights, curve: CurveRAJ) -> tuple:
+    """(damage per repetition of the second run's sequence, per-record share of it) of hcm
+    records in Pa: the guideline's life x in repetitions (:func:`raj_life`), damage 1 / x,
+    split over the second run's records by their 1 / N at the final fatigue limit."""
+    r = rec.copy()
+    r[:, [0, 1, 6, 7]] /= 1e6
+    r[:, 5] = run
+    P, dh, x, cycles, infinite = raj_life(r, curve, weights)
+    share = np.zeros(rec.shape[0])
+    if infinite or not math.isfinite(x):
+        return 0.0, share
+    if x == 0.0:  # the damage sum reached 1 within the two runs: x in passes of the second
+        x = max(cycles, 1.0) / max(float(np.sum(run == 1)), 1.0)
+    with np.errstate(divide="ignore"):
+        rate = np.where(P > 0.0, (P / curve.P_RAJ_Z) ** (-1.0 / curve.d), 0.0)
+    rate = np.where(run == 1, rate * (1.0 if weights is None else weights), 0.0)
+    total = rate.sum()
+    if total > 0.0:
+        share = rate / total
+    return 1.0 / x, share
+
+
+def _plan_damage_raj(tp_all, offsets, plan: MissionPlan, model: StrainLifeModel, divisor):
+    """P_RAJ damage per (channel, segment) of the plan: every channel's hystereses over the
+    plan (its confirming last pass excluded), round 1 the guideline's first run and round 2,
+    each record weighted by the passes its segment stands for in one round, the repeated
+    run; the mission damage R / x (x the life in rounds) is returned spread over the
+    segments as weight x share / weight, so that ``mission_damage`` sums it back."""
+    n_ch = offsets.shape[1] - 1
+    n_seg = plan.seg_event.size
+    out = np.zeros((n_ch, n_seg))
+    w_seg = plan.weight / plan.rounds
+    for c in range(n_ch):
+        parts, segs = [np.zeros(1)], [np.zeros(1, np.int64)]
+        for k, e in enumerate(plan.seg_event):
+            x = tp_all[offsets[e, c] : offsets[e, c + 1]]
+            parts.append(x)
+            segs.append(np.full(x.size, k, np.int64))
+        samples, segment = np.concatenate(parts), np.concatenate(segs)
+        _, rec = run_sequence(samples, segment, n_seg, False, P_RAJ, model.mp, 1.0, True)
+        seg = rec[:, 5].astype(np.int64)
+        keep = seg < n_seg - 1
+        rec, seg = rec[keep], seg[keep]
+        if rec.shape[0] == 0:
+            continue
+        run = (plan.weight[seg] > 0).astype(float)
+        d_round, share = _raj_damage(rec, run, w_seg[seg], _scaled_curve(model.raj, divisor[c]))
+        d_mission = plan.rounds * d_round
+        for k in range(n_seg):
+            if plan.weight[k] > 0:
+                out[c, k] = d_mission * share[seg == k].sum() / plan.weight[k]
+    return out
 
 
 def signal_damage(
@@ -201,4 +282,13 @@ def signal_damage(
         samples, seg, 3, False, model.code, model.mp, support * model.surface_factor, True
     )
     dm = model.allowable_damage_sum
+    if model.code == P_RAJ:
+        # the guideline's two runs (passes 1 and 2); damage of a pass 1 / x, x its life in passes
+        two = rec[rec[:, 5] < 2]
+        curve = _scaled_curve(model.raj, support * model.surface_factor)
+        d_pass, _ = _raj_damage(two, two[:, 5].copy(), None, curve)
+        r = two.copy()
+        r[:, [0, 1, 6, 7]] /= 1e6
+        _, dh, _, _, _ = raj_life(r, curve)
+        return float(d_pass / dm), float(dh[two[:, 5] == 0].sum() / dm), rec[rec[:, 5] == 1]
     return float(d[1] / dm), float(d[0] / dm), rec[rec[:, 5] == 1]
