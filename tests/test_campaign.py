@@ -187,7 +187,11 @@ def test_worker_killed_mid_task_is_retried(tmp_path, cluster):
     rows = read_results(build / "campaigns" / "killed" / "results.csv")
     assert len(rows) == 4
     meta = json.loads((build / "campaigns" / "killed" / "campaign.json").read_text())
-    assert meta["steps_total"] == 12 and meta["steps_ran"] == 12
+    assert meta["steps_total"] == 12
+    # every step done (the killed one may have written its step.json just before the kill,
+    # then its retry finds it done and does not count as run)
+    assert len(list((build / "store").glob("*/step.json"))) == 12
+    assert meta["steps_ran"] >= 11
 
 
 def test_resume_after_sigkill_runs_only_missing_steps(tmp_path):
