@@ -49,6 +49,19 @@ def test_extended_neuber_against_pylife():
     np.testing.assert_allclose(ours, ref, rtol=1e-6)  # pyLife's Newton stops at 1e-4
 
 
+def test_seeger_beste_against_pylife():
+    from pylife.materiallaws.notch_approximation_law_seegerbeste import SeegerBeste
+
+    from stages.fatigue.notch import branch
+
+    loads = np.array([150.0, 175.0, 200.0, 400.0, 800.0])
+    sb = SeegerBeste(206e3, 1184, 0.187, 3.5)
+    ours = local_stress(loads * MPA, 206e9, 1184 * MPA, 0.187, "seeger-beste", 3.5) / MPA
+    np.testing.assert_allclose(ours, sb.stress(loads), rtol=1e-8)
+    ours2 = [branch(2 * x * MPA, 206e9, 1184 * MPA, 0.187, 2, 3.5)[0] / MPA for x in loads]
+    np.testing.assert_allclose(ours2, sb.stress_secondary_branch(2 * loads), rtol=1e-8)
+
+
 @pytest.mark.parametrize("rule", ["neuber", "glinka"])
 def test_notch_rules_solve_their_equations(rule):
     E, K, n = 206e9, 1184 * MPA, 0.187
