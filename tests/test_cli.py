@@ -89,7 +89,7 @@ def test_good_run_writes_the_contract_channels(capsys, tmp_path):
     assert code == 0, err
     keys = ["time"] + [f"{c}.{k}" for c in ("fl", "fr", "rl", "rr")
                        for k in ("road_z", "wheel_z", "body_z", "spring_force", "damper_force",
-                                 "tyre_force")]
+                                 "tyre_force", "tyre_force_x", "suspension_travel")]
     data = read_npz(out, required=tuple(keys))
     assert sorted(data) == sorted(keys)
     assert np.allclose(np.diff(data["time"]), 1e-3) and data["time"][-1] == pytest.approx(0.1)
