@@ -155,6 +155,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         loads=loads, extra_figures=extra, extra_markdown=text,
         yield_strength=_yield_strength(run),
         convergence=_convergence(),
+        arm_checks=None if run.placement else arm_checks(a.arm_jounce, _yield_strength(run)),
         inputs=[(role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
                 for role, p in inputs],
         provenance=_provenance(artifacts), options=run.options,

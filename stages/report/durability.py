@@ -85,6 +85,7 @@ class ReportData:
     provenance: list[tuple[str, dict]] = field(default_factory=list)     # (artifact, prov JSON)
     options: dict = field(default_factory=dict)                          # the run's options
     convergence: dict | None = None       # hot-spot convergence study (columns, rows, caption)
+    arm_checks: dict | None = None        # summary.json arm_checks (Pa, Pa, N/m)
     ratio_range: RatioRange | None = None  # the headline ratio over the sensitivity campaign
 
 
@@ -308,6 +309,20 @@ def _static_table(data: ReportData) -> Table | None:
                          "no plastic support): it fails where the safety is below 1")
 
 
+def _arm_checks_section(c: dict) -> Section:
+    """The arm's strength under the 3 g jounce and its ball joint's stiffness (durability static)."""
+    vm, re, k = c["jounce_3g_max_von_mises"], c["yield"], c["ball_joint_stiffness"]
+    rows = [["largest von Mises, 3 g jounce (MPa)", f"{vm / 1e6:.0f}",
+             f"below the yield strength {re / 1e6:.0f} MPa", "yes" if vm < re else "NO"],
+            ["ball joint vertical stiffness, both eyes clamped (kN/mm)", f"{k / 1e6:.2f}",
+             "at least 3 kN/mm", "yes" if k >= 3e6 else "NO"]]
+    return Section("arm-checks", "The arm's static checks", paragraphs=[
+        "durability static --jounce 3 on the flex body's full FE model: the tyre at three times "
+        "its static load, the torsion bar at its static torque and the bump stop's pad taking the "
+        "rest, both bushing eyes clamped (largest von Mises off the interfaces' rigid patches)."],
+        tables=[Table(["check", "value", "requirement", "met"], rows)])
+
+
 def _convergence_section(data: ReportData) -> Section:
     c = data.convergence
     if not c:
@@ -388,6 +403,8 @@ def write_report(data: ReportData, out_dir: Path) -> str:
         figures=[Figure(damage_png, "Largest damage per pass of each event over the arm's "
                                     "surface nodes, QVM and FVM (log scale).")] + maps))
 
+    if data.arm_checks:
+        sections.append(_arm_checks_section(data.arm_checks))
     sections.append(_convergence_section(data))
 
     # -- rainflow matrix of the critical node ------------------------------------------------
