@@ -135,7 +135,6 @@ def write_rigid_parts(out_dir: Path, vehicle: Params, geo: Params, steel_density
                       ) -> dict[str, dict]:
     """Write ``<part>.stl`` for hub, upper_arm, tie_rod; return each one's density and notes."""
     import gmsh
-    import trimesh
 
     hps = {k: vehicle.section(f"hardpoints.{k}") for k in ("upper_arm", "lower_arm", "hub", "tie_rod")}
     out: dict[str, dict] = {}

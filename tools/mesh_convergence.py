@@ -1,4 +1,7 @@
-"""Mesh convergence of the shipped arm's hot spots: ``python -m meshes.convergence``.
+"""Mesh convergence of the shipped arm's hot spots: ``python tools/mesh_convergence.py``.
+
+(A tool above the floors: it drives the mesh generator, the mesh stage's import, the reduce
+stage's assembly and the static stage, which the layers keep apart inside the package.)
 
 Three meshes of the same geometry (``meshes/lower_arm.toml``) that differ only in the element
 size on the hot spots' fillets (``refinement.size_ratio`` of the global size, times 2, 1 and
@@ -15,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -22,13 +26,15 @@ from pathlib import Path
 
 import numpy as np
 
-from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm
-from models import schemas
-from models.params import Params
-from models.stress_tensor import traction_residual
-from models.tet10 import vertex_normals
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the project root
 
-HERE = Path(__file__).resolve().parent
+from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm  # noqa: E402
+from models import schemas  # noqa: E402
+from models.params import Params  # noqa: E402
+from models.stress_tensor import traction_residual  # noqa: E402
+from models.tet10 import vertex_normals  # noqa: E402
+
+HERE = Path(__file__).resolve().parent.parent / "meshes"
 OUT = HERE / "convergence.json"
 LEVELS = (("coarse", 2.0), ("shipped", 1.0), ("fine", 0.7))  # x refinement.size_ratio
 TOP_NODES = 5  # surface nodes per hot spot at which the traction residual is reported
@@ -165,7 +171,7 @@ def study(out: Path = OUT) -> dict:
         "description": "peak von Mises stress at the arm's hot spots under the 3 g jounce case "
         "(stages/static/jounce.py), both bushing eyes clamped, on three meshes "
         "that differ only in the hot spots' element size; written by "
-        "python -m meshes.convergence",
+        "python tools/mesh_convergence.py",
         "load_case": {
             "ball_joint_N": case.ball_joint.tolist(),
             "bumpstop_pad_N": case.bumpstop_pad.tolist(),
@@ -209,7 +215,7 @@ def study(out: Path = OUT) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
-        prog="python -m meshes.convergence", description=__doc__.splitlines()[0]
+        prog="python tools/mesh_convergence.py", description=__doc__.splitlines()[0]
     )
     p.add_argument(
         "--out", type=Path, default=OUT, help="JSON to write (default meshes/convergence.json)"
