@@ -28,13 +28,15 @@ def event_file(tmp_path: Path, profile: str, tyre: str = "disc", speed: float = 
 def test_kerb_step_height_and_position():
     ev = Event.load("kerb")
     x, z = ev.profile.x, ev.profile.z
-    assert np.all(z[x < 0.5 - 1e-9] == 0.0)
-    assert np.all(z[x >= 0.5 - 1e-9] == pytest.approx(0.012, abs=1e-15))
+    step = x[np.argmax(z > 0)]                        # the step: 0.5 s into the run at 40 km/h
+    assert step / ev.speed == pytest.approx(0.5, abs=(x[1] - x[0]) / ev.speed)
+    assert np.all(z[x < step - 1e-9] == 0.0)
+    assert np.all(z[x >= step - 1e-9] == pytest.approx(0.012, abs=1e-15))
     assert Event.load("kerb-3mm").profile.z.max() == pytest.approx(0.003, abs=1e-15)
     # The point follower gives the step itself; the disc gives the same final height.
     env = tyre_envelope(x, z, R)
     assert env[-1] == pytest.approx(0.012, abs=1e-15)
-    assert env[x <= 0.5 - math.sqrt(2 * R * 0.012 - 0.012**2) - 1e-9].max() == 0.0
+    assert env[x <= step - math.sqrt(2 * R * 0.012 - 0.012**2) - 1e-9].max() == 0.0
 
 
 def test_pothole_depth_and_length():
@@ -42,9 +44,10 @@ def test_pothole_depth_and_length():
     x, z = ev.profile.x, ev.profile.z
     level = x[z == 0]
     assert z.min() == pytest.approx(-0.050, abs=1e-15)
-    # The two corners of level road (the pothole's edges) are 600 mm apart, the first at 0.5 m.
+    # The two corners of level road (the pothole's edges) are 600 mm apart, the first 0.5 s in
+    # (5 m at 10 m/s).
     edges = level[np.flatnonzero(np.diff(level) > 1.5e-3)[0] + np.array([0, 1])]
-    assert edges[0] == pytest.approx(0.5, abs=1e-12)
+    assert edges[0] == pytest.approx(0.5 * ev.speed, abs=1e-12)
     assert edges[1] - edges[0] == pytest.approx(0.600, abs=1e-12)
     # The disc reaches the bottom only between the two circular arcs, each sqrt(2 R d - d^2) long.
     path = ev.path(R).z
@@ -52,7 +55,7 @@ def test_pothole_depth_and_length():
     bottom = x[np.isclose(path, -d, atol=1e-12)]
     assert bottom[-1] - bottom[0] == pytest.approx(0.600 - 2 * arc, abs=2e-3)
     assert path.min() == pytest.approx(-d, abs=1e-12)
-    assert np.all(path[(x < 0.5) | (x > 1.1)] == 0.0)
+    assert np.all(path[(x < edges[0]) | (x > edges[1])] == 0.0)
 
 
 def test_disc_path_at_an_edge_is_the_analytic_circle():
