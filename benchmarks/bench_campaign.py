@@ -7,6 +7,7 @@ warmed (the simulate command imported) before the clock starts, so the time is t
 steps; each side runs into a fresh build folder (nothing reused). Aim: speed-up >= 1.7 on two
 cores. The machine may be shared: the load average before and after is printed with the ratio.
 """
+
 from __future__ import annotations
 
 import logging
@@ -54,6 +55,7 @@ keys = ["sim.fvm.pothole.rr.body_z.min"]
 
 def _warm() -> int:
     import pipeline.commands.simulate  # noqa: F401  (Exudyn and the models, once per worker)
+
     return os.getpid()
 
 
@@ -63,9 +65,18 @@ def campaign_seconds(workers: int, folder: Path, study_file: Path) -> tuple[floa
     study = load_study(study_file)
     build = folder / f"build-{workers}"
     graph = prepare(study, build)
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      host="127.0.0.1", dashboard_address=None, memory_limit=0,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            memory_limit=0,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         check_workers(client, graph.store_root)
         client.run(_warm)
         t0 = time.perf_counter()
@@ -84,9 +95,11 @@ def main() -> int:
         t2, m2 = campaign_seconds(2, folder, study_file)
         load1 = os.getloadavg()
     assert m1["steps_ran"] == m2["steps_ran"] == m1["steps_total"]
-    print(f"campaign: 8 cases, {m1['steps_total']} distinct steps: one worker {t1:.1f} s, "
-          f"two workers {t2:.1f} s; speed-up {t1 / t2:.2f}x (aim >= 1.7x); "
-          f"load average before {load0[0]:.1f}, after {load1[0]:.1f} on {os.cpu_count()} cores")
+    print(
+        f"campaign: 8 cases, {m1['steps_total']} distinct steps: one worker {t1:.1f} s, "
+        f"two workers {t2:.1f} s; speed-up {t1 / t2:.2f}x (aim >= 1.7x); "
+        f"load average before {load0[0]:.1f}, after {load1[0]:.1f} on {os.cpu_count()} cores"
+    )
     return 0
 
 

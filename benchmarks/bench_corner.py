@@ -9,6 +9,7 @@ inflates Python time a little, so the share is an upper bound). Exudyn's two-thr
 (``parallel.numberOfThreads = 2``) is left out: on this shared 2-core machine it did not finish
 the 2 s in 10 minutes. Uses the shipped arm's flex artifact (built first if missing or stale).
 """
+
 from __future__ import annotations
 
 import cProfile
@@ -22,26 +23,36 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.chdir(ROOT)
 
+from models.corner import DoubleWishboneCorner  # noqa: E402
+from models.corner_layout import RIGID_PARTS  # noqa: E402
 from models.mpv_vehicle import build  # noqa: E402
 from models.params import Params  # noqa: E402
 from models.progress import set_quiet  # noqa: E402
 from models.road import STATIONS, Event, RoadGate, station_roads  # noqa: E402
 from models.solve import settings  # noqa: E402
 from pipeline.artifacts import read_npz  # noqa: E402
-from models.corner_layout import RIGID_PARTS  # noqa: E402
 from pipeline.plan import Artifacts, default_plan, load_run  # noqa: E402
 from pipeline.runner import execute, steps_for  # noqa: E402
 from stages.simulate.corner import arm_model, profile_road, rigid_parts  # noqa: E402
-from models.corner import DoubleWishboneCorner  # noqa: E402
 
 DURATION, STEP = 2.0, 1e-3
-USER_FUNCTIONS = ("tyre", "bump_fn", "damper_fn", "rebound_fn", "force", "z", "rate",
-                  "tyre_force", "__call__")
+USER_FUNCTIONS = (
+    "tyre",
+    "bump_fn",
+    "damper_fn",
+    "rebound_fn",
+    "force",
+    "z",
+    "rate",
+    "tyre_force",
+    "__call__",
+)
 
 
 def model(vehicle, arm, flex, parts):
-    corner = DoubleWishboneCorner.from_params(vehicle, rigid_parts(vehicle, parts),
-                                              arm_model(vehicle, arm, flex))
+    corner = DoubleWishboneCorner.from_params(
+        vehicle, rigid_parts(vehicle, parts), arm_model(vehicle, arm, flex)
+    )
     gate = RoadGate()
     kerb = Event.load("kerb")
     roads = station_roads(kerb, STATIONS, "fr", 0.325, 2.85, gate)
@@ -67,8 +78,12 @@ def solve(arm, flex, parts, vehicle, profile=False):
     share = None
     if prof:
         st = pstats.Stats(prof)
-        python = sum(v[2] for k, v in st.stats.items() if k[2] in USER_FUNCTIONS
-                     and k[0].endswith(("corner.py", "road.py", "tyre.py", "corner_rates.py")))
+        python = sum(
+            v[2]
+            for k, v in st.stats.items()
+            if k[2] in USER_FUNCTIONS
+            and k[0].endswith(("corner.py", "road.py", "tyre.py", "corner_rates.py"))
+        )
         share = python / wall
     return wall, share
 
@@ -90,15 +105,23 @@ def main() -> int:
     parts = {n: read_npz(p) for n, p in part_paths.items()}
     n_modes = flex["mode_basis"].shape[1]
     flexible, _ = solve("flexible", flex, parts, vehicle)
-    print(f"FVM, flexible arm ({len(flex['nodes'])} nodes, {n_modes} modes), kerb 12 mm, "
-          f"{DURATION:g} s at {STEP * 1e3:g} ms: dynamic solve {flexible:.2f} s "
-          f"= {flexible / DURATION:.2f} x real time (aim < 1)", flush=True)
+    print(
+        f"FVM, flexible arm ({len(flex['nodes'])} nodes, {n_modes} modes), kerb 12 mm, "
+        f"{DURATION:g} s at {STEP * 1e3:g} ms: dynamic solve {flexible:.2f} s "
+        f"= {flexible / DURATION:.2f} x real time (aim < 1)",
+        flush=True,
+    )
     rigid, _ = solve("rigid", flex, parts, vehicle)
-    print(f"  rigid arm, same run: {rigid:.2f} s (the flexible arm costs {flexible / rigid:.1f}x)",
-          flush=True)
+    print(
+        f"  rigid arm, same run: {rigid:.2f} s (the flexible arm costs {flexible / rigid:.1f}x)",
+        flush=True,
+    )
     profiled, share = solve("flexible", flex, parts, vehicle, profile=True)
-    print(f"  Python user functions (cProfile, {profiled:.2f} s profiled): {100 * share:.1f} % "
-          f"of the solve; Exudyn's solver the rest, {100 * (1 - share):.1f} %", flush=True)
+    print(
+        f"  Python user functions (cProfile, {profiled:.2f} s profiled): {100 * share:.1f} % "
+        f"of the solve; Exudyn's solver the rest, {100 * (1 - share):.1f} %",
+        flush=True,
+    )
     return 0
 
 

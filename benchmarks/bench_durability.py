@@ -6,6 +6,7 @@ Runs ``durability run --times`` (the same plan ``make durability`` executes) int
 folder under /tmp, so the project's own build/ is left alone. Prints one table and the ratios
 cold / 180 s (the aim) and warm / cold.
 """
+
 from __future__ import annotations
 
 import json
@@ -25,8 +26,21 @@ AIM_S = 180.0
 def timed_run(build: Path, run_file: Path, label: str) -> dict:
     times = build / f"times-{label}.json"
     t0 = time.perf_counter()
-    subprocess.run([str(DUR), "--quiet", "run", "--run", str(run_file), "--build", str(build),
-                    "--times", str(times)], check=True, cwd=ROOT)
+    subprocess.run(
+        [
+            str(DUR),
+            "--quiet",
+            "run",
+            "--run",
+            str(run_file),
+            "--build",
+            str(build),
+            "--times",
+            str(times),
+        ],
+        check=True,
+        cwd=ROOT,
+    )
     wall = time.perf_counter() - t0
     data = json.loads(times.read_text())
     data["process_seconds"] = wall
@@ -39,8 +53,11 @@ def main() -> int:
         # a private copy of the pavé event, so that editing it touches nothing of the project
         events = tmp / "events"
         shutil.copytree(ROOT / "models" / "events", events)
-        run_text = (ROOT / "models" / "runs" / "default.toml").read_text().replace(
-            'events_dir = "models/events"', f'events_dir = "{events}"')
+        run_text = (
+            (ROOT / "models" / "runs" / "default.toml")
+            .read_text()
+            .replace('events_dir = "models/events"', f'events_dir = "{events}"')
+        )
         run_file = tmp / "run.toml"
         run_file.write_text(run_text)
         build = tmp / "build"
@@ -53,14 +70,20 @@ def main() -> int:
         print(f"cores: {os.cpu_count()}")
         print(f"{'stage':<10} {'cold s':>9} {'warm s':>9} {'pave edited s':>14}")
         for st in stages:
-            row = [sum(s["seconds"] for s in d["steps"] if s["stage"] == st and s["ran"])
-                   for d in (cold, warm, edit)]
+            row = [
+                sum(s["seconds"] for s in d["steps"] if s["stage"] == st and s["ran"])
+                for d in (cold, warm, edit)
+            ]
             print(f"{st:<10} {row[0]:>9.2f} {row[1]:>9.2f} {row[2]:>14.2f}")
-        print(f"{'whole run':<10} {cold['process_seconds']:>9.2f} {warm['process_seconds']:>9.2f}"
-              f" {edit['process_seconds']:>14.2f}   (process wall time, imports included)")
+        print(
+            f"{'whole run':<10} {cold['process_seconds']:>9.2f} {warm['process_seconds']:>9.2f}"
+            f" {edit['process_seconds']:>14.2f}   (process wall time, imports included)"
+        )
         ran_edit = [s["name"] for s in edit["steps"] if s["ran"]]
-        print(f"steps rerun after the pave edit: {len(ran_edit)} of {len(edit['steps'])}: "
-              + ", ".join(ran_edit))
+        print(
+            f"steps rerun after the pave edit: {len(ran_edit)} of {len(edit['steps'])}: "
+            + ", ".join(ran_edit)
+        )
         print(f"ratio cold run / aim {AIM_S:.0f} s: {cold['process_seconds'] / AIM_S:.2f}")
         print(f"ratio warm / cold: {warm['process_seconds'] / cold['process_seconds']:.3f}")
     finally:

@@ -6,20 +6,18 @@ Prints seconds per simulated second and the ratio Exudyn / scipy. Exudyn does mo
 multibody model with a joint, Newton iterations, Python user functions for the road), so the
 ratio says what the multibody formulation costs over the bare linear ODE.
 """
-from __future__ import annotations
 
+from __future__ import annotations
 
 import numpy as np
 import scipy.signal as sig
+from timing import best  # benchmarks/timing.py (scripts run from benchmarks/)
 
 from models.params import PACKAGE_DATA, Params
 from models.road import STATIONS, Event
 from stages.simulate import simulate
-from timing import best  # benchmarks/timing.py (scripts run from benchmarks/)
 
 REPEAT = 3
-
-
 
 
 def fvm_state_space(v: Params) -> sig.StateSpace:
@@ -28,8 +26,14 @@ def fvm_state_space(v: Params) -> sig.StateSpace:
     w = v.quantity("fvm.half_track", "m")
     pos = {"fl": (a, w), "fr": (a, -w), "rl": (-b, w), "rr": (-b, -w)}
     q = lambda c, f, u: v.quantity(f"fvm.{'front' if c[0] == 'f' else 'rear'}.{f}", u)  # noqa: E731
-    M = np.diag([v.quantity("fvm.body_mass", "kg"), v.quantity("fvm.roll_inertia", "kg m^2"),
-                 v.quantity("fvm.pitch_inertia", "kg m^2")] + [q(c, "wheel_mass", "kg") for c in STATIONS])
+    M = np.diag(
+        [
+            v.quantity("fvm.body_mass", "kg"),
+            v.quantity("fvm.roll_inertia", "kg m^2"),
+            v.quantity("fvm.pitch_inertia", "kg m^2"),
+        ]
+        + [q(c, "wheel_mass", "kg") for c in STATIONS]
+    )
     K, D, B = np.zeros((7, 7)), np.zeros((7, 7)), np.zeros((7, 4))
     for i, c in enumerate(STATIONS):
         T = np.zeros(7)
@@ -47,7 +51,7 @@ def fvm_state_space(v: Params) -> sig.StateSpace:
 def main() -> None:
     v = Params.load(PACKAGE_DATA / "saloon.toml")
     kerb = Event.load("kerb")
-    simulate(v, "fvm", kerb)                                   # warm-up (imports, numba cache)
+    simulate(v, "fvm", kerb)  # warm-up (imports, numba cache)
     for model in ("qvm", "fvm"):
         t_exu = best(lambda model=model: simulate(v, model, kerb), REPEAT)
         print(f"{model}: Exudyn {t_exu / kerb.duration * 1e3:.1f} ms per simulated s")
@@ -56,8 +60,10 @@ def main() -> None:
     system = fvm_state_space(v)
     t_ref = best(lambda: sig.lsim(system, u, ch["time"]), REPEAT)
     t_exu = best(lambda: simulate(v, "fvm", kerb), REPEAT)
-    print(f"fvm: Exudyn {t_exu:.3f} s, scipy lsim {t_ref:.3f} s for {kerb.duration:g} s at 1 ms: "
-          f"ratio Exudyn / lsim = {t_exu / t_ref:.1f}")
+    print(
+        f"fvm: Exudyn {t_exu:.3f} s, scipy lsim {t_ref:.3f} s for {kerb.duration:g} s at 1 ms: "
+        f"ratio Exudyn / lsim = {t_exu / t_ref:.1f}"
+    )
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """The one timing helper of the benchmarks: best wall time of repeated calls (least disturbed by
 the other jobs on a shared machine)."""
+
 from __future__ import annotations
 
 import time

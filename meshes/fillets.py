@@ -4,6 +4,7 @@ A re-entrant (concave) corner carries stress that grows without bound as the mes
 so every one the arm has gets a fillet. OpenCASCADE is fussy about what it fillets in one call;
 the helpers here find the edges (sharp, concave) and feed them in groups it accepts.
 """
+
 from __future__ import annotations
 
 import math
@@ -49,10 +50,13 @@ def fillet_floor(gmsh, volume: int, z_floor: float, radius: float, tol: float = 
     """
     occ = gmsh.model.occ
     while True:
-        floor = [c for c in solid_edges(gmsh, volume)
-                 if abs(gmsh.model.getBoundingBox(1, c)[2] - z_floor) < tol
-                 and abs(gmsh.model.getBoundingBox(1, c)[5] - z_floor) < tol
-                 and is_sharp(gmsh, c)]
+        floor = [
+            c
+            for c in solid_edges(gmsh, volume)
+            if abs(gmsh.model.getBoundingBox(1, c)[2] - z_floor) < tol
+            and abs(gmsh.model.getBoundingBox(1, c)[5] - z_floor) < tol
+            and is_sharp(gmsh, c)
+        ]
         if not floor:
             return volume
         volume = occ.fillet([volume], floor[:1], [radius])[0][1]
@@ -118,8 +122,11 @@ def fillet_concave(gmsh, volume: int, radius: float) -> int:
     skipped: list[np.ndarray] = []
     while True:
         occ.synchronize()
-        edges = [c for c in concave_sharp_edges(gmsh, volume)
-                 if not any(np.linalg.norm(midpoint(gmsh, c) - m) < 1e-7 for m in skipped)]
+        edges = [
+            c
+            for c in concave_sharp_edges(gmsh, volume)
+            if not any(np.linalg.norm(midpoint(gmsh, c) - m) < 1e-7 for m in skipped)
+        ]
         if not edges:
             SKIPPED_SEAMS.extend(skipped)
             return volume
@@ -137,7 +144,7 @@ def fillet_concave(gmsh, volume: int, radius: float) -> int:
         volume = new
 
 
-SKIPPED_SEAMS: list[np.ndarray] = []   # short seams left unfilleted (reported by the generator)
+SKIPPED_SEAMS: list[np.ndarray] = []  # short seams left unfilleted (reported by the generator)
 
 
 def flared_land(gmsh, face: int, z0: float, z1: float, radius: float) -> int:

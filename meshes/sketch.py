@@ -2,6 +2,7 @@
 
 Everything lies in a plane z = const of the arm's local axes; coordinates in metres.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,7 +39,9 @@ def hull_of_circles(occ, circles: list[tuple[np.ndarray, float]], z: float) -> i
     return occ.addPlaneSurface([loop])
 
 
-def outer_tangent(c1: np.ndarray, r1: float, c2: np.ndarray, r2: float) -> tuple[np.ndarray, np.ndarray]:
+def outer_tangent(
+    c1: np.ndarray, r1: float, c2: np.ndarray, r2: float
+) -> tuple[np.ndarray, np.ndarray]:
     """A point and the outward unit normal of the outer tangent from circle 1 to circle 2 (CCW)."""
     d = c2 - c1
     length = float(np.linalg.norm(d))
@@ -50,8 +53,10 @@ def outer_tangent(c1: np.ndarray, r1: float, c2: np.ndarray, r2: float) -> tuple
 
 def disk(occ, centre: np.ndarray, z: float, r: float) -> int:
     """A disc bounded by two half circles (a closed one-edge circle defeats OCC's fillets)."""
-    halves = [occ.addCircle(centre[0], centre[1], z, r, angle1=a, angle2=a + math.pi)
-              for a in (0.0, math.pi)]
+    halves = [
+        occ.addCircle(centre[0], centre[1], z, r, angle1=a, angle2=a + math.pi)
+        for a in (0.0, math.pi)
+    ]
     return occ.addPlaneSurface([occ.addCurveLoop(halves)])
 
 

@@ -6,6 +6,7 @@ Interfaces (names as in the arm mesh): ``front_bushing`` (the floating frame), `
 ``ball_joint``, ``damper_mount``, ``bumpstop_pad``. Each connector sits at its interface's weighted
 centre (the flex artifact's ``interface_centre``): docs/meshing-notes.md, "Exudyn flexible-body paths".
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -13,12 +14,23 @@ from typing import Mapping, Protocol
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (LoadCoordinate, LoadForceVector, LoadMassProportional,
-                                  LoadTorqueVector, MarkerNodeRigid,
-                                  MarkerBodyMass, MarkerBodyPosition, MarkerBodyRigid,
-                                  MarkerNodeCoordinate, MarkerNodePosition,
-                                  MarkerSuperElementPosition, MarkerSuperElementRigid,
-                                  NodeRigidBodyRxyz, ObjectRigidBody, SensorNode)
+from exudyn.itemInterface import (
+    LoadCoordinate,
+    LoadForceVector,
+    LoadMassProportional,
+    LoadTorqueVector,
+    MarkerBodyMass,
+    MarkerBodyPosition,
+    MarkerBodyRigid,
+    MarkerNodeCoordinate,
+    MarkerNodePosition,
+    MarkerNodeRigid,
+    MarkerSuperElementPosition,
+    MarkerSuperElementRigid,
+    NodeRigidBodyRxyz,
+    ObjectRigidBody,
+    SensorNode,
+)
 
 from models.corner_layout import ARM_INTERFACES
 from models.rigid_motion import rigid_properties  # noqa: F401  (the corner's rigid arm)
@@ -38,7 +50,7 @@ class ArmHandles:
     modal_sensor: int | None = None
     rear_frame_rotation: np.ndarray | None = None
     extra: dict[str, int] = field(default_factory=dict)
-    front_frame: int | None = None     # rigid marker at the front eye (compliant bushings)
+    front_frame: int | None = None  # rigid marker at the front eye (compliant bushings)
 
 
 class ArmModel(Protocol):
@@ -61,24 +73,39 @@ class RigidArm:
         c = np.asarray(self.centre_of_mass, float)
         node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(c) + [0.0, 0.0, 0.0]))
         J = self.inertia
-        body = mbs.AddObject(ObjectRigidBody(mass=self.mass, nodeNumber=node, inertia=[
-            J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]]))
+        body = mbs.AddObject(
+            ObjectRigidBody(
+                mass=self.mass,
+                nodeNumber=node,
+                inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+            )
+        )
         mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
         mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0.0, 0.0, -gravity]))
-        markers = {n: mbs.AddMarker(MarkerBodyPosition(bodyNumber=body,
-                                                        localPosition=list(p - c)))
-                   for n, p in self.points.items()}
-        rear = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
-                                             localPosition=list(self.points["rear_bushing"] - c)))
-        front = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
-                                              localPosition=list(self.points["front_bushing"] - c)))
-        rot = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
-                                       outputVariableType=_OUT.RotationMatrix))
+        markers = {
+            n: mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=list(p - c)))
+            for n, p in self.points.items()
+        }
+        rear = mbs.AddMarker(
+            MarkerBodyRigid(bodyNumber=body, localPosition=list(self.points["rear_bushing"] - c))
+        )
+        front = mbs.AddMarker(
+            MarkerBodyRigid(bodyNumber=body, localPosition=list(self.points["front_bushing"] - c))
+        )
+        rot = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=node,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.RotationMatrix,
+            )
+        )
         return ArmHandles(markers, rear, rot, front_frame=front)
 
 
-def marker_subset(points: np.ndarray, weights: np.ndarray, count: int = 6
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def marker_subset(
+    points: np.ndarray, weights: np.ndarray, count: int = 6
+) -> tuple[np.ndarray, np.ndarray]:
     """A few nodes of an interface and affine weights with the same weighted centre.
 
     In a Craig-Bampton basis with RBE2 interfaces every node of an interface moves with the
@@ -99,7 +126,7 @@ def marker_subset(points: np.ndarray, weights: np.ndarray, count: int = 6
                 pick.append(i)
     pick = pick[:count]
     X = points[pick]
-    A = np.vstack([np.ones(len(pick)), (X - c).T])          # sum w = 1, sum w (x - c) = 0
+    A = np.vstack([np.ones(len(pick)), (X - c).T])  # sum w = 1, sum w (x - c) = 0
     w = np.linalg.lstsq(A, np.array([1.0, 0.0, 0.0, 0.0]), rcond=None)[0]
     return np.asarray(pick), w
 
@@ -138,6 +165,7 @@ class FlexibleArm:
         """Exudyn's FFRF interface object of the shifted mesh (built once, vectorised)."""
         if self._cms is None:
             from models.flexible_body import ffrf_interface_from_arrays
+
             shifted = dict(self.arrays)
             shifted["nodes"] = self.nodes
             self._cms = ffrf_interface_from_arrays(shifted, "NodeType.RotationRxyz")
@@ -151,15 +179,21 @@ class FlexibleArm:
         # modal loads Psi^T M g. Both are taken at the design orientation: the arm turns by a
         # few degrees (3 deg on the 12 mm kerb), which changes the moment of its own 57 N weight
         # by about 1 N m. (A MarkerBodyPosition on the FFRF object made the solver return NaN.)
-        cms.AddObjectFFRFreducedOrder(mbs, positionRef=list(self.origin), gravity=[0.0, 0.0, 0.0],
-                                      stiffnessProportionalDamping=self.beta)
+        cms.AddObjectFFRFreducedOrder(
+            mbs,
+            positionRef=list(self.origin),
+            gravity=[0.0, 0.0, 0.0],
+            stiffnessProportionalDamping=self.beta,
+        )
         obj, node, modal = cms.oFFRFreducedOrder, cms.nRigidBody, cms.nGenericODE2
         g_vec = np.array([0.0, 0.0, -gravity])
         frame = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node))
         weight = cms.totalMass * g_vec
         mbs.AddLoad(LoadForceVector(markerNumber=frame, loadVector=list(weight)))
-        mbs.AddLoad(LoadTorqueVector(markerNumber=frame, loadVector=list(np.cross(cms.chiU, weight))))
-        modal_load = cms.mPhitTPsi.T @ g_vec                       # Psi^T M (g at every node)
+        mbs.AddLoad(
+            LoadTorqueVector(markerNumber=frame, loadVector=list(np.cross(cms.chiU, weight)))
+        )
+        modal_load = cms.mPhitTPsi.T @ g_vec  # Psi^T M (g at every node)
         for j, f in enumerate(modal_load):
             mq = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=modal, coordinate=j))
             mbs.AddLoad(LoadCoordinate(markerNumber=mq, load=float(f)))
@@ -171,14 +205,35 @@ class FlexibleArm:
             pick, w = marker_subset(nodes[ids], np.asarray(self.arrays[f"interface_weight.{n}"]))
             subsets[n] = (ids[pick], w)
         for n in INTERFACES[2:]:
-            markers[n] = mbs.AddMarker(MarkerSuperElementPosition(
-                bodyNumber=obj, meshNodeNumbers=subsets[n][0], weightingFactors=subsets[n][1]))
-        markers["rear_bushing"] = rear = mbs.AddMarker(MarkerSuperElementRigid(
-            bodyNumber=obj, meshNodeNumbers=subsets["rear_bushing"][0],
-            weightingFactors=subsets["rear_bushing"][1], useAlternativeApproach=True))
-        rot = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
-                                       outputVariableType=_OUT.RotationMatrix))
-        q = mbs.AddSensor(SensorNode(nodeNumber=modal, storeInternal=True, writeToFile=False,
-                                     outputVariableType=_OUT.Coordinates))
-        return ArmHandles(markers, rear, rot, q, extra={"object": obj, "node": node},
-                          front_frame=frame)
+            markers[n] = mbs.AddMarker(
+                MarkerSuperElementPosition(
+                    bodyNumber=obj, meshNodeNumbers=subsets[n][0], weightingFactors=subsets[n][1]
+                )
+            )
+        markers["rear_bushing"] = rear = mbs.AddMarker(
+            MarkerSuperElementRigid(
+                bodyNumber=obj,
+                meshNodeNumbers=subsets["rear_bushing"][0],
+                weightingFactors=subsets["rear_bushing"][1],
+                useAlternativeApproach=True,
+            )
+        )
+        rot = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=node,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.RotationMatrix,
+            )
+        )
+        q = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=modal,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Coordinates,
+            )
+        )
+        return ArmHandles(
+            markers, rear, rot, q, extra={"object": obj, "node": node}, front_frame=frame
+        )

@@ -17,19 +17,30 @@ topology lives here and the force laws in :mod:`models.corner_rates`. Parts and 
 
 Vehicle axes ISO 8855 (x forward, y left, z up), positions in m at the design position.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBodyPosition,
-                                  MarkerBodyRigid, NodeRigidBodyRxyz,
-                                  ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorRigidBodySpringDamper, ObjectConnectorSpringDamper,
-                                  ObjectConnectorTorsionalSpringDamper, ObjectJointGeneric,
-                                  ObjectJointSpherical, ObjectRigidBody, SensorBody, SensorNode,
-                                  SensorObject)
+from exudyn.itemInterface import (
+    LoadMassProportional,
+    MarkerBodyMass,
+    MarkerBodyPosition,
+    MarkerBodyRigid,
+    NodeRigidBodyRxyz,
+    ObjectConnectorCartesianSpringDamper,
+    ObjectConnectorRigidBodySpringDamper,
+    ObjectConnectorSpringDamper,
+    ObjectConnectorTorsionalSpringDamper,
+    ObjectJointGeneric,
+    ObjectJointSpherical,
+    ObjectRigidBody,
+    SensorBody,
+    SensorNode,
+    SensorObject,
+)
 from exudyn.rigidBodyUtilities import HomogeneousTransformation
 
 from models.arm_body import ArmHandles, ArmModel
@@ -40,7 +51,8 @@ from models.params import Params
 from models.tyre import RadialSpringTyre, TyreOnProfile
 
 _OUT = exu.OutputVariableType
-BUMP_LINE = 1.0    # m, length of the bump-stop element's line along the bumper's axis
+BUMP_LINE = 1.0  # m, length of the bump-stop element's line along the bumper's axis
+
 
 # -- data -------------------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -76,6 +88,7 @@ class Hardpoints:
     def from_params(cls, p: Params) -> "Hardpoints":
         """Read ``[hardpoints.*]`` of a vehicle file; checks the torsion bar lies on the upper
         arm's pivot axis and that no two connected points coincide."""
+
         def pt(field: str) -> np.ndarray:
             v = np.asarray(p.quantity(field, "m"), dtype=float)
             if v.shape != (3,):
@@ -98,22 +111,30 @@ class Hardpoints:
             damper_body=pt("hardpoints.damper.body_mount"),
             bumpstop_body=pt("hardpoints.bump_stop.body_mount"),
         )
-        pairs = {"hardpoints.lower_arm.rear_pivot": (h.lower_front, h.lower_rear),
-                 "hardpoints.upper_arm.rear_pivot": (h.upper_front, h.upper_rear),
-                 "hardpoints.tie_rod.inner": (h.tie_outer, h.tie_inner),
-                 "hardpoints.damper.body_mount": (h.damper_arm, h.damper_body),
-                 "hardpoints.bump_stop.body_mount": (h.bumpstop_pad, h.bumpstop_body)}
+        pairs = {
+            "hardpoints.lower_arm.rear_pivot": (h.lower_front, h.lower_rear),
+            "hardpoints.upper_arm.rear_pivot": (h.upper_front, h.upper_rear),
+            "hardpoints.tie_rod.inner": (h.tie_outer, h.tie_inner),
+            "hardpoints.damper.body_mount": (h.damper_arm, h.damper_body),
+            "hardpoints.bump_stop.body_mount": (h.bumpstop_pad, h.bumpstop_body),
+        }
         for field, (a, b) in pairs.items():
             if np.linalg.norm(a - b) < 0.01:
-                raise InputError(p.file, field, "a point at least 10 mm from its partner", b.tolist())
+                raise InputError(
+                    p.file, field, "a point at least 10 mm from its partner", b.tolist()
+                )
         axis = unit(h.upper_rear - h.upper_front)
         for field in ("hardpoints.torsion_bar.front", "hardpoints.torsion_bar.rear_anchor"):
             q = pt(field)
             off = q - h.upper_front
             dist = np.linalg.norm(off - axis * (off @ axis))
             if dist > 1e-3:
-                raise InputError(p.file, field, "a point on the upper arm's pivot axis (within 1 mm)",
-                                 f"{dist * 1e3:.1f} mm off it")
+                raise InputError(
+                    p.file,
+                    field,
+                    "a point on the upper arm's pivot axis (within 1 mm)",
+                    f"{dist * 1e3:.1f} mm off it",
+                )
         return h
 
     @property
@@ -146,12 +167,18 @@ class Body:
     reference: np.ndarray
 
     def point(self, mbs: exu.MainSystem, p: np.ndarray) -> int:
-        return mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.body,
-                                                localPosition=list(p - self.reference)))
+        return mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=self.body, localPosition=list(p - self.reference))
+        )
 
-    def frame(self, mbs: exu.MainSystem, p: np.ndarray, rotation: np.ndarray = np.eye(3)) -> int:
-        return mbs.AddMarker(MarkerBodyRigid(bodyNumber=self.body, localHT=HomogeneousTransformation(
-            np.asarray(rotation), list(p - self.reference))))
+    def frame(self, mbs: exu.MainSystem, p: np.ndarray, rotation: np.ndarray | None = None) -> int:
+        rotation = np.eye(3) if rotation is None else np.asarray(rotation)
+        return mbs.AddMarker(
+            MarkerBodyRigid(
+                bodyNumber=self.body,
+                localHT=HomogeneousTransformation(rotation, list(p - self.reference)),
+            )
+        )
 
 
 def rigid_body(mbs: exu.MainSystem, part: RigidPart, gravity: float) -> Body:
@@ -160,9 +187,13 @@ def rigid_body(mbs: exu.MainSystem, part: RigidPart, gravity: float) -> Body:
     c = np.asarray(part.centre_of_mass, dtype=float)
     node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(c) + [0.0, 0.0, 0.0]))
     J = np.asarray(part.inertia)
-    body = mbs.AddObject(ObjectRigidBody(
-        mass=part.mass, nodeNumber=node,
-        inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]]))
+    body = mbs.AddObject(
+        ObjectRigidBody(
+            mass=part.mass,
+            nodeNumber=node,
+            inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+        )
+    )
     mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
     mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0.0, 0.0, -gravity]))
     return Body(body, c)
@@ -178,25 +209,28 @@ class CornerHandles:
     tie_rod: Body
     arm: ArmHandles
     sensors: dict[str, int]
-    static_tyre_load: float   # N, the QVM corner weight the tyre's free radius is set for
-    rear_frame: np.ndarray    # lower-arm pivot-axis frame in chassis axes (z = the pivot axis)
+    static_tyre_load: float  # N, the QVM corner weight the tyre's free radius is set for
+    rear_frame: np.ndarray  # lower-arm pivot-axis frame in chassis axes (z = the pivot axis)
     tyre: RadialSpringTyre | None = None
-    wheel_centre: np.ndarray | None = None    # design position (m)
+    wheel_centre: np.ndarray | None = None  # design position (m)
     compliant_bushings: bool = False
 
 
 class DoubleWishboneCorner:
     """Front-right double-wishbone corner with torsion bar; :meth:`build` adds it to a model."""
 
-    def __init__(self, hardpoints: Hardpoints, rates: CornerRates, parts: dict[str, RigidPart],
-                 arm: ArmModel):
+    def __init__(
+        self, hardpoints: Hardpoints, rates: CornerRates, parts: dict[str, RigidPart], arm: ArmModel
+    ):
         self.hp = hardpoints
         self.rates = rates
         self.parts = parts
         self.arm = arm
 
     @classmethod
-    def from_params(cls, p: Params, parts: dict[str, RigidPart], arm: ArmModel) -> "DoubleWishboneCorner":
+    def from_params(
+        cls, p: Params, parts: dict[str, RigidPart], arm: ArmModel
+    ) -> "DoubleWishboneCorner":
         return cls(Hardpoints.from_params(p), CornerRates.from_params(p), parts, arm)
 
     @property
@@ -204,8 +238,15 @@ class DoubleWishboneCorner:
         """Mass of every part of the corner (kg): hub, arms, tie rod."""
         return sum(self.parts[k].mass for k in RIGID_PARTS) + self.arm.mass
 
-    def build(self, mbs: exu.MainSystem, chassis: Body, ground_point: int, road,
-              body_share: float, gravity: float) -> CornerHandles:
+    def build(
+        self,
+        mbs: exu.MainSystem,
+        chassis: Body,
+        ground_point: int,
+        road,
+        body_share: float,
+        gravity: float,
+    ) -> CornerHandles:
         """Add the corner to ``mbs`` on ``chassis``; ``ground_point`` is a position marker on a
         ground node at the contact patch; ``road`` the input under the tyre (a
         :class:`models.road.StationRoad` for the point tyre, a :class:`models.tyre.TyreOnProfile`
@@ -224,14 +265,35 @@ class DoubleWishboneCorner:
         self._tie_rod_rubber(mbs, chassis, tie)
         static_load = (body_share + self.corner_mass) * gravity
         tyre = self._tyre(mbs, ground_point, hub, road, static_load, sensors)
-        sensors["wheel"] = mbs.AddSensor(SensorBody(
-            bodyNumber=hub.body, localPosition=list(self.hp.wheel_centre - hub.reference),
-            storeInternal=True, writeToFile=False, outputVariableType=_OUT.Position))
-        sensors["hub_rotation"] = mbs.AddSensor(SensorNode(
-            nodeNumber=mbs.GetObject(hub.body)["nodeNumber"], storeInternal=True,
-            writeToFile=False, outputVariableType=_OUT.RotationMatrix))
-        return CornerHandles(hub, upper, tie, arm, sensors, static_load, frame, tyre,
-                             self.hp.wheel_centre, self.rates.bushings is not None)
+        sensors["wheel"] = mbs.AddSensor(
+            SensorBody(
+                bodyNumber=hub.body,
+                localPosition=list(self.hp.wheel_centre - hub.reference),
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Position,
+            )
+        )
+        sensors["hub_rotation"] = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=mbs.GetObject(hub.body)["nodeNumber"],
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.RotationMatrix,
+            )
+        )
+        return CornerHandles(
+            hub,
+            upper,
+            tie,
+            arm,
+            sensors,
+            static_load,
+            frame,
+            tyre,
+            self.hp.wheel_centre,
+            self.rates.bushings is not None,
+        )
 
     # -- the parts of the build ------------------------------------------------------------------
     def _upper_arm_and_torsion_bar(self, mbs, chassis: Body, upper: Body, sensors) -> None:
@@ -244,26 +306,51 @@ class DoubleWishboneCorner:
         A = frame_with_z(hp.upper_axis)
         m_body = chassis.frame(mbs, mid, A)
         m_upper = upper.frame(mbs, mid, A)
-        mbs.AddObject(ObjectJointGeneric(markerNumbers=[m_body, m_upper],
-                                         constrainedAxes=[1, 1, 1, 1, 1, 0]))
-        bar = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[m_body, m_upper], stiffness=r.torsion_rate, damping=r.torsion_damping,
-            offset=self._wheel_down_sense() * r.torsion_twist))
+        mbs.AddObject(
+            ObjectJointGeneric(markerNumbers=[m_body, m_upper], constrainedAxes=[1, 1, 1, 1, 1, 0])
+        )
+        bar = mbs.AddObject(
+            ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=[m_body, m_upper],
+                stiffness=r.torsion_rate,
+                damping=r.torsion_damping,
+                offset=self._wheel_down_sense() * r.torsion_twist,
+            )
+        )
         sensors["torsion"] = _sensor(mbs, bar, _OUT.TorqueLocal)
         sensors["torsion_angle"] = _sensor(mbs, bar, _OUT.Rotation)
 
-    def _ball_joints(self, mbs, hub: Body, upper: Body, tie: Body, arm: ArmHandles,
-                     sensors) -> None:
+    def _ball_joints(
+        self, mbs, hub: Body, upper: Body, tie: Body, arm: ArmHandles, sensors
+    ) -> None:
         """Both ball joints and the tie rod's outer end (spherical)."""
         hp = self.hp
-        sensors["upper_ball_joint"] = _sensor(mbs, mbs.AddObject(ObjectJointSpherical(
-            markerNumbers=[hub.point(mbs, hp.upper_ball), upper.point(mbs, hp.upper_ball)])),
-            _OUT.Force)
-        sensors["ball_joint"] = _sensor(mbs, mbs.AddObject(ObjectJointSpherical(
-            markerNumbers=[hub.point(mbs, self.arm.points["ball_joint"]),
-                           arm.markers["ball_joint"]])), _OUT.Force)
-        mbs.AddObject(ObjectJointSpherical(markerNumbers=[hub.point(mbs, hp.tie_outer),
-                                                          tie.point(mbs, hp.tie_outer)]))
+        sensors["upper_ball_joint"] = _sensor(
+            mbs,
+            mbs.AddObject(
+                ObjectJointSpherical(
+                    markerNumbers=[hub.point(mbs, hp.upper_ball), upper.point(mbs, hp.upper_ball)]
+                )
+            ),
+            _OUT.Force,
+        )
+        sensors["ball_joint"] = _sensor(
+            mbs,
+            mbs.AddObject(
+                ObjectJointSpherical(
+                    markerNumbers=[
+                        hub.point(mbs, self.arm.points["ball_joint"]),
+                        arm.markers["ball_joint"],
+                    ]
+                )
+            ),
+            _OUT.Force,
+        )
+        mbs.AddObject(
+            ObjectJointSpherical(
+                markerNumbers=[hub.point(mbs, hp.tie_outer), tie.point(mbs, hp.tie_outer)]
+            )
+        )
 
     def _lower_arm_bushings(self, mbs, chassis: Body, arm: ArmHandles, sensors) -> np.ndarray:
         """The lower arm's eyes to the body, placed at the arm's own interface points (weighted
@@ -275,17 +362,27 @@ class DoubleWishboneCorner:
         ap = self.arm.points
         Al = frame_with_z(unit(ap["rear_bushing"] - ap["front_bushing"]))
         if self.rates.bushings is None:
-            front = mbs.AddObject(ObjectJointSpherical(
-                markerNumbers=[chassis.point(mbs, ap["front_bushing"]),
-                               arm.markers["front_bushing"]]))
-            rear = mbs.AddObject(ObjectJointGeneric(
-                markerNumbers=[chassis.frame(mbs, ap["rear_bushing"], Al), arm.rear_frame],
-                constrainedAxes=[1, 1, 0, 0, 0, 0]))
+            front = mbs.AddObject(
+                ObjectJointSpherical(
+                    markerNumbers=[
+                        chassis.point(mbs, ap["front_bushing"]),
+                        arm.markers["front_bushing"],
+                    ]
+                )
+            )
+            rear = mbs.AddObject(
+                ObjectJointGeneric(
+                    markerNumbers=[chassis.frame(mbs, ap["rear_bushing"], Al), arm.rear_frame],
+                    constrainedAxes=[1, 1, 0, 0, 0, 0],
+                )
+            )
             sensors["front_bushing"] = _sensor(mbs, front, _OUT.Force)
             sensors["rear_bushing"] = _sensor(mbs, rear, _OUT.ForceLocal)
             return Al
-        for name, marker, rates in (("front_bushing", arm.front_frame, self.rates.bushings[0]),
-                                    ("rear_bushing", arm.rear_frame, self.rates.bushings[1])):
+        for name, marker, rates in (
+            ("front_bushing", arm.front_frame, self.rates.bushings[0]),
+            ("rear_bushing", arm.rear_frame, self.rates.bushings[1]),
+        ):
             bushing = _bushing(mbs, chassis.frame(mbs, ap[name]), marker, Al, rates)
             sensors[name] = _sensor(mbs, bushing, _OUT.ForceLocal)
             sensors[name + "_torque"] = _sensor(mbs, bushing, _OUT.TorqueLocal)
@@ -297,7 +394,7 @@ class DoubleWishboneCorner:
         hp, r = self.hp, self.rates
         damper_curve, bump, rebound = r.damper, r.bump_stop, r.rebound_stop
 
-        def damper_fn(mbs, t, item, dL, dL_t, k, d, f0):   # Exudyn's signature; tension positive
+        def damper_fn(mbs, t, item, dL, dL_t, k, d, f0):  # Exudyn's signature; tension positive
             return damper_curve.force(dL_t)
 
         def bump_fn(mbs, t, item, dL, dL_t, k, d, f0):
@@ -316,27 +413,41 @@ class DoubleWishboneCorner:
         # sideways on the arm's arc (a seat-to-pad line of a few cm would tilt by tens of deg).
         pad = self.arm.points["bumpstop_pad"]
         seat = pad + BUMP_LINE * unit(hp.bumpstop_body - pad)
-        elements = [("damper", hp.damper_body, "damper_mount", damper_length, damper_fn),
-                    ("bumpstop", seat, "bumpstop_pad", BUMP_LINE - bump.gap, bump_fn)]
+        elements = [
+            ("damper", hp.damper_body, "damper_mount", damper_length, damper_fn),
+            ("bumpstop", seat, "bumpstop_pad", BUMP_LINE - bump.gap, bump_fn),
+        ]
         if rebound is not None:
-            elements.append(("reboundstop", hp.damper_body, "damper_mount",
-                             damper_length + rebound.gap, rebound_fn))
+            elements.append(
+                (
+                    "reboundstop",
+                    hp.damper_body,
+                    "damper_mount",
+                    damper_length + rebound.gap,
+                    rebound_fn,
+                )
+            )
         for name, body_point, interface, length, fn in elements:
-            obj = mbs.AddObject(ObjectConnectorSpringDamper(
-                markerNumbers=[chassis.point(mbs, body_point), arm.markers[interface]],
-                referenceLength=length, springForceUserFunction=fn))
+            obj = mbs.AddObject(
+                ObjectConnectorSpringDamper(
+                    markerNumbers=[chassis.point(mbs, body_point), arm.markers[interface]],
+                    referenceLength=length,
+                    springForceUserFunction=fn,
+                )
+            )
             sensors[name] = _sensor(mbs, obj, _OUT.ForceLocal)
             sensors[name + "_vector"] = _sensor(mbs, obj, _OUT.Force)
             sensors[name + "_length"] = _sensor(mbs, obj, _OUT.Distance)
 
-    def _tyre(self, mbs, ground_point: int, hub: Body, road, static_load: float,
-              sensors) -> RadialSpringTyre | None:
+    def _tyre(
+        self, mbs, ground_point: int, hub: Body, road, static_load: float, sensors
+    ) -> RadialSpringTyre | None:
         """The tyre between the ground (at the contact patch) and the wheel centre; its free
         radius makes the design position its static state under ``static_load`` (N). Point
         tyre: vertical, k d + c d' in contact. Radial-spring tyre: (Fx, Fz) of the fan over the
         profile, pointing at the wheel centre (:mod:`models.tyre`)."""
         hp, spec = self.hp, self.rates.tyre
-        height0 = float(hp.wheel_centre[2] - hp.contact_patch[2])   # m, design centre height
+        height0 = float(hp.wheel_centre[2] - hp.contact_patch[2])  # m, design centre height
         k, c = spec.stiffness, spec.damping
         fan = None
         if spec.model == "point":
@@ -348,17 +459,23 @@ class DoubleWishboneCorner:
         else:
             if not isinstance(road, TyreOnProfile):
                 raise ValueError("the radial-spring tyre needs the road as a TyreOnProfile")
-            fan = RadialSpringTyre.for_static_load(static_load, height0, k, spec.half_angle,
-                                                   spec.spacing, c)
+            fan = RadialSpringTyre.for_static_load(
+                static_load, height0, k, spec.half_angle, spec.spacing, c
+            )
             road.set_tyre(fan)
 
             def tyre(mbs, t, item, u, v, stiffness, damping, offset):
                 fx, fz = road.force(t, u[0], u[2], v[0], v[2])
                 return [-fx, 0.0, -fz]
 
-        obj = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
-            markerNumbers=[ground_point, hub.point(mbs, hp.wheel_centre)],
-            stiffness=[k, 0.0, k], damping=[c, 0.0, c], springForceUserFunction=tyre))
+        obj = mbs.AddObject(
+            ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[ground_point, hub.point(mbs, hp.wheel_centre)],
+                stiffness=[k, 0.0, k],
+                damping=[c, 0.0, c],
+                springForceUserFunction=tyre,
+            )
+        )
         sensors["tyre"] = _sensor(mbs, obj, _OUT.Force)
         return fan
 
@@ -376,27 +493,39 @@ class DoubleWishboneCorner:
         hold it along e1 and hold the rod's spin). None resists the rod's swing about its inner
         end: the rubber acts as the rack end's ball joint, not as a clamp."""
         hp, r = self.hp, self.rates
-        rod = unit(hp.tie_inner - hp.tie_outer)          # along the rod, towards the rack
-        e1 = unit(np.cross(rod, [0.0, 0.0, 1.0]))         # horizontal, across the rod
+        rod = unit(hp.tie_inner - hp.tie_outer)  # along the rod, towards the rack
+        e1 = unit(np.cross(rod, [0.0, 0.0, 1.0]))  # horizontal, across the rod
         e2 = np.cross(rod, e1)
         end = hp.tie_inner
-        springs = ((end, unit(rod + e2)), (end, unit(rod - e2)),
-                   (end + r.rubber_radius * e2, e1), (end - r.rubber_radius * e2, -e1))
+        springs = (
+            (end, unit(rod + e2)),
+            (end, unit(rod - e2)),
+            (end + r.rubber_radius * e2, e1),
+            (end - r.rubber_radius * e2, -e1),
+        )
         for on_rod, direction in springs:
             on_body = on_rod + r.rubber_length * direction
-            mbs.AddObject(ObjectConnectorSpringDamper(
-                markerNumbers=[chassis.point(mbs, on_body), tie.point(mbs, on_rod)],
-                referenceLength=r.rubber_length, stiffness=r.rubber_stiffness))
+            mbs.AddObject(
+                ObjectConnectorSpringDamper(
+                    markerNumbers=[chassis.point(mbs, on_body), tie.point(mbs, on_rod)],
+                    referenceLength=r.rubber_length,
+                    stiffness=r.rubber_stiffness,
+                )
+            )
 
 
 def _sensor(mbs: exu.MainSystem, obj: int, output) -> int:
     """An object sensor stored internally at every step."""
-    return mbs.AddSensor(SensorObject(objectNumber=obj, storeInternal=True, writeToFile=False,
-                                      outputVariableType=output))
+    return mbs.AddSensor(
+        SensorObject(
+            objectNumber=obj, storeInternal=True, writeToFile=False, outputVariableType=output
+        )
+    )
 
 
-def _bushing(mbs: exu.MainSystem, body_marker: int, arm_marker: int, axes: np.ndarray,
-             rates: BushingRates) -> int:
+def _bushing(
+    mbs: exu.MainSystem, body_marker: int, arm_marker: int, axes: np.ndarray, rates: BushingRates
+) -> int:
     """A rubber bushing: six uncoupled rates in the bushing's axes (``axes``: columns x, y
     radial and z axial, in chassis axes), zero load at the design position. Both markers are
     aligned with the chassis axes at design, so the rates enter as T K T^T with T = diag(A, A)
@@ -405,6 +534,10 @@ def _bushing(mbs: exu.MainSystem, body_marker: int, arm_marker: int, axes: np.nd
     T = np.zeros((6, 6))
     T[:3, :3] = T[3:, 3:] = np.asarray(axes)
     K = T @ rates.stiffness() @ T.T
-    return mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
-        markerNumbers=[body_marker, arm_marker], stiffness=K.tolist(),
-        damping=(K * rates.damping_time).tolist()))
+    return mbs.AddObject(
+        ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[body_marker, arm_marker],
+            stiffness=K.tolist(),
+            damping=(K * rates.damping_time).tolist(),
+        )
+    )

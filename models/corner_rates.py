@@ -6,6 +6,7 @@ directly and the Exudyn user functions call it. Tables are piecewise linear betw
 and continue with the slope of their last segment beyond the last point (a stop or a damper does
 not go flat past its data); a table's first point is (0, 0).
 """
+
 from __future__ import annotations
 
 import bisect
@@ -21,16 +22,23 @@ STOP_LAWS = ("cubic", "table")
 TYRE_MODELS = ("point", "radial-spring")
 BUSHING_MODELS = ("joints", "compliant")
 _KEYS = {
-    "damper": {"linear": ("law", "damping"),
-               "table": ("law", "velocity", "rebound_force", "bump_force")},
-    "bump_stop": {"cubic": ("law", "gap", "k1", "k3", "damping"),
-                  "table": ("law", "gap", "deflection", "force", "damping")},
+    "damper": {
+        "linear": ("law", "damping"),
+        "table": ("law", "velocity", "rebound_force", "bump_force"),
+    },
+    "bump_stop": {
+        "cubic": ("law", "gap", "k1", "k3", "damping"),
+        "table": ("law", "gap", "deflection", "force", "damping"),
+    },
     "rebound_stop": {"table": ("law", "gap", "deflection", "force", "damping")},
-    "tyre": {"point": ("model", "stiffness", "damping"),
-             "radial-spring": ("model", "vertical_rate", "damping", "half_angle", "spacing")},
-    "bushings": {"joints": ("model",),
-                 "compliant": ("model", "radial", "axial", "conical", "torsional",
-                               "damping_time")},
+    "tyre": {
+        "point": ("model", "stiffness", "damping"),
+        "radial-spring": ("model", "vertical_rate", "damping", "half_angle", "spacing"),
+    },
+    "bushings": {
+        "joints": ("model",),
+        "compliant": ("model", "radial", "axial", "conical", "torsional", "damping_time"),
+    },
 }
 
 
@@ -40,8 +48,9 @@ def _keys(p: Params, section: str, kind: str) -> None:
     for k in p.section(section).keys():
         if k not in allowed:
             keys = ", ".join(_KEYS[section][kind])
-            raise InputError(p.file, f"{section}.{k}",
-                             f"one of the keys of a {kind} {section}: {keys}")
+            raise InputError(
+                p.file, f"{section}.{k}", f"one of the keys of a {kind} {section}: {keys}"
+            )
 
 
 @dataclass(frozen=True)
@@ -56,11 +65,18 @@ class Table:
         x = np.atleast_1d(p.quantity(xfield, xunit, nonnegative=True))
         y = np.atleast_1d(p.quantity(yfield, yunit, nonnegative=True))
         if x.shape != y.shape or len(x) < 2:
-            raise InputError(p.file, f"{p.prefix}.{yfield}" if p.prefix else yfield,
-                             f"as many values as {xfield} (at least two)", f"{len(y)} for {len(x)}")
+            raise InputError(
+                p.file,
+                f"{p.prefix}.{yfield}" if p.prefix else yfield,
+                f"as many values as {xfield} (at least two)",
+                f"{len(y)} for {len(x)}",
+            )
         if x[0] != 0.0 or y[0] != 0.0 or np.any(np.diff(x) <= 0) or np.any(np.diff(y) < 0):
-            raise InputError(p.file, f"{p.prefix}.{xfield}" if p.prefix else xfield,
-                             "a curve from (0, 0) with x increasing and y not decreasing")
+            raise InputError(
+                p.file,
+                f"{p.prefix}.{xfield}" if p.prefix else xfield,
+                "a curve from (0, 0) with x increasing and y not decreasing",
+            )
         return cls(tuple(map(float, x)), tuple(map(float, y)))
 
     @classmethod
@@ -99,8 +115,10 @@ class DamperCurve:
         if law == "linear":
             t = Table.linear(d.quantity("damping", "N s/m", nonnegative=True))
             return cls(t, t)
-        return cls(Table.from_params(d, "velocity", "m/s", "rebound_force", "N"),
-                   Table.from_params(d, "velocity", "m/s", "bump_force", "N"))
+        return cls(
+            Table.from_params(d, "velocity", "m/s", "rebound_force", "N"),
+            Table.from_params(d, "velocity", "m/s", "bump_force", "N"),
+        )
 
 
 @dataclass(frozen=True)
@@ -121,7 +139,7 @@ class StopCurve:
         if isinstance(e, Table):
             f = e(compression)
         else:
-            f = e[0] * compression + e[1] * compression ** 3
+            f = e[0] * compression + e[1] * compression**3
         f += self.damping * rate
         return f if f > 0.0 else 0.0
 
@@ -138,8 +156,14 @@ class StopCurve:
         gap = s.quantity("gap", "m", nonnegative=True)
         damping = s.quantity("damping", "N s/m", nonnegative=True)
         if law == "cubic":
-            return cls(gap, (s.quantity("k1", "N/m", positive=True),
-                             s.quantity("k3", "N/m^3", nonnegative=True)), damping)
+            return cls(
+                gap,
+                (
+                    s.quantity("k1", "N/m", positive=True),
+                    s.quantity("k3", "N/m^3", nonnegative=True),
+                ),
+                damping,
+            )
         return cls(gap, Table.from_params(s, "deflection", "m", "force", "N"), damping)
 
 
@@ -156,8 +180,9 @@ class BushingRates:
     damping_time: float
 
     def stiffness(self) -> np.ndarray:
-        return np.diag([self.radial, self.radial, self.axial, self.conical, self.conical,
-                        self.torsional])
+        return np.diag(
+            [self.radial, self.radial, self.axial, self.conical, self.conical, self.torsional]
+        )
 
 
 @dataclass(frozen=True)
@@ -184,25 +209,24 @@ class TyreSpec:
         spacing = t.quantity("spacing", "rad", positive=True)
         if not (half < np.pi / 2 and spacing < half / 10):
             raise InputError(p.file, "tyre.spacing", "a fan below 90 deg of at least 20 springs")
-        return cls(model, t.quantity("vertical_rate", "N/m", positive=True), damping, half,
-                   spacing)
+        return cls(model, t.quantity("vertical_rate", "N/m", positive=True), damping, half, spacing)
 
 
 @dataclass(frozen=True)
 class CornerRates:
     """Force elements of the corner, SI."""
 
-    torsion_rate: float          # N m/rad
-    torsion_twist: float         # rad, twist at the design position
-    torsion_damping: float       # N m s/rad
+    torsion_rate: float  # N m/rad
+    torsion_twist: float  # rad, twist at the design position
+    torsion_damping: float  # N m s/rad
     damper: DamperCurve
     bump_stop: StopCurve
-    rebound_stop: StopCurve | None    # on the damper's line, resisting extension
-    bushings: tuple[BushingRates, BushingRates] | None   # (front, rear); None: ideal joints
+    rebound_stop: StopCurve | None  # on the damper's line, resisting extension
+    bushings: tuple[BushingRates, BushingRates] | None  # (front, rear); None: ideal joints
     tyre: TyreSpec
-    rubber_stiffness: float      # N/m, each of the four tie-rod springs
-    rubber_radius: float         # m
-    rubber_length: float         # m
+    rubber_stiffness: float  # N/m, each of the four tie-rod springs
+    rubber_radius: float  # m
+    rubber_length: float  # m
 
     @classmethod
     def from_params(cls, p: Params) -> "CornerRates":

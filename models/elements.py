@@ -9,16 +9,26 @@ equilibrium, and the linearisation about it is the textbook one; built unloaded 
 saloon's front springs would sag 218 mm and the rear 139 mm, pitching the body 1.6 deg and
 coupling roll and yaw through the rotation parameters (measured: 0.3 % off in the 7-DoF matrices).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNodeCoordinate,
-                                  Node1D, NodePointGround, ObjectConnectorCoordinateSpringDamper,
-                                  ObjectConnectorSpringDamper, ObjectMass1D, SensorBody,
-                                  SensorNode, SensorObject)
+from exudyn.itemInterface import (
+    LoadCoordinate,
+    MarkerBodyPosition,
+    MarkerNodeCoordinate,
+    Node1D,
+    NodePointGround,
+    ObjectConnectorCoordinateSpringDamper,
+    ObjectConnectorSpringDamper,
+    ObjectMass1D,
+    SensorBody,
+    SensorNode,
+    SensorObject,
+)
 
 from models.road import StationRoad
 
@@ -31,21 +41,26 @@ _OUT = exu.OutputVariableType
 class VerticalMass:
     node: int
     body: int
-    coordinate: int   # marker on its one coordinate (vertical displacement, m)
-    point: int        # marker on its position (for 3D connectors)
+    coordinate: int  # marker on its one coordinate (vertical displacement, m)
+    point: int  # marker on its position (for 3D connectors)
 
 
-def vertical_mass(mbs: exu.MainSystem, mass: float, position: list[float],
-                  gravity: float) -> VerticalMass:
+def vertical_mass(
+    mbs: exu.MainSystem, mass: float, position: list[float], gravity: float
+) -> VerticalMass:
     """A point mass (kg) free only vertically at ``position`` (m), with its weight m g (N).
 
     ``ObjectMass1D`` needs a ``Node1D``: on a generic ODE2 node its position markers silently
     stay at the reference position (measured with exudyn 1.13.6).
     """
-    node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
-                              initialVelocities=[0.0]))
-    body = mbs.AddObject(ObjectMass1D(mass=mass, nodeNumber=node, referencePosition=position,
-                                      referenceRotation=_X_TO_Z))
+    node = mbs.AddNode(
+        Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0], initialVelocities=[0.0])
+    )
+    body = mbs.AddObject(
+        ObjectMass1D(
+            mass=mass, nodeNumber=node, referencePosition=position, referenceRotation=_X_TO_Z
+        )
+    )
     coordinate = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
     mbs.AddLoad(LoadCoordinate(markerNumber=coordinate, load=-mass * gravity))
     point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
@@ -58,8 +73,15 @@ def ground_coordinate(mbs: exu.MainSystem) -> int:
     return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=2))
 
 
-def tyre(mbs: exu.MainSystem, ground: int, wheel: VerticalMass, stiffness: float,
-         damping: float, road: StationRoad, preload: float) -> int:
+def tyre(
+    mbs: exu.MainSystem,
+    ground: int,
+    wheel: VerticalMass,
+    stiffness: float,
+    damping: float,
+    road: StationRoad,
+    preload: float,
+) -> int:
     """Vertical point-contact tyre: force k (u - r(t)) + d (du/dt - dr/dt) - preload (N, tension
     positive) on the wheel, ``preload`` being its static load at the design position.
 
@@ -67,25 +89,44 @@ def tyre(mbs: exu.MainSystem, ground: int, wheel: VerticalMass, stiffness: float
     ignore a prescribed ground motion (docs/exudyn-notes.md), a force works with every solver. Linear
     (the tyre may pull) as the paper's linear models; the channel shows when it would lift off.
     """
+
     def force(mbs, t, item, u, v, k, d, offset):  # Exudyn's 8-argument signature
         return k * (u - road.z(t)) + d * (v - road.rate(t)) - preload
 
     def spring_only(mbs, t, item, u, v, k, d, offset):  # no tyre damping: skip dr/dt (1.4 us)
         return k * (u - road.z(t)) - preload
 
-    return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-        markerNumbers=[ground, wheel.coordinate], stiffness=stiffness, damping=damping,
-        springForceUserFunction=force if damping else spring_only))
+    return mbs.AddObject(
+        ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[ground, wheel.coordinate],
+            stiffness=stiffness,
+            damping=damping,
+            springForceUserFunction=force if damping else spring_only,
+        )
+    )
 
 
-def suspension(mbs: exu.MainSystem, body_point: int, wheel: VerticalMass, stiffness: float,
-               damping: float, length: float, preload: float) -> int:
+def suspension(
+    mbs: exu.MainSystem,
+    body_point: int,
+    wheel: VerticalMass,
+    stiffness: float,
+    damping: float,
+    length: float,
+    preload: float,
+) -> int:
     """Linear spring-damper between a body point and the wheel centre, ``length`` apart at the
     design position, where it carries ``preload`` (N, compression): force
     k (L - length) + d dL/dt - preload, tension positive (Exudyn's ``force`` term)."""
-    return mbs.AddObject(ObjectConnectorSpringDamper(
-        markerNumbers=[wheel.point, body_point], referenceLength=length, stiffness=stiffness,
-        damping=damping, force=-preload))
+    return mbs.AddObject(
+        ObjectConnectorSpringDamper(
+            markerNumbers=[wheel.point, body_point],
+            referenceLength=length,
+            stiffness=stiffness,
+            damping=damping,
+            force=-preload,
+        )
+    )
 
 
 @dataclass(frozen=True)
@@ -94,7 +135,7 @@ class StationSensors:
 
     wheel: int
     body: int
-    spring: int        # suspension ForceLocal (tension positive, spring + damper)
+    spring: int  # suspension ForceLocal (tension positive, spring + damper)
     spring_length: int
     tyre: int
     suspension_stiffness: float
@@ -102,39 +143,85 @@ class StationSensors:
     suspension_preload: float
 
 
-def station_sensors(mbs: exu.MainSystem, wheel: VerticalMass, body: int,
-                    body_local: list[float], spring: int, tyre_object: int,
-                    stiffness: float, length: float, preload: float) -> StationSensors:
+def station_sensors(
+    mbs: exu.MainSystem,
+    wheel: VerticalMass,
+    body: int,
+    body_local: list[float],
+    spring: int,
+    tyre_object: int,
+    stiffness: float,
+    length: float,
+    preload: float,
+) -> StationSensors:
     """Sensors (stored internally, every solver step) of one station; ``body_local`` is the body
     point above the wheel in ``body``'s frame (m)."""
+
     def add(sensor) -> int:
         return mbs.AddSensor(sensor)
 
     return StationSensors(
-        wheel=add(SensorNode(nodeNumber=wheel.node, storeInternal=True, writeToFile=False,
-                             outputVariableType=_OUT.Coordinates)),
-        body=add(SensorBody(bodyNumber=body, localPosition=body_local, storeInternal=True,
-                            writeToFile=False, outputVariableType=_OUT.Position)),
-        spring=add(SensorObject(objectNumber=spring, storeInternal=True, writeToFile=False,
-                                outputVariableType=_OUT.ForceLocal)),
-        spring_length=add(SensorObject(objectNumber=spring, storeInternal=True,
-                                       writeToFile=False, outputVariableType=_OUT.Distance)),
-        tyre=add(SensorObject(objectNumber=tyre_object, storeInternal=True, writeToFile=False,
-                              outputVariableType=_OUT.Force)),
-        suspension_stiffness=stiffness, suspension_length=length, suspension_preload=preload)
+        wheel=add(
+            SensorNode(
+                nodeNumber=wheel.node,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Coordinates,
+            )
+        ),
+        body=add(
+            SensorBody(
+                bodyNumber=body,
+                localPosition=body_local,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Position,
+            )
+        ),
+        spring=add(
+            SensorObject(
+                objectNumber=spring,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.ForceLocal,
+            )
+        ),
+        spring_length=add(
+            SensorObject(
+                objectNumber=spring,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Distance,
+            )
+        ),
+        tyre=add(
+            SensorObject(
+                objectNumber=tyre_object,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=_OUT.Force,
+            )
+        ),
+        suspension_stiffness=stiffness,
+        suspension_length=length,
+        suspension_preload=preload,
+    )
 
 
-def station_channels(mbs: exu.MainSystem, s: StationSensors, c: str, road: StationRoad,
-                     time: np.ndarray) -> dict[str, np.ndarray]:
+def station_channels(
+    mbs: exu.MainSystem, s: StationSensors, c: str, road: StationRoad, time: np.ndarray
+) -> dict[str, np.ndarray]:
     """The contract channels of station ``c`` from its recorded sensors (row 0 = equilibrium)."""
+
     def col(sensor: int, k: int = 1) -> np.ndarray:
         return np.asarray(mbs.GetSensorStoredData(sensor))[:, k]
 
     wheel = col(s.wheel)
     body = col(s.body, 3)
-    total = -col(s.spring)                       # compression positive, spring + damper (N)
-    spring = (s.suspension_stiffness * (s.suspension_length - col(s.spring_length))
-              + s.suspension_preload)
+    total = -col(s.spring)  # compression positive, spring + damper (N)
+    spring = (
+        s.suspension_stiffness * (s.suspension_length - col(s.spring_length)) + s.suspension_preload
+    )
     return {
         f"{c}.road_z": road.sample(time),
         f"{c}.wheel_z": wheel - wheel[0],

@@ -14,6 +14,7 @@ Trap (docs/meshing-notes.md, "Exudyn flexible-body paths"): a joint on an interf
 weighted centre of its nodes (``interface_centre``), not at their plain mean; with the plain mean
 the joint prestresses the body (displacement 20x too large, stress 2x).
 """
+
 from __future__ import annotations
 
 from typing import Any, Mapping
@@ -23,16 +24,30 @@ import scipy.sparse as sp
 
 from models.rigid_motion import skew_columns
 
-FLEX_KEYS = ("nodes", "elements", "element_type", "surface_triangles", "mode_basis",
-             "eigenvalues", "stress_modes", "interface_names",
-             "mass_matrix.data", "mass_matrix.indices", "mass_matrix.indptr",
-             "stiffness_matrix.data", "stiffness_matrix.indices", "stiffness_matrix.indptr")
+FLEX_KEYS = (
+    "nodes",
+    "elements",
+    "element_type",
+    "surface_triangles",
+    "mode_basis",
+    "eigenvalues",
+    "stress_modes",
+    "interface_names",
+    "mass_matrix.data",
+    "mass_matrix.indices",
+    "mass_matrix.indptr",
+    "stiffness_matrix.data",
+    "stiffness_matrix.indices",
+    "stiffness_matrix.indptr",
+)
 
 
 def csr_from_arrays(arrays: Mapping[str, np.ndarray], name: str, n_dof: int) -> sp.csr_matrix:
     """The CSR matrix stored as ``<name>.data/.indices/.indptr``."""
-    return sp.csr_matrix((arrays[f"{name}.data"], arrays[f"{name}.indices"],
-                          arrays[f"{name}.indptr"]), shape=(n_dof, n_dof))
+    return sp.csr_matrix(
+        (arrays[f"{name}.data"], arrays[f"{name}.indices"], arrays[f"{name}.indptr"]),
+        shape=(n_dof, n_dof),
+    )
 
 
 def csr_to_arrays(matrix: sp.csr_matrix, name: str) -> dict[str, np.ndarray]:
@@ -78,18 +93,27 @@ def fem_from_arrays(arrays: Mapping[str, np.ndarray]) -> Any:
     if tris.shape[1] == 6:
         surface["Trigs6"] = tris
     fem.surface = [surface]
-    fem.nodeSets = [{"Name": n, "NodeNumbers": np.asarray(arrays[f"interface.{n}"]),
-                     "NodeWeights": np.asarray(arrays[f"interface_weight.{n}"]),
-                     "type": "boundary"} for n in interface_names(arrays)]
+    fem.nodeSets = [
+        {
+            "Name": n,
+            "NodeNumbers": np.asarray(arrays[f"interface.{n}"]),
+            "NodeWeights": np.asarray(arrays[f"interface_weight.{n}"]),
+            "type": "boundary",
+        }
+        for n in interface_names(arrays)
+    ]
     fem.modeBasis = {"matrix": np.asarray(arrays["mode_basis"]), "type": "HCBmodes"}
     fem.eigenValues = np.asarray(arrays["eigenvalues"])
-    fem.postProcessingModes = {"matrix": postprocessing_matrix(np.asarray(arrays["stress_modes"])),
-                               "outputVariableType": exu.OutputVariableType.StressLocal}
+    fem.postProcessingModes = {
+        "matrix": postprocessing_matrix(np.asarray(arrays["stress_modes"])),
+        "outputVariableType": exu.OutputVariableType.StressLocal,
+    }
     return fem
 
 
-def add_interface_markers(mbs: Any, ffrf_object: int, arrays: Mapping[str, np.ndarray]
-                          ) -> dict[str, int]:
+def add_interface_markers(
+    mbs: Any, ffrf_object: int, arrays: Mapping[str, np.ndarray]
+) -> dict[str, int]:
     """One ``MarkerSuperElementRigid`` per interface on an ``ObjectFFRFreducedOrder``, with the
     artifact's weights: its reference point is the weighted centre ``interface_centre``.
     Connect joints there (``position=[]`` with ``mbs.Create*Joint``, or the centre in global
@@ -98,16 +122,22 @@ def add_interface_markers(mbs: Any, ffrf_object: int, arrays: Mapping[str, np.nd
 
     markers = {}
     for name in interface_names(arrays):
-        markers[name] = mbs.AddMarker(MarkerSuperElementRigid(
-            bodyNumber=ffrf_object, meshNodeNumbers=np.asarray(arrays[f"interface.{name}"]),
-            weightingFactors=np.asarray(arrays[f"interface_weight.{name}"]),
-            useAlternativeApproach=True))
+        markers[name] = mbs.AddMarker(
+            MarkerSuperElementRigid(
+                bodyNumber=ffrf_object,
+                meshNodeNumbers=np.asarray(arrays[f"interface.{name}"]),
+                weightingFactors=np.asarray(arrays[f"interface_weight.{name}"]),
+                useAlternativeApproach=True,
+            )
+        )
     return markers
 
 
-def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
-                               rigid_body_node_type: str = "NodeType.RotationEulerParameters",
-                               round_threshold: float = 1e-13) -> Any:
+def ffrf_interface_from_arrays(
+    arrays: Mapping[str, np.ndarray],
+    rigid_body_node_type: str = "NodeType.RotationEulerParameters",
+    round_threshold: float = 1e-13,
+) -> Any:
     """``exudyn.FEM.ObjectFFRFreducedOrderInterface`` of the flex artifact, built with vectorised
     numpy instead of Exudyn's per-node Python loops (about 30 s on the shipped arm, under 1 s
     here); the same quantities as ``ObjectFFRFreducedOrderInterface(fem_from_arrays(arrays))``
@@ -120,13 +150,13 @@ def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
     M, K = fem.massMatrix, fem.stiffnessMatrix
     n_nodes, n_modes = len(arrays["nodes"]), psi.shape[1]
     x_ref = np.asarray(arrays["nodes"], float).ravel()
-    phit = np.tile(np.eye(3), (n_nodes, 1))                  # (3n, 3) rigid translations
-    x_tilde = skew_columns(x_ref)                             # (3n, 3)
-    psi_tilde = skew_columns(psi)                             # (3n, 3m)
+    phit = np.tile(np.eye(3), (n_nodes, 1))  # (3n, 3) rigid translations
+    x_tilde = skew_columns(x_ref)  # (3n, 3)
+    psi_tilde = skew_columns(psi)  # (3n, 3m)
     M_psi, M_psi_tilde = M @ psi, M @ psi_tilde
     M_phit, M_x_tilde = M @ phit, M @ x_tilde
 
-    def rounded(A: np.ndarray) -> np.ndarray:   # Exudyn's RoundMatrix(A, threshold * max|A|)
+    def rounded(A: np.ndarray) -> np.ndarray:  # Exudyn's RoundMatrix(A, threshold * max|A|)
         A = np.array(A)
         A[np.abs(A) < round_threshold * np.abs(A).max()] = 0.0
         return A
@@ -162,5 +192,5 @@ def ffrf_interface_from_arrays(arrays: Mapping[str, np.ndarray],
     # what Exudyn's LoadFromFile completes after SetWithDictionary (used by user functions)
     cms.massMatrixFFRFreduced = np.zeros((cms.nODE2FFRFreduced, cms.nODE2FFRFreduced))
     cms.massMatrixFFRFreduced[0:3, 0:3] = cms.Mtt
-    cms.massMatrixFFRFreduced[cms.nODE2rigid:, cms.nODE2rigid:] = cms.massMatrixReduced
+    cms.massMatrixFFRFreduced[cms.nODE2rigid :, cms.nODE2rigid :] = cms.massMatrixReduced
     return cms

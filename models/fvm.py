@@ -6,6 +6,7 @@ each body point above a wheel to that wheel, and a tyre spring from each wheel t
 body points sit at the height of the centre of gravity, so a preloaded spring adds no geometric
 stiffness to pitch or roll and the model linearises exactly to the textbook 7-DoF matrices.
 """
+
 from __future__ import annotations
 
 import exudyn as exu
@@ -31,8 +32,9 @@ def station_positions(vehicle: Params) -> dict[str, tuple[float, float]]:
 
 def wheelbase(vehicle: Params) -> float:
     f = vehicle.section("fvm")
-    return (f.quantity("cg_to_front_axle", "m", positive=True)
-            + f.quantity("cg_to_rear_axle", "m", positive=True))
+    return f.quantity("cg_to_front_axle", "m", positive=True) + f.quantity(
+        "cg_to_rear_axle", "m", positive=True
+    )
 
 
 def corner(vehicle: Params, c: str) -> Params:
@@ -42,14 +44,18 @@ def corner(vehicle: Params, c: str) -> Params:
 
 def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) -> BuiltModel:
     missing = [c for c in STATIONS if c not in roads]
-    if missing:     # a bad input, not a bug: the caller gives a road per station
-        raise InputError(None, "--station", f"a road under every station {', '.join(STATIONS)}",
-                         f"none under {', '.join(missing)}")
+    if missing:  # a bad input, not a bug: the caller gives a road per station
+        raise InputError(
+            None,
+            "--station",
+            f"a road under every station {', '.join(STATIONS)}",
+            f"none under {', '.join(missing)}",
+        )
     f = vehicle.section("fvm")
     g = vehicle.quantity("gravity", "m/s^2", positive=True)
     radius = vehicle.quantity("tyre.rolling_radius", "m", positive=True)
     length = vehicle.quantity("geometry.suspension_length", "m", positive=True)
-    height = radius + length                        # body points and CG above ground (m)
+    height = radius + length  # body points and CG above ground (m)
 
     system = exu.SystemContainer()
     mbs = system.AddSystem()
@@ -58,15 +64,29 @@ def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
     base = wheelbase(vehicle)
     inertia = RigidBodyInertia(
         mass=m_b,
-        inertiaTensor=np.diag([f.quantity("roll_inertia", "kg m^2", positive=True),
-                               f.quantity("pitch_inertia", "kg m^2", positive=True),
-                               f.quantity("yaw_inertia", "kg m^2", positive=True)]))
-    body = mbs.CreateRigidBody(inertia=inertia, referencePosition=[0.0, 0.0, height],
-                               nodeType=exu.NodeType.RotationRxyz, gravity=[0.0, 0.0, -g])
+        inertiaTensor=np.diag(
+            [
+                f.quantity("roll_inertia", "kg m^2", positive=True),
+                f.quantity("pitch_inertia", "kg m^2", positive=True),
+                f.quantity("yaw_inertia", "kg m^2", positive=True),
+            ]
+        ),
+    )
+    body = mbs.CreateRigidBody(
+        inertia=inertia,
+        referencePosition=[0.0, 0.0, height],
+        nodeType=exu.NodeType.RotationRxyz,
+        gravity=[0.0, 0.0, -g],
+    )
     fixed = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
     # Lock x, y (translations) and yaw (rotation about z); heave, roll, pitch stay free.
-    mbs.CreateGenericJoint(itemNumbers=[fixed, body], position=[0.0, 0.0, height],
-                           constrainedAxes=[1, 1, 0, 0, 0, 1], useGlobalFrame=True, show=False)
+    mbs.CreateGenericJoint(
+        itemNumbers=[fixed, body],
+        position=[0.0, 0.0, height],
+        constrainedAxes=[1, 1, 0, 0, 0, 1],
+        useGlobalFrame=True,
+        show=False,
+    )
     ground = ground_coordinate(mbs)
 
     stations = {}
@@ -80,12 +100,25 @@ def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
         share = m_b * g * abs(other_axle) / base / 2.0
         wheel = vertical_mass(mbs, m_w, [x, y, radius], g)
         body_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=[x, y, 0.0]))
-        spring = suspension(mbs, body_point, wheel, k_s,
-                            p.quantity("suspension_damping", "N s/m", nonnegative=True), length,
-                            preload=share)
-        tyre_force = tyre(mbs, ground, wheel, p.quantity("tyre_stiffness", "N/m", positive=True),
-                          p.quantity("tyre_damping", "N s/m", nonnegative=True), roads[c],
-                          preload=share + m_w * g)
-        stations[c] = station_sensors(mbs, wheel, body, [x, y, 0.0], spring, tyre_force, k_s,
-                                      length, share)
+        spring = suspension(
+            mbs,
+            body_point,
+            wheel,
+            k_s,
+            p.quantity("suspension_damping", "N s/m", nonnegative=True),
+            length,
+            preload=share,
+        )
+        tyre_force = tyre(
+            mbs,
+            ground,
+            wheel,
+            p.quantity("tyre_stiffness", "N/m", positive=True),
+            p.quantity("tyre_damping", "N s/m", nonnegative=True),
+            roads[c],
+            preload=share + m_w * g,
+        )
+        stations[c] = station_sensors(
+            mbs, wheel, body, [x, y, 0.0], spring, tyre_force, k_s, length, share
+        )
     return BuiltModel(system, mbs, gate, dict(roads), stations)

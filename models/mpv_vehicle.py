@@ -9,19 +9,31 @@ The design position (the hardpoints as written) is made the static state of ever
 tyre; the torsion bar's preload is what the paper gives (28 deg), so the static solve moves the
 model only by the mismatch between that preload and the corner's share of the weight.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (CoordinateConstraint, MarkerNodeCoordinate, MarkerNodePosition,
-                                  NodePointGround, ObjectConnectorCoordinateSpringDamper,
-                                  SensorNode)
+from exudyn.itemInterface import (
+    CoordinateConstraint,
+    MarkerNodeCoordinate,
+    MarkerNodePosition,
+    NodePointGround,
+    ObjectConnectorCoordinateSpringDamper,
+    SensorNode,
+)
 
 from models.corner import Body, CornerHandles, DoubleWishboneCorner, RigidPart, rigid_body
-from models.elements import (StationSensors, ground_coordinate, station_channels, station_sensors,
-                             suspension, vertical_mass)
+from models.elements import (
+    StationSensors,
+    ground_coordinate,
+    station_channels,
+    station_sensors,
+    suspension,
+    vertical_mass,
+)
 from models.params import Params
 from models.road import STATIONS, RoadGate, StationRoad
 from models.solve import Solution, equilibrium_then_event
@@ -49,21 +61,31 @@ class FullBody:
         mf = b.quantity("front_axle_load", "kg", positive=True)
         if mf >= m:
             from models.errors import InputError
+
             raise InputError(p.file, "body.fvm.front_axle_load", f"less than the mass {m:g} kg", mf)
         L = b.quantity("wheelbase", "m", positive=True)
         # front axle carries m b / L: the CG lies b = L mf / m ahead of the rear axle
         a = L * (1.0 - mf / m)
-        kx, ky, kz = (b.quantity(f"radius_of_gyration_{n}", "m", positive=True)
-                      for n in ("roll", "pitch", "yaw"))
+        kx, ky, kz = (
+            b.quantity(f"radius_of_gyration_{n}", "m", positive=True)
+            for n in ("roll", "pitch", "yaw")
+        )
         wy = abs(float(wheel_centre[1]))
         ry = b.quantity("rear_half_track", "m", positive=True)
-        return cls(mass=m, front_axle_load=mf,
-                   cg=np.array([wheel_centre[0] - a, 0.0, b.quantity("cg_height", "m", positive=True)]),
-                   inertia=np.diag([m * kx ** 2, m * ky ** 2, m * kz ** 2]),
-                   wheel_x={"fl": wheel_centre[0], "fr": wheel_centre[0],
-                            "rl": wheel_centre[0] - L, "rr": wheel_centre[0] - L},
-                   wheel_y={"fl": wy, "fr": -wy, "rl": ry, "rr": -ry},
-                   body_point_height=b.quantity("body_point_height", "m", positive=True))
+        return cls(
+            mass=m,
+            front_axle_load=mf,
+            cg=np.array([wheel_centre[0] - a, 0.0, b.quantity("cg_height", "m", positive=True)]),
+            inertia=np.diag([m * kx**2, m * ky**2, m * kz**2]),
+            wheel_x={
+                "fl": wheel_centre[0],
+                "fr": wheel_centre[0],
+                "rl": wheel_centre[0] - L,
+                "rr": wheel_centre[0] - L,
+            },
+            wheel_y={"fl": wy, "fr": -wy, "rl": ry, "rr": -ry},
+            body_point_height=b.quantity("body_point_height", "m", positive=True),
+        )
 
     def share(self, station: str) -> float:
         """Body mass (kg) a station carries at the design position (left = right)."""
@@ -86,24 +108,29 @@ class CornerModel:
     corner: CornerHandles
     chassis: Body
     chassis_rotation: int
-    body_point: np.ndarray          # fr body point (m, vehicle axes)
+    body_point: np.ndarray  # fr body point (m, vehicle axes)
     body_sensor: int
     simple: dict[str, StationSensors]
     simple_tyres: dict[str, int]
-    tyre_road: object = None        # what the fr tyre rolls on (StationRoad or TyreOnProfile)
+    tyre_road: object = None  # what the fr tyre rolls on (StationRoad or TyreOnProfile)
 
 
 def check_vehicle(p: Params) -> None:
     """Read every field a study-2 model uses (InputError on the first bad one), before any
     expensive artifact is built."""
     from models.corner import CornerRates, Hardpoints
+
     hp = Hardpoints.from_params(p)
     CornerRates.from_params(p)
     FullBody.from_params(p, hp.wheel_centre)
     p.quantity("body.qvm.mass", "kg", positive=True)
     s = p.section("simple_corner")
-    for f, u in (("wheel_mass", "kg"), ("spring_stiffness", "N/m"), ("tyre_stiffness", "N/m"),
-                 ("wheel_radius", "m")):
+    for f, u in (
+        ("wheel_mass", "kg"),
+        ("spring_stiffness", "N/m"),
+        ("tyre_stiffness", "N/m"),
+        ("wheel_radius", "m"),
+    ):
         s.quantity(f, u, positive=True)
     for f in ("spring_damping", "tyre_damping"):
         s.quantity(f, "N s/m", nonnegative=True)
@@ -121,8 +148,14 @@ def _lock(mbs: exu.MainSystem, node: int, coordinates: tuple[int, ...]) -> None:
         mbs.AddObject(CoordinateConstraint(markerNumbers=[g, m]))
 
 
-def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, StationRoad],
-          gate: RoadGate, tyre_road=None) -> CornerModel:
+def build(
+    p: Params,
+    model: str,
+    corner: DoubleWishboneCorner,
+    roads: dict[str, StationRoad],
+    gate: RoadGate,
+    tyre_road=None,
+) -> CornerModel:
     """Assemble the QVM or the FVM around ``corner``; ``roads`` has the road of every station
     of the model (``fr`` for the QVM); ``tyre_road`` is what the detailed corner's tyre rolls on
     when it is not the point tyre on ``roads["fr"]`` (a :class:`models.tyre.TyreOnProfile`).
@@ -151,11 +184,23 @@ def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, 
     ground_point = mbs.AddMarker(MarkerNodePosition(nodeNumber=ground))
     fr_road = roads["fr"] if tyre_road is None else tyre_road
     handles = corner.build(mbs, chassis, ground_point, fr_road, share_fr, G)
-    body_sensor = mbs.AddSensor(exu.itemInterface.SensorBody(
-        bodyNumber=chassis.body, localPosition=list(point_fr - chassis.reference),
-        storeInternal=True, writeToFile=False, outputVariableType=_OUT.Position))
-    rot = mbs.AddSensor(SensorNode(nodeNumber=chassis_node, storeInternal=True, writeToFile=False,
-                                   outputVariableType=_OUT.RotationMatrix))
+    body_sensor = mbs.AddSensor(
+        exu.itemInterface.SensorBody(
+            bodyNumber=chassis.body,
+            localPosition=list(point_fr - chassis.reference),
+            storeInternal=True,
+            writeToFile=False,
+            outputVariableType=_OUT.Position,
+        )
+    )
+    rot = mbs.AddSensor(
+        SensorNode(
+            nodeNumber=chassis_node,
+            storeInternal=True,
+            writeToFile=False,
+            outputVariableType=_OUT.RotationMatrix,
+        )
+    )
     simple, tyres = {}, {}
     if model == "fvm":
         s = p.section("simple_corner")
@@ -173,18 +218,46 @@ def build(p: Params, model: str, corner: DoubleWishboneCorner, roads: dict[str, 
             # preloads: the spring carries the body share, the tyre that plus the wheel
             length, preload = top[2] - rw, body.share(c) * G
             spring = suspension(mbs, bp, wheel, ks, cs, length, preload)
-            tyre = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-                markerNumbers=[gc, wheel.coordinate], stiffness=kt, damping=ct,
-                offset=(body.share(c) + mw) * G / kt))
+            tyre = mbs.AddObject(
+                ObjectConnectorCoordinateSpringDamper(
+                    markerNumbers=[gc, wheel.coordinate],
+                    stiffness=kt,
+                    damping=ct,
+                    offset=(body.share(c) + mw) * G / kt,
+                )
+            )
             tyres[c] = tyre
-            simple[c] = station_sensors(mbs, wheel, chassis.body, list(top - chassis.reference),
-                                        spring, tyre, ks, length, preload)
-    return CornerModel(SC, mbs, model, gate, roads, handles, chassis, rot, point_fr, body_sensor,
-                       simple, tyres, fr_road)
+            simple[c] = station_sensors(
+                mbs,
+                wheel,
+                chassis.body,
+                list(top - chassis.reference),
+                spring,
+                tyre,
+                ks,
+                length,
+                preload,
+            )
+    return CornerModel(
+        SC,
+        mbs,
+        model,
+        gate,
+        roads,
+        handles,
+        chassis,
+        rot,
+        point_fr,
+        body_sensor,
+        simple,
+        tyres,
+        fr_road,
+    )
 
 
-def solve(m: CornerModel, step: float, duration: float, label: str = "simulate"
-          ) -> tuple[dict[str, np.ndarray], Solution]:
+def solve(
+    m: CornerModel, step: float, duration: float, label: str = "simulate"
+) -> tuple[dict[str, np.ndarray], Solution]:
     """Static equilibrium, then the event; the contract channels plus the corner's own."""
     sol = equilibrium_then_event(m.mbs, m.gate, step, duration, label)
     return channels(m, sol.time), sol
@@ -203,15 +276,14 @@ def channels(m: CornerModel, time: np.ndarray) -> dict[str, np.ndarray]:
     out["fr.wheel_z"] = wheel - wheel[0]
     out["fr.body_z"] = bodyz - bodyz[0]
     # jounce positive, 0 at the design position (wheel centre relative to the body point above)
-    out["fr.suspension_travel"] = ((wheel - m.corner.wheel_centre[2])
-                                   - (bodyz - m.body_point[2]))
+    out["fr.suspension_travel"] = (wheel - m.corner.wheel_centre[2]) - (bodyz - m.body_point[2])
     out["fr.damper_force"] = 0.0 - _data(mbs, s["damper"])[:, 0]
-    out["fr.bumpstop_force"] = 0.0 - _data(mbs, s["bumpstop"])[:, 0]   # (no -0.0)
+    out["fr.bumpstop_force"] = 0.0 - _data(mbs, s["bumpstop"])[:, 0]  # (no -0.0)
     if "reboundstop" in s:
-        out["fr.reboundstop_force"] = 0.0 + _data(mbs, s["reboundstop"])[:, 0]   # tension
+        out["fr.reboundstop_force"] = 0.0 + _data(mbs, s["reboundstop"])[:, 0]  # tension
     tyre = _data(mbs, s["tyre"])
     out["fr.tyre_force"] = -tyre[:, 2]
-    out["fr.tyre_force_x"] = 0.0 - tyre[:, 0]        # positive forward (N)
+    out["fr.tyre_force_x"] = 0.0 - tyre[:, 0]  # positive forward (N)
     out["fr.torsion_torque"] = _data(mbs, s["torsion"])[:, 0]
     for c, sens in m.simple.items():
         out.update(station_channels(mbs, sens, c, m.roads[c], time))
@@ -222,16 +294,16 @@ def channels(m: CornerModel, time: np.ndarray) -> dict[str, np.ndarray]:
 def arm_channels(m: CornerModel) -> dict[str, np.ndarray]:
     """Forces on the arm at each interface (N, arm frame) and its modal coordinates."""
     mbs, s, arm = m.mbs, m.corner.sensors, m.corner.arm
-    R_arm = _data(mbs, arm.rotation_sensor).reshape(-1, 3, 3)        # arm frame -> global
+    R_arm = _data(mbs, arm.rotation_sensor).reshape(-1, 3, 3)  # arm frame -> global
     R_ch = _data(mbs, m.chassis_rotation).reshape(-1, 3, 3)
 
-    def in_chassis(sensor: str, frame: np.ndarray) -> np.ndarray:   # a ForceLocal in ``frame``
+    def in_chassis(sensor: str, frame: np.ndarray) -> np.ndarray:  # a ForceLocal in ``frame``
         return np.einsum("tij,jk,tk->ti", R_ch, frame, _data(mbs, s[sensor]))
 
-    if m.corner.compliant_bushings:        # rubber bushings: ForceLocal in chassis axes
+    if m.corner.compliant_bushings:  # rubber bushings: ForceLocal in chassis axes
         front = in_chassis("front_bushing", np.eye(3))
         rear = in_chassis("rear_bushing", np.eye(3))
-    else:                                  # spherical joint (global) and the radial joint
+    else:  # spherical joint (global) and the radial joint
         front = _data(mbs, s["front_bushing"])
         rear = in_chassis("rear_bushing", m.corner.rear_frame)
     forces_global = {
@@ -242,9 +314,10 @@ def arm_channels(m: CornerModel) -> dict[str, np.ndarray]:
         "damper_mount": -_data(mbs, s["damper_vector"]),
         "bumpstop_pad": -_data(mbs, s["bumpstop_vector"]),
     }
-    if "reboundstop" in s:       # on the damper's line: the damper mount carries both
-        forces_global["damper_mount"] = (forces_global["damper_mount"]
-                                         - _data(mbs, s["reboundstop_vector"]))
+    if "reboundstop" in s:  # on the damper's line: the damper mount carries both
+        forces_global["damper_mount"] = forces_global["damper_mount"] - _data(
+            mbs, s["reboundstop_vector"]
+        )
     out = {f"arm.{n}.force": np.einsum("tji,tj->ti", R_arm, f) for n, f in forces_global.items()}
     if arm.modal_sensor is not None:
         out["arm.modal_q"] = _data(mbs, arm.modal_sensor)

@@ -3,6 +3,7 @@
 A bar appears only after one second (tqdm's ``delay``), so fast steps stay silent; ``--quiet``
 switches every bar off through :func:`set_quiet`.
 """
+
 from __future__ import annotations
 
 import sys
@@ -23,11 +24,26 @@ def is_quiet() -> bool:
     return _quiet
 
 
-def bar(iterable: Iterable[T] | None = None, *, total: float | None = None, desc: str = "",
-        unit: str = "it") -> tqdm:
+def bar(
+    iterable: Iterable[T] | None = None,
+    *,
+    total: float | None = None,
+    desc: str = "",
+    unit: str = "it",
+) -> tqdm:
     """A tqdm bar on stderr, shown after 1 s, disabled by ``--quiet``."""
-    return tqdm(iterable, total=total, desc=desc, unit=unit, file=sys.stderr, delay=1.0,
-                mininterval=0.5, leave=False, disable=_quiet, dynamic_ncols=True)
+    return tqdm(
+        iterable,
+        total=total,
+        desc=desc,
+        unit=unit,
+        file=sys.stderr,
+        delay=1.0,
+        mininterval=0.5,
+        leave=False,
+        disable=_quiet,
+        dynamic_ncols=True,
+    )
 
 
 def say(line: str) -> None:

@@ -1,6 +1,7 @@
 """The 2-DoF quarter vehicle model (QVM) in Exudyn: body mass on a spring-damper over a wheel
 mass on a tyre spring, both moving vertically only (paper, Fig. 2a; data from the vehicle file's
 [qvm] table)."""
+
 from __future__ import annotations
 
 import exudyn as exu
@@ -34,9 +35,16 @@ def build_qvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
     body = vertical_mass(mbs, m_b, [0, 0, radius + length], g)
     # Static loads at the design position: the spring carries the body, the tyre both masses.
     spring = suspension(mbs, body.point, wheel, k_s, c_s, length, preload=m_b * g)
-    tyre_force = tyre(mbs, ground, wheel, q.quantity("tyre_stiffness", "N/m", positive=True),
-                      q.quantity("tyre_damping", "N s/m", nonnegative=True), roads[c],
-                      preload=(m_b + m_w) * g)
-    sensors = station_sensors(mbs, wheel, body.body, [0.0, 0.0, 0.0], spring, tyre_force,
-                              k_s, length, m_b * g)
+    tyre_force = tyre(
+        mbs,
+        ground,
+        wheel,
+        q.quantity("tyre_stiffness", "N/m", positive=True),
+        q.quantity("tyre_damping", "N s/m", nonnegative=True),
+        roads[c],
+        preload=(m_b + m_w) * g,
+    )
+    sensors = station_sensors(
+        mbs, wheel, body.body, [0.0, 0.0, 0.0], spring, tyre_force, k_s, length, m_b * g
+    )
     return BuiltModel(system, mbs, gate, {c: roads[c]}, {c: sensors})

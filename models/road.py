@@ -16,6 +16,7 @@ whole event meets the road wheelbase / speed later.
 Other profile kinds register themselves in :data:`PROFILE_KINDS` (``models.road_profile``, which
 imports nothing of the road) from their own modules, imported at the end of this one.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,10 +28,16 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
+
 # The profile type and the kinds' registry live below this module and the kinds' modules, so a
 # kind's module (models/road_random.py, ...) imports them from there and no import runs in a circle.
-from models.road_profile import (PROFILE_KINDS, ProfileBuilder, SampledProfile,  # noqa: F401
-                                 check_profile, profile_kind)
+from models.road_profile import (  # noqa: F401
+    PROFILE_KINDS,
+    ProfileBuilder,
+    SampledProfile,
+    check_profile,
+    profile_kind,
+)
 
 EVENTS_DIR = PACKAGE_DATA / "events"
 STATIONS = ("fl", "fr", "rl", "rr")
@@ -43,8 +50,9 @@ def _grid(p: Params) -> np.ndarray:
     spacing = p.quantity("spacing", "m", positive=True)
     n = int(round(length / spacing))
     if n < 2:
-        raise InputError(p.file, f"{p.prefix}.spacing", "a spacing much smaller than the length",
-                         spacing)
+        raise InputError(
+            p.file, f"{p.prefix}.spacing", "a spacing much smaller than the length", spacing
+        )
     return np.arange(n + 1) * spacing
 
 
@@ -74,7 +82,9 @@ def pothole_profile(p: Params, seed: int) -> SampledProfile:
     i0 = _on_grid(p, "position", x)
     n_hole = int(round(p.quantity("pothole_length", "m", positive=True) / (x[1] - x[0])))
     if i0 + n_hole >= len(x) - 1:
-        raise InputError(p.file, f"{p.prefix}.pothole_length", "a pothole that ends inside the profile")
+        raise InputError(
+            p.file, f"{p.prefix}.pothole_length", "a pothole that ends inside the profile"
+        )
     k = np.arange(len(x))
     z = np.where((k > i0) & (k < i0 + n_hole), -p.quantity("depth", "m", positive=True), 0.0)
     return SampledProfile(x, z)
@@ -157,9 +167,9 @@ class Event:
     name: str
     file: Path
     profile: SampledProfile
-    speed: float      # m/s
-    duration: float   # s, the default length of a simulation of this event
-    tyre: str         # "disc" (rolling rigid disc) or "point" (point follower)
+    speed: float  # m/s
+    duration: float  # s, the default length of a simulation of this event
+    tyre: str  # "disc" (rolling rigid disc) or "point" (point follower)
 
     @classmethod
     def load(cls, name_or_path: str | Path, seed: int = 0) -> "Event":
@@ -169,25 +179,30 @@ class Event:
             path = EVENTS_DIR / f"{name_or_path}.toml"
             if not path.exists():
                 known = ", ".join(sorted(f.stem for f in EVENTS_DIR.glob("*.toml")))
-                raise InputError(None, "--event", f"one of {known} or a .toml file",
-                                 str(name_or_path))
+                raise InputError(
+                    None, "--event", f"one of {known} or a .toml file", str(name_or_path)
+                )
         from models.schemas import EVENT
+
         p = Params.load(path, EVENT)
         prof = p.section("profile")
         kind = prof.text("kind", choices=tuple(sorted(PROFILE_KINDS)))
         profile = check_profile(PROFILE_KINDS[kind](prof, seed), path, "profile")
         trav = p.section("traverse")
-        return cls(name=path.stem, file=path, profile=profile,
-                   speed=trav.quantity("speed", "m/s", positive=True),
-                   duration=trav.quantity("duration", "s", positive=True),
-                   tyre=trav.text("tyre", choices=TYRE_MODES))
+        return cls(
+            name=path.stem,
+            file=path,
+            profile=profile,
+            speed=trav.quantity("speed", "m/s", positive=True),
+            duration=trav.quantity("duration", "s", positive=True),
+            tyre=trav.text("tyre", choices=TYRE_MODES),
+        )
 
     def path(self, radius: float) -> SampledProfile:
         """The input at the tyre along x (m): disc-centre path or the profile itself."""
         if self.tyre == "point":
             return self.profile
-        return SampledProfile(self.profile.x, tyre_envelope(self.profile.x, self.profile.z,
-                                                              radius))
+        return SampledProfile(self.profile.x, tyre_envelope(self.profile.x, self.profile.z, radius))
 
 
 class StationRoad:
@@ -236,8 +251,14 @@ class RoadGate:
     open: bool = False
 
 
-def station_roads(event: Event, stations: tuple[str, ...], apply_at: str, radius: float,
-                  wheelbase: float, gate: RoadGate) -> dict[str, StationRoad]:
+def station_roads(
+    event: Event,
+    stations: tuple[str, ...],
+    apply_at: str,
+    radius: float,
+    wheelbase: float,
+    gate: RoadGate,
+) -> dict[str, StationRoad]:
     """The road under each of ``stations``: the event at ``apply_at`` (one station) or at all
     of them (``"all"``: left stations on the left track, right on the right, rear delayed by
     wheelbase / speed); the other stations stay on flat road (r = 0).
@@ -265,6 +286,8 @@ def station_roads(event: Event, stations: tuple[str, ...], apply_at: str, radius
 
 # Other profile kinds register themselves on import (one line each); their modules import
 # SampledProfile and profile_kind from models.road_profile, never from this module.
-from models import road_random  # noqa: E402,F401  (kinds "iso8608", "pave")
-from models import road_opencrg  # noqa: E402,F401  (kind "opencrg")
-from models import road_rpc3  # noqa: E402,F401  (kind "rpc3")
+from models import (  # noqa: E402  (registration imports, after the registry)
+    road_opencrg,  # noqa: F401  (kind "opencrg")
+    road_random,  # noqa: F401  (kinds "iso8608", "pave")
+    road_rpc3,  # noqa: F401  (kind "rpc3")
+)

@@ -32,6 +32,7 @@ mean over the stone. A joint is ``joint_depth`` below
 the lower of its two neighbours. The tyre's envelope then bridges the joints and rounds the
 stones' edges.
 """
+
 from __future__ import annotations
 
 import math
@@ -52,6 +53,7 @@ ISO8608_TABLE = PACKAGE_DATA / "iso8608.toml"
 @dataclass(frozen=True)
 class Iso8608Class:
     """One roughness class: geometric mean Gd(n0) and the class limits, m^3; n0 in cycles/m."""
+
     name: str
     gd_n0: float
     lower: float
@@ -65,20 +67,23 @@ class Iso8608Class:
 def iso8608_class(name: str, table: str | Path = ISO8608_TABLE) -> Iso8608Class:
     """The class ``name`` (A to H) from the ISO 8608 table file."""
     from models.schemas import ISO8608
+
     params = Params.load(table, ISO8608)
     classes = params.section("classes")
     if not classes.has(name):
         raise InputError(table, "classes", f"one of the classes {', '.join(classes.keys())}", name)
     c = classes.section(name)
     ref = params.section("reference")
-    return Iso8608Class(name=name,
-                        gd_n0=c.quantity("gd_n0", "m^3", positive=True),
-                        lower=c.quantity("lower", "m^3", positive=True),
-                        upper=c.quantity("upper", "m^3", positive=True),
-                        n0=ref.quantity("n0", "1/m", positive=True),
-                        w=ref.number("w", positive=True),
-                        n_low=ref.quantity("n_low", "1/m", positive=True),
-                        n_high=ref.quantity("n_high", "1/m", positive=True))
+    return Iso8608Class(
+        name=name,
+        gd_n0=c.quantity("gd_n0", "m^3", positive=True),
+        lower=c.quantity("lower", "m^3", positive=True),
+        upper=c.quantity("upper", "m^3", positive=True),
+        n0=ref.quantity("n0", "1/m", positive=True),
+        w=ref.number("w", positive=True),
+        n_low=ref.quantity("n_low", "1/m", positive=True),
+        n_high=ref.quantity("n_high", "1/m", positive=True),
+    )
 
 
 def iso8608_psd(n: np.ndarray, gd_n0: float, n0: float = 0.1, w: float = 2.0) -> np.ndarray:
@@ -96,13 +101,23 @@ def isotropic_coherence(n: np.ndarray, spacing: float, w: float = 2.0) -> np.nda
     pos = u > 0
     # u^nu K_nu(u) underflows to 0 * inf beyond u ~ 700; the coherence is 0 there anyway.
     up = np.minimum(u[pos], 700.0)
-    rho[pos] = 2.0 ** (1.0 - nu) / gamma(nu) * up ** nu * kv(nu, up)
+    rho[pos] = 2.0 ** (1.0 - nu) / gamma(nu) * up**nu * kv(nu, up)
     return rho
 
 
-def iso8608_tracks(length: float, dx: float, gd_n0: float, *, n_min: float, n_max: float,
-                   spacing: float, taper: float, seed: int | list[int], n0: float = 0.1,
-                   w: float = 2.0) -> tuple[np.ndarray, np.ndarray]:
+def iso8608_tracks(
+    length: float,
+    dx: float,
+    gd_n0: float,
+    *,
+    n_min: float,
+    n_max: float,
+    spacing: float,
+    taper: float,
+    seed: int | list[int],
+    n0: float = 0.1,
+    w: float = 2.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Left and right tracks of an ISO 8608 road: x (n,) m and z (2, n) m.
 
     ``gd_n0`` m^3 at ``n0`` cycles/m; the spectrum is synthesised between ``n_min`` and
@@ -116,7 +131,7 @@ def iso8608_tracks(length: float, dx: float, gd_n0: float, *, n_min: float, n_ma
     n_gen = max(n_samples, int(math.ceil(1.0 / (n_min * dx))))
     n_gen += n_gen % 2
     span = n_gen * dx
-    freqs = np.fft.rfftfreq(n_gen, d=dx)                       # cycles/m
+    freqs = np.fft.rfftfreq(n_gen, d=dx)  # cycles/m
     band = (freqs >= n_min) & (freqs <= n_max)
     dn = 1.0 / span
     # E|C_k|^2 = (N/2)^2 * 2 Gd dn gives a one-sided PSD Gd (irfft divides by N).
@@ -127,7 +142,7 @@ def iso8608_tracks(length: float, dx: float, gd_n0: float, *, n_min: float, n_ma
     left = scale * (rng.standard_normal(freqs.size) + 1j * rng.standard_normal(freqs.size))
     indep = scale * (rng.standard_normal(freqs.size) + 1j * rng.standard_normal(freqs.size))
     rho = isotropic_coherence(freqs, spacing, w)
-    right = rho * left + np.sqrt(1.0 - rho ** 2) * indep
+    right = rho * left + np.sqrt(1.0 - rho**2) * indep
     coeffs = np.empty(shape, dtype=complex)
     coeffs[0], coeffs[1] = left, right
     z = np.fft.irfft(coeffs, n=n_gen, axis=1)[:, :n_samples]
@@ -148,35 +163,47 @@ def _fade_in(x: np.ndarray, taper: float) -> np.ndarray:
 class PaveLayout:
     """The setts of a pavé track: course starts and stone lengths along x (m, common to both
     tracks), joint widths (m), stone heights (2, n_courses) m about the mean surface."""
+
     start: np.ndarray
     stone: np.ndarray
     joint: np.ndarray
     height: np.ndarray
 
 
-def pave_layout(length: float, *, course_min: float, course_max: float, joint_min: float,
-                joint_max: float, height_sd: float, height_limit: float,
-                seed: int | list[int]) -> PaveLayout:
+def pave_layout(
+    length: float,
+    *,
+    course_min: float,
+    course_max: float,
+    joint_min: float,
+    joint_max: float,
+    height_sd: float,
+    height_limit: float,
+    seed: int | list[int],
+) -> PaveLayout:
     """Draw the courses of setts that cover ``length`` m (documented in the module docstring)."""
     if not (0 < course_min <= course_max and 0 <= joint_min <= joint_max):
-        raise ValueError("pavé sizes must satisfy 0 < course_min <= course_max, "
-                         "0 <= joint_min <= joint_max")
+        raise ValueError(
+            "pavé sizes must satisfy 0 < course_min <= course_max, 0 <= joint_min <= joint_max"
+        )
     rng = np.random.default_rng(seed)
-    n = int(math.ceil(length / (course_min + joint_min))) + 1     # enough courses, never short
+    n = int(math.ceil(length / (course_min + joint_min))) + 1  # enough courses, never short
     stone = rng.uniform(course_min, course_max, n)
     joint = rng.uniform(joint_min, joint_max, n)
     height = np.clip(rng.normal(0.0, height_sd, (2, n)), -height_limit, height_limit)
     start = np.concatenate(([0.0], np.cumsum(stone + joint)[:-1]))
     keep = start < length
-    return PaveLayout(start=start[keep], stone=stone[keep], joint=joint[keep],
-                      height=height[:, keep])
+    return PaveLayout(
+        start=start[keep], stone=stone[keep], joint=joint[keep], height=height[:, keep]
+    )
 
 
-def pave_surface(layout: PaveLayout, x: np.ndarray, *, crown: float,
-                 joint_depth: float) -> np.ndarray:
+def pave_surface(
+    layout: PaveLayout, x: np.ndarray, *, crown: float, joint_depth: float
+) -> np.ndarray:
     """Height (2, n) m of the pavé at ``x``: crowned stone tops, joints below their neighbours."""
     i = np.clip(np.searchsorted(layout.start, x, side="right") - 1, 0, layout.start.size - 1)
-    s = (x - layout.start[i]) / layout.stone[i]                 # 0..1 on the stone, > 1 in joint
+    s = (x - layout.start[i]) / layout.stone[i]  # 0..1 on the stone, > 1 in joint
     on_stone = s <= 1.0
     # Parabolic crown rising ``crown`` from the edges to the middle, shifted so that its mean
     # over the stone is zero (the mean of 1 - 4 (s - 1/2)^2 over a stone is 2/3).
@@ -189,14 +216,31 @@ def pave_surface(layout: PaveLayout, x: np.ndarray, *, crown: float,
     return np.where(on_stone, z_stone, z_joint)
 
 
-def pave_tracks(length: float, dx: float, *, course_min: float, course_max: float,
-                joint_min: float, joint_max: float, joint_depth: float, height_sd: float,
-                height_limit: float, crown: float, seed: int | list[int]
-                ) -> tuple[np.ndarray, np.ndarray, PaveLayout]:
+def pave_tracks(
+    length: float,
+    dx: float,
+    *,
+    course_min: float,
+    course_max: float,
+    joint_min: float,
+    joint_max: float,
+    joint_depth: float,
+    height_sd: float,
+    height_limit: float,
+    crown: float,
+    seed: int | list[int],
+) -> tuple[np.ndarray, np.ndarray, PaveLayout]:
     """Left and right tracks of a pavé: x (n,) m, z (2, n) m, and the layout of its setts."""
-    layout = pave_layout(length, course_min=course_min, course_max=course_max,
-                         joint_min=joint_min, joint_max=joint_max, height_sd=height_sd,
-                         height_limit=height_limit, seed=seed)
+    layout = pave_layout(
+        length,
+        course_min=course_min,
+        course_max=course_max,
+        joint_min=joint_min,
+        joint_max=joint_max,
+        height_sd=height_sd,
+        height_limit=height_limit,
+        seed=seed,
+    )
     x = np.arange(int(round(length / dx)) + 1) * dx
     return x, pave_surface(layout, x, crown=crown, joint_depth=joint_depth), layout
 
@@ -209,8 +253,9 @@ def _layout(p: Params) -> tuple[np.ndarray, float]:
     dx = p.quantity("spacing", "m", positive=True)
     start = p.quantity("position", "m", nonnegative=True)
     if start >= length - 10 * dx:
-        raise InputError(p.file, f"{p.prefix}.position", f"a position well before the end "
-                         f"({length:g} m)", start)
+        raise InputError(
+            p.file, f"{p.prefix}.position", f"a position well before the end ({length:g} m)", start
+        )
     return np.arange(int(round(length / dx)) + 1) * dx, start
 
 
@@ -244,13 +289,25 @@ def iso8608_profile(p: Params, seed: int) -> SampledProfile:
     n_min = p.quantity("n_min", "1/m", positive=True)
     n_max = p.quantity("n_max", "1/m", positive=True)
     if n_max <= n_min or n_max > 0.5 / dx:
-        raise InputError(p.file, f"{p.prefix}.n_max",
-                         f"a frequency above n_min and at most the Nyquist 1/(2 spacing) = "
-                         f"{0.5 / dx:g} cycles/m", n_max)
-    x_road, z = iso8608_tracks(x[-1] - start, dx, cls.gd_n0, n_min=n_min, n_max=n_max,
-                               spacing=p.quantity("track_spacing", "m", positive=True),
-                               taper=p.quantity("taper", "m", nonnegative=True),
-                               seed=_rng_seed(p, seed), n0=cls.n0, w=cls.w)
+        raise InputError(
+            p.file,
+            f"{p.prefix}.n_max",
+            f"a frequency above n_min and at most the Nyquist 1/(2 spacing) = "
+            f"{0.5 / dx:g} cycles/m",
+            n_max,
+        )
+    x_road, z = iso8608_tracks(
+        x[-1] - start,
+        dx,
+        cls.gd_n0,
+        n_min=n_min,
+        n_max=n_max,
+        spacing=p.quantity("track_spacing", "m", positive=True),
+        taper=p.quantity("taper", "m", nonnegative=True),
+        seed=_rng_seed(p, seed),
+        n0=cls.n0,
+        w=cls.w,
+    )
     return SampledProfile(x, _shifted(x, start, z, x_road))
 
 
@@ -259,15 +316,24 @@ def pave_profile(p: Params, seed: int) -> SampledProfile:
     """Profile kind ``pave``: ``length``, ``spacing``, ``position``, ``course_min``,
     ``course_max``, ``joint_min``, ``joint_max``, ``joint_depth``, ``height_sd``,
     ``height_limit``, ``crown``, ``seed``."""
-    q = {name: p.quantity(name, "m", nonnegative=True)
-         for name in ("course_min", "course_max", "joint_min", "joint_max", "joint_depth",
-                      "height_sd", "height_limit", "crown")}
+    q = {
+        name: p.quantity(name, "m", nonnegative=True)
+        for name in (
+            "course_min",
+            "course_max",
+            "joint_min",
+            "joint_max",
+            "joint_depth",
+            "height_sd",
+            "height_limit",
+            "crown",
+        )
+    }
     for lo, hi in (("course_min", "course_max"), ("joint_min", "joint_max")):
         if q[hi] < q[lo]:
             raise InputError(p.file, f"{p.prefix}.{hi}", f"at least {lo}", q[hi])
     if q["course_min"] <= 0:
-        raise InputError(p.file, f"{p.prefix}.course_min", "a positive length",
-                         q["course_min"])
+        raise InputError(p.file, f"{p.prefix}.course_min", "a positive length", q["course_min"])
     x, start = _layout(p)
     x_road, z, _ = pave_tracks(x[-1] - start, x[1] - x[0], seed=_rng_seed(p, seed), **q)
     # Level road meets the pavé at the mean surface (heights are about 0).

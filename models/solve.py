@@ -6,6 +6,7 @@ otherwise, so the write period is set to the solver step; ``SolveStatic`` needs
 time-dependent user functions run during the static solve (at t = 1 s), so the road is gated shut
 until the static solve is done.
 """
+
 from __future__ import annotations
 
 import time as wallclock
@@ -21,8 +22,8 @@ from models.road import RoadGate, StationRoad
 
 @dataclass(frozen=True)
 class Solution:
-    time: np.ndarray        # s, uniform, 0 = static equilibrium
-    static_seconds: float   # wall-clock time of the static solve
+    time: np.ndarray  # s, uniform, 0 = static equilibrium
+    static_seconds: float  # wall-clock time of the static solve
     dynamic_seconds: float  # wall-clock time of the dynamic solve
 
 
@@ -43,8 +44,9 @@ def settings(step: float, duration: float) -> exu.SimulationSettings:
     return s
 
 
-def equilibrium_then_event(mbs: exu.MainSystem, gate: RoadGate, step: float, duration: float,
-                           label: str = "simulate") -> Solution:
+def equilibrium_then_event(
+    mbs: exu.MainSystem, gate: RoadGate, step: float, duration: float, label: str = "simulate"
+) -> Solution:
     """Assemble, find the static equilibrium on level road, then run the event from it."""
     s = settings(step, duration)
     mbs.Assemble()
@@ -67,8 +69,7 @@ def equilibrium_then_event(mbs: exu.MainSystem, gate: RoadGate, step: float, dur
         mbs.SetPreStepUserFunction(tick)
         mbs.SolveDynamic(s)
     t2 = wallclock.perf_counter()
-    return Solution(time=np.arange(n + 1) * step, static_seconds=t1 - t0,
-                    dynamic_seconds=t2 - t1)
+    return Solution(time=np.arange(n + 1) * step, static_seconds=t1 - t0, dynamic_seconds=t2 - t1)
 
 
 @dataclass
@@ -82,12 +83,15 @@ class BuiltModel:
     stations: dict[str, StationSensors]
 
 
-def run(model: BuiltModel, step: float, duration: float,
-        label: str = "simulate") -> tuple[dict[str, np.ndarray], Solution]:
+def run(
+    model: BuiltModel, step: float, duration: float, label: str = "simulate"
+) -> tuple[dict[str, np.ndarray], Solution]:
     """Solve ``model`` (static, then the event) and return its contract channels."""
     sol = equilibrium_then_event(model.mbs, model.gate, step, duration, label)
     recorded = np.asarray(model.mbs.GetSensorStoredData(next(iter(model.stations.values())).wheel))
-    if len(recorded) != len(sol.time) or not np.allclose(recorded[:, 0], sol.time, atol=step * 1e-6):
+    if len(recorded) != len(sol.time) or not np.allclose(
+        recorded[:, 0], sol.time, atol=step * 1e-6
+    ):
         raise RuntimeError(f"sensors recorded {len(recorded)} rows, expected {len(sol.time)}")
     channels: dict[str, np.ndarray] = {"time": sol.time}
     for c, sensors in model.stations.items():

@@ -21,6 +21,7 @@ The road is the event's raw profile (one track), sampled uniformly; beyond its e
 its end heights. The kernel is compiled (numba) and called once per force evaluation from the
 Exudyn user function: about 1-3 us a call.
 """
+
 from __future__ import annotations
 
 import math
@@ -31,9 +32,18 @@ import numpy as np
 
 
 @numba.njit(cache=True)
-def _fan_force(s: float, zc: float, x0: float, dx: float, z: np.ndarray, free_radius: float,
-               sin_t: np.ndarray, cos_t: np.ndarray, tan_t: np.ndarray, weight: np.ndarray
-               ) -> tuple[float, float]:
+def _fan_force(
+    s: float,
+    zc: float,
+    x0: float,
+    dx: float,
+    z: np.ndarray,
+    free_radius: float,
+    sin_t: np.ndarray,
+    cos_t: np.ndarray,
+    tan_t: np.ndarray,
+    weight: np.ndarray,
+) -> tuple[float, float]:
     """(Fx, Fz) in N of the spring fan at wheel centre (s, zc) over the profile z(x0 + i dx).
 
     ``sin_t``, ``cos_t``, ``tan_t`` of the rays' angles (ascending, within +-90 deg),
@@ -135,13 +145,29 @@ class RadialSpringTyre:
         """Static (Fx, Fz) in N with the wheel centre at (s, zc) m over the uniformly sampled
         profile ``x``, ``z`` (m)."""
         a = self.angles
-        return _fan_force(float(s), float(zc), float(x[0]), float(x[1] - x[0]),
-                          np.ascontiguousarray(z, dtype=float), self.free_radius, np.sin(a),
-                          np.cos(a), np.tan(a), self._weights())
+        return _fan_force(
+            float(s),
+            float(zc),
+            float(x[0]),
+            float(x[1] - x[0]),
+            np.ascontiguousarray(z, dtype=float),
+            self.free_radius,
+            np.sin(a),
+            np.cos(a),
+            np.tan(a),
+            self._weights(),
+        )
 
     @classmethod
-    def for_static_load(cls, load: float, height: float, vertical_rate: float,
-                        half_angle: float, spacing: float, damping: float) -> "RadialSpringTyre":
+    def for_static_load(
+        cls,
+        load: float,
+        height: float,
+        vertical_rate: float,
+        half_angle: float,
+        spacing: float,
+        damping: float,
+    ) -> "RadialSpringTyre":
         """The tyre that carries ``load`` (N) on level road with its centre at ``height`` (m)
         and a secant vertical rate ``vertical_rate`` (N/m) there: free radius
         height + load / rate, spring density from the fan's own flat-road sum (so the design
@@ -194,15 +220,26 @@ class TyreOnProfile:
         velocity (vx, vz) relative to the ground (m/s)."""
         T = self.tyre
         s = self.travel(t) + dx
-        fx, fz = _fan_force(s, zc, self.x0, self.dx, self.z, T.free_radius, self._sin,
-                            self._cos, self._tan, self._w)
+        fx, fz = _fan_force(
+            s, zc, self.x0, self.dx, self.z, T.free_radius, self._sin, self._cos, self._tan, self._w
+        )
         if fz <= 0.0:
             return 0.0, 0.0
         if T.damping_time > 0.0:
-            eps = 1e-4     # s: forward difference of F along the motion (1 mm at 10 m/s)
+            eps = 1e-4  # s: forward difference of F along the motion (1 mm at 10 m/s)
             ds = (self.speed if self.gate.open else 0.0) + vx
-            gx, gz = _fan_force(s + ds * eps, zc + vz * eps, self.x0, self.dx, self.z,
-                                T.free_radius, self._sin, self._cos, self._tan, self._w)
+            gx, gz = _fan_force(
+                s + ds * eps,
+                zc + vz * eps,
+                self.x0,
+                self.dx,
+                self.z,
+                T.free_radius,
+                self._sin,
+                self._cos,
+                self._tan,
+                self._w,
+            )
             k = T.damping_time / eps
             fx += k * (gx - fx)
             fz += k * (gz - fz)

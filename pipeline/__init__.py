@@ -1,2 +1,3 @@
 """Top floor: CLI, artifact I/O with provenance, and the one runner every entry point uses."""
+
 __version__ = "0.1.0"

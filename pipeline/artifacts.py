@@ -6,6 +6,7 @@ instead, in sorted key order, so the same inputs give bit-identical artifacts. E
 a temporary name in the same folder and is moved into place with ``os.replace`` (atomic on POSIX),
 so an interrupted run never leaves a partial artifact.
 """
+
 from __future__ import annotations
 
 import importlib.metadata
@@ -40,8 +41,12 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
-        raise InputError(path, None, "an output path inside a folder (a file is in the way)",
-                         str(next(p for p in path.parents if p.is_file()))) from None
+        raise InputError(
+            path,
+            None,
+            "an output path inside a folder (a file is in the way)",
+            str(next(p for p in path.parents if p.is_file())),
+        ) from None
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     tmp_path = Path(tmp)
@@ -110,8 +115,10 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
 
 def provenance(stage: str, options: Mapping[str, Any], inputs: Mapping[str, str | Path]) -> dict:
     """What travels with each artifact: stage, versions, options and the inputs' SHA-256."""
-    versions = {"suspension-durability": __version__,
-                "python": ".".join(map(str, sys.version_info[:3]))}
+    versions = {
+        "suspension-durability": __version__,
+        "python": ".".join(map(str, sys.version_info[:3])),
+    }
     for lib in _LIBRARIES:
         try:
             versions[lib] = importlib.metadata.version(lib)
@@ -146,9 +153,14 @@ def portable_provenance(prov: Mapping[str, Any], artifact: str | Path) -> dict:
     """``prov`` with each input's path made :func:`portable_path` for ``artifact``."""
     out = dict(prov)
     if isinstance(prov.get("inputs"), Mapping):
-        out["inputs"] = {k: ({**v, "path": portable_path(v["path"], artifact)}
-                             if isinstance(v, Mapping) and "path" in v else v)
-                         for k, v in prov["inputs"].items()}
+        out["inputs"] = {
+            k: (
+                {**v, "path": portable_path(v["path"], artifact)}
+                if isinstance(v, Mapping) and "path" in v
+                else v
+            )
+            for k, v in prov["inputs"].items()
+        }
     return out
 
 
@@ -160,9 +172,9 @@ def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray], prov: Mapping[
     The JSON goes first so that the ``.npz``, the file Make rules look at, exists only once both do.
     """
     path = Path(path)
-    if path.suffix != ".npz":   # its provenance goes beside it as .json: never onto itself
+    if path.suffix != ".npz":  # its provenance goes beside it as .json: never onto itself
         raise InputError(path, None, "an artifact path ending in .npz", path.suffix or "none")
-    for p in (path, path.with_suffix(".json")):   # both refused before either is written
+    for p in (path, path.with_suffix(".json")):  # both refused before either is written
         if p.is_dir():
             raise InputError(p, None, "an output file path, not a folder")
     write_json(path.with_suffix(".json"), portable_provenance(prov, path))
@@ -177,17 +189,22 @@ def read_npz(path: str | Path, required: tuple[str, ...] = ()) -> dict[str, np.n
             magic = f.read(4)
     except FileNotFoundError:
         raise InputError(path, None, "an existing .npz artifact") from None
-    except OSError as exc:   # a folder, no permission
+    except OSError as exc:  # a folder, no permission
         raise InputError(path, None, "a readable .npz artifact", exc.strerror) from None
-    if magic not in (b"PK\x03\x04", b"PK\x05\x06"):   # an .npz is a zip of .npy arrays
-        raise InputError(path, None, "a .npz artifact (a zip of .npy arrays)",
-                         "an empty file" if not magic else "a file of another format")
+    if magic not in (b"PK\x03\x04", b"PK\x05\x06"):  # an .npz is a zip of .npy arrays
+        raise InputError(
+            path,
+            None,
+            "a .npz artifact (a zip of .npy arrays)",
+            "an empty file" if not magic else "a file of another format",
+        )
     try:
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
-        raise InputError(path, None, "a readable .npz artifact", str(exc) or type(exc).__name__
-                         ) from None
+        raise InputError(
+            path, None, "a readable .npz artifact", str(exc) or type(exc).__name__
+        ) from None
     for key in required:
         if key not in data:
             raise InputError(path, key, "this array in the artifact (missing)")

@@ -256,7 +256,5 @@ def build_folder(text: str) -> Path:
 
     path = Path(text)
     if path.exists() and not path.is_dir():
-        raise argparse.ArgumentTypeError(
-            f"expected a folder, got the file {text}"
-        )
+        raise argparse.ArgumentTypeError(f"expected a folder, got the file {text}")
     return path

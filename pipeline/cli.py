@@ -2,6 +2,7 @@
 
 Errors are one line on stderr with no traceback unless ``--debug`` (docs/design.md, CLI).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,10 +29,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, module in command_modules():
         p = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
-                       help="show tracebacks")
-        p.add_argument("--quiet", action="store_true", default=argparse.SUPPRESS,
-                       help="no progress bars or summary lines")
+        p.add_argument(
+            "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+        )
+        p.add_argument(
+            "--quiet",
+            action="store_true",
+            default=argparse.SUPPRESS,
+            help="no progress bars or summary lines",
+        )
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser
@@ -54,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # internal failure: one line, exit 1
         if args.debug:
             traceback.print_exc()
-        print(f"durability {args.command}: internal error: {type(exc).__name__}: {exc}",
-              file=sys.stderr)
+        print(
+            f"durability {args.command}: internal error: {type(exc).__name__}: {exc}",
+            file=sys.stderr,
+        )
         return 1

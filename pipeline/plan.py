@@ -9,6 +9,7 @@ events of the run) and each stage's options. Artifact names follow the data flow
 ``build/stress/...``, ``build/cycles/...``, ``build/damage/<vehicle>-<model>.npz`` (with its
 ``.vtu`` and ``.summary.json``), ``build/damage/summary.json`` and ``build/report/index.html``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -16,26 +17,31 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
 from models.event_files import event_data_files
 from models.params import PACKAGE_DATA, Params
 from models.schemas import RUN
 from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
-from models.corner_layout import RIGID_PARTS
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
 from stages import study1, study2
 
 DEFAULT_RUN = PACKAGE_DATA / "runs" / "default.toml"
-PARTS_FILE = PROJECT_ROOT / "meshes" / "parts.toml"   # densities, interface selectors
+PARTS_FILE = PROJECT_ROOT / "meshes" / "parts.toml"  # densities, interface selectors
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
     """``--run`` and ``--build``, the options of every command that works on the whole run."""
-    p.add_argument("--run", type=Path, default=DEFAULT_RUN,
-                   help="run file (default: models/runs/default.toml)")
-    p.add_argument("--build", type=build_folder, default=Path("build"),
-                   help="folder of the artifacts (default: build)")
+    p.add_argument(
+        "--run", type=Path, default=DEFAULT_RUN, help="run file (default: models/runs/default.toml)"
+    )
+    p.add_argument(
+        "--build",
+        type=build_folder,
+        default=Path("build"),
+        help="folder of the artifacts (default: build)",
+    )
 
 
 @dataclass(frozen=True)
@@ -52,11 +58,11 @@ class RunConfig:
     events: tuple[str, ...]
     options: dict[str, dict[str, str]]
     # optional run-file keys (a campaign's case sets them to its own overlay files):
-    materials: Path = PACKAGE_DATA / "materials.toml"     # of reduce and fatigue
-    arm_generator: Path | None = None     # geometry file: the arm's mesh is generated from it
-    arm_hardpoints: Path | None = None    # vehicle file of the generator's hardpoints
-    scope: str = "full"                   # "chain": mesh to fatigue only (no studies, no report)
-    parts_file: Path = PARTS_FILE         # the arm's parts file (density, selectors, order)
+    materials: Path = PACKAGE_DATA / "materials.toml"  # of reduce and fatigue
+    arm_generator: Path | None = None  # geometry file: the arm's mesh is generated from it
+    arm_hardpoints: Path | None = None  # vehicle file of the generator's hardpoints
+    scope: str = "full"  # "chain": mesh to fatigue only (no studies, no report)
+    parts_file: Path = PARTS_FILE  # the arm's parts file (density, selectors, order)
     # a user's arm: corner interface -> mesh set, transform, tolerance (m), overlay (stages/place)
     placement: dict | None = None
 
@@ -67,19 +73,19 @@ class RunConfig:
 def _path(p: Params, field: str, root: Path) -> Path:
     path = root / p.text(field)
     if not path.exists():
-        raise InputError(p.file, field, "an existing file or folder (relative to the project "
-                         "root)", str(path))
+        raise InputError(
+            p.file, field, "an existing file or folder (relative to the project root)", str(path)
+        )
     return path
 
 
 def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunConfig:
     """Read a run file; its events are the mission's (``[events.<name>]`` tables)."""
     p = Params.load(path, RUN)
-    raw = tomllib.loads(Path(path).read_text())     # lists and option tables (Params checked it)
+    raw = tomllib.loads(Path(path).read_text())  # lists and option tables (Params checked it)
     models = raw.get("models")
     if not isinstance(models, list) or not models or not all(isinstance(m, str) for m in models):
-        raise InputError(p.file, "models", "a list of model names, e.g. [\"qvm\", \"fvm\"]",
-                         models)
+        raise InputError(p.file, "models", 'a list of model names, e.g. ["qvm", "fvm"]', models)
     mission = _path(p, "mission", root)
     mp = Params.load(mission)
     events = tuple(name for name, _ in mp.section("events").sections())
@@ -94,7 +100,7 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
         table = raw.get(stage, {}).get("options", {}) if isinstance(raw.get(stage), dict) else {}
         if not isinstance(table, dict):
             raise InputError(p.file, f"{stage}.options", "a table of command options")
-        check_run_options(p.file, {stage: table})     # every option, before the first step
+        check_run_options(p.file, {stage: table})  # every option, before the first step
         options[stage] = {k: str(v) for k, v in table.items()}
     vehicle = p.text("vehicle")
     vehicle_file = PACKAGE_DATA / f"{vehicle}.toml"
@@ -104,8 +110,9 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
         raise InputError(p.file, "vehicle", f"a vehicle with a file in {PACKAGE_DATA}", vehicle)
     # a vehicle without a flexible part (the saloon) has only its simulations; a part's mesh is
     # a file or generated from the arm generator's geometry file
-    optional = {k: _path(p, k, root) for k in ("materials", "arm_generator", "arm_hardpoints")
-                if p.has(k)}
+    optional = {
+        k: _path(p, k, root) for k in ("materials", "arm_generator", "arm_hardpoints") if p.has(k)
+    }
     part = p.text("part") if p.has("part") else ""
     if part and not p.has("mesh_file") and "arm_generator" not in optional:
         raise InputError(p.file, "mesh_file", "the part's mesh file (or arm_generator)")
@@ -118,12 +125,23 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
             "interfaces": {k: str(v) for k, v in raw["arm_placement"]["interfaces"].items()},
             "transform": q.text("transform") if q.has("transform") else "none",
             "tolerance": q.quantity("tolerance", "m", positive=True),
-            "overlay": bool(raw["arm_placement"].get("overlay", False))}
-    return RunConfig(file=Path(path), description=p.text("description"), vehicle=vehicle,
-                     vehicle_file=vehicle_file, models=tuple(models), part=part,
-                     mesh_file=mesh_file, mission=mission,
-                     events_dir=events_dir, events=events, options=options,
-                     scope=p.text("scope") if p.has("scope") else "full", **optional)
+            "overlay": bool(raw["arm_placement"].get("overlay", False)),
+        }
+    return RunConfig(
+        file=Path(path),
+        description=p.text("description"),
+        vehicle=vehicle,
+        vehicle_file=vehicle_file,
+        models=tuple(models),
+        part=part,
+        mesh_file=mesh_file,
+        mission=mission,
+        events_dir=events_dir,
+        events=events,
+        options=options,
+        scope=p.text("scope") if p.has("scope") else "full",
+        **optional,
+    )
 
 
 def _flags(options: dict[str, str]) -> list[str]:
@@ -216,8 +234,9 @@ class Artifacts:
 
     @property
     def study2_figures(self) -> list[Path]:
-        return [self.study2_dir / f"{stem}.png" for e in study2.EVENTS
-                for stem in study2.FIGURES[e]]
+        return [
+            self.study2_dir / f"{stem}.png" for e in study2.EVENTS for stem in study2.FIGURES[e]
+        ]
 
     @property
     def summary(self) -> Path:
@@ -235,21 +254,43 @@ def study1_steps(a: Artifacts) -> list[Step]:
     for m in ("qvm", "fvm"):
         for e in study1.EVENTS:
             event = PACKAGE_DATA / "events" / f"{e}.toml"
-            steps.append(Step(f"simulate saloon-{m}-{e}", "simulate",
-                              ("--vehicle", "saloon", "--model", m, "--event", e,
-                               "--out", display_path(a.study1_sim(m, e))),
-                              (saloon, event), (a.study1_sim(m, e),), "study1"))
+            steps.append(
+                Step(
+                    f"simulate saloon-{m}-{e}",
+                    "simulate",
+                    (
+                        "--vehicle",
+                        "saloon",
+                        "--model",
+                        m,
+                        "--event",
+                        e,
+                        "--out",
+                        display_path(a.study1_sim(m, e)),
+                    ),
+                    (saloon, event),
+                    (a.study1_sim(m, e),),
+                    "study1",
+                )
+            )
     sims = tuple(a.study1_sim(m, e) for m in ("qvm", "fvm") for e in study1.EVENTS)
     d = a.study1_dir
-    steps.append(Step("study1", "study1",
-                      ("--sim-dir", display_path(a.build / "sim"), "--out-dir", display_path(d)),
-                      sims + tuple(PACKAGE_DATA / "events" / f"{e}.toml" for e in study1.EVENTS),
-                      (d / "table.json", d / "table.md", *a.study1_figures), "study1"))
+    steps.append(
+        Step(
+            "study1",
+            "study1",
+            ("--sim-dir", display_path(a.build / "sim"), "--out-dir", display_path(d)),
+            sims + tuple(PACKAGE_DATA / "events" / f"{e}.toml" for e in study1.EVENTS),
+            (d / "table.json", d / "table.md", *a.study1_figures),
+            "study1",
+        )
+    )
     return steps
 
 
-def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
-                 corner_args: tuple[str, ...]) -> list[Step]:
+def study2_steps(
+    run: RunConfig, a: Artifacts, corner: tuple[Path, ...], corner_args: tuple[str, ...]
+) -> list[Step]:
     """The paper's study 2, a calibrated reproduction: the paper's corner as printed
     (``models/mpv-paper.toml``, with its calibrated bump-stop gap), not the realistic corner of
     the durability runs, over its events with the flexible and the rigid arm."""
@@ -262,23 +303,52 @@ def study2_steps(run: RunConfig, a: Artifacts, corner: tuple[Path, ...],
                 event = PACKAGE_DATA / "events" / f"{e}.toml"
                 out = folder / f"mpv-{m}-{e}.npz"
                 sims.append(out)
-                steps.append(Step(
-                    f"simulate mpv-paper-{m}-{e} ({arm} arm)", "simulate",
-                    ("--vehicle", "mpv-paper", "--model", m, "--event", display_path(event),
-                     "--arm", arm, *corner_args, "--out", display_path(out)),
-                    (event, paper, *corner[1:]), (out,), "study2"))
+                steps.append(
+                    Step(
+                        f"simulate mpv-paper-{m}-{e} ({arm} arm)",
+                        "simulate",
+                        (
+                            "--vehicle",
+                            "mpv-paper",
+                            "--model",
+                            m,
+                            "--event",
+                            display_path(event),
+                            "--arm",
+                            arm,
+                            *corner_args,
+                            "--out",
+                            display_path(out),
+                        ),
+                        (event, paper, *corner[1:]),
+                        (out,),
+                        "study2",
+                    )
+                )
     d = a.study2_dir
-    steps.append(Step("study2", "study2",
-                      ("--sim-dir", display_path(folders["flexible"]),
-                       "--rigid-dir", display_path(folders["rigid"]),
-                       "--out-dir", display_path(d)),
-                      (*sims, *(PACKAGE_DATA / "events" / f"{e}.toml" for e in study2.EVENTS)),
-                      (d / "table.json", d / "table.md", *a.study2_figures), "study2"))
+    steps.append(
+        Step(
+            "study2",
+            "study2",
+            (
+                "--sim-dir",
+                display_path(folders["flexible"]),
+                "--rigid-dir",
+                display_path(folders["rigid"]),
+                "--out-dir",
+                display_path(d),
+            ),
+            (*sims, *(PACKAGE_DATA / "events" / f"{e}.toml" for e in study2.EVENTS)),
+            (d / "table.json", d / "table.md", *a.study2_figures),
+            "study2",
+        )
+    )
     return steps
 
 
-def shipped_arm_steps(a: Artifacts, corner: tuple[Path, ...], corner_args: tuple[str, ...]
-                      ) -> tuple[list[Step], tuple[Path, ...], tuple[str, ...]]:
+def shipped_arm_steps(
+    a: Artifacts, corner: tuple[Path, ...], corner_args: tuple[str, ...]
+) -> tuple[list[Step], tuple[Path, ...], tuple[str, ...]]:
     """Mesh and reduce of the shipped arm (``models/mpv.toml [arm]``) for study 2, which
     reproduces the paper with the paper's arm whatever arm the run puts in the corner; returns
     the steps and study 2's corner inputs and arguments."""
@@ -286,18 +356,44 @@ def shipped_arm_steps(a: Artifacts, corner: tuple[Path, ...], corner_args: tuple
     msh = PROJECT_ROOT / arm.text("mesh")
     mesh, flex = a.build / "mesh" / "lower_arm.npz", a.build / "flex" / "lower_arm.npz"
     steps = [
-        Step("mesh lower_arm (study 2)", "mesh",
-             ("--input", display_path(msh), "--units", "m", "--part", "lower_arm",
-              "--parts", display_path(PARTS_FILE), "--out", display_path(mesh)),
-             (msh, PARTS_FILE), (mesh,), "study2"),
-        Step("reduce lower_arm (study 2)", "reduce",
-             ("--mesh", display_path(mesh), "--material", arm.text("material"),
-              "--modes", str(int(arm.quantity("modes", "1", positive=True))),
-              "--out", display_path(flex)),
-             (mesh, PACKAGE_DATA / "mpv.toml", PACKAGE_DATA / "materials.toml"), (flex,), "study2"),
+        Step(
+            "mesh lower_arm (study 2)",
+            "mesh",
+            (
+                "--input",
+                display_path(msh),
+                "--units",
+                "m",
+                "--part",
+                "lower_arm",
+                "--parts",
+                display_path(PARTS_FILE),
+                "--out",
+                display_path(mesh),
+            ),
+            (msh, PARTS_FILE),
+            (mesh,),
+            "study2",
+        ),
+        Step(
+            "reduce lower_arm (study 2)",
+            "reduce",
+            (
+                "--mesh",
+                display_path(mesh),
+                "--material",
+                arm.text("material"),
+                "--modes",
+                str(int(arm.quantity("modes", "1", positive=True))),
+                "--out",
+                display_path(flex),
+            ),
+            (mesh, PACKAGE_DATA / "mpv.toml", PACKAGE_DATA / "materials.toml"),
+            (flex,),
+            "study2",
+        ),
     ]
-    return (steps, (corner[0], flex, *corner[2:]),
-            ("--flex", display_path(flex), *corner_args[2:]))
+    return (steps, (corner[0], flex, *corner[2:]), ("--flex", display_path(flex), *corner_args[2:]))
 
 
 def _vehicle_arg(run: RunConfig, a: Artifacts) -> str:
@@ -327,19 +423,40 @@ def placement_step(run: RunConfig, a: Artifacts) -> Step:
     if pl["overlay"]:
         args += ["--overlay", display_path(a.vehicle_overlay)]
         outputs.append(a.vehicle_overlay)
-    return Step("place", "place", (*args, "--out", display_path(a.mesh)),
-                (a.file_mesh, run.vehicle_file), tuple(outputs), "mesh")
+    return Step(
+        "place",
+        "place",
+        (*args, "--out", display_path(a.mesh)),
+        (a.file_mesh, run.vehicle_file),
+        tuple(outputs),
+        "mesh",
+    )
 
 
 def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
     """A vehicle without a flexible part (the saloon): its models over the mission's events."""
-    return [Step(f"simulate {a.case(m, e)}", "simulate",
-                 ("--vehicle", _vehicle_arg(run, a), "--model", m,
-                  "--event", display_path(run.event_file(e)), *_flags(run.options["simulate"]),
-                  "--out", display_path(a.sim(m, e))),
-                 (run.event_file(e), *event_data_files(run.event_file(e)), run.vehicle_file),
-                 (a.sim(m, e),), "simulate")
-            for m in run.models for e in run.events]
+    return [
+        Step(
+            f"simulate {a.case(m, e)}",
+            "simulate",
+            (
+                "--vehicle",
+                _vehicle_arg(run, a),
+                "--model",
+                m,
+                "--event",
+                display_path(run.event_file(e)),
+                *_flags(run.options["simulate"]),
+                "--out",
+                display_path(a.sim(m, e)),
+            ),
+            (run.event_file(e), *event_data_files(run.event_file(e)), run.vehicle_file),
+            (a.sim(m, e),),
+            "simulate",
+        )
+        for m in run.models
+        for e in run.events
+    ]
 
 
 def default_plan(run: RunConfig, build: Path) -> list[Step]:
@@ -349,108 +466,260 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
     if not run.part:
         return with_options(with_code(simulation_steps(run, a)), build)
     parts_file = PARTS_FILE
-    full = run.scope == "full"        # "chain": no paper studies, no report (a campaign's case)
+    full = run.scope == "full"  # "chain": no paper studies, no report (a campaign's case)
     steps = study1_steps(a) if full else []
     mesh_input = run.mesh_file
     if run.arm_generator is not None:
         mesh_input = a.generated_mesh
         hardpoints = run.arm_hardpoints or run.vehicle_file
-        steps.append(Step(f"generate {run.part}", "generate",
-                          ("--config", display_path(run.arm_generator),
-                           "--hardpoints", display_path(hardpoints),
-                           "--out", display_path(mesh_input)),
-                          (run.arm_generator, hardpoints), (mesh_input,), "mesh"))
+        steps.append(
+            Step(
+                f"generate {run.part}",
+                "generate",
+                (
+                    "--config",
+                    display_path(run.arm_generator),
+                    "--hardpoints",
+                    display_path(hardpoints),
+                    "--out",
+                    display_path(mesh_input),
+                ),
+                (run.arm_generator, hardpoints),
+                (mesh_input,),
+                "mesh",
+            )
+        )
     steps += [
-        Step("mesh", "mesh",
-             ("--input", display_path(mesh_input), *_flags(o["mesh"]), "--part", run.part,
-              "--parts", display_path(run.parts_file),
-              "--out", display_path(a.file_mesh if run.placement else a.mesh)),
-             (mesh_input, run.parts_file), (a.file_mesh if run.placement else a.mesh,), "mesh"),
+        Step(
+            "mesh",
+            "mesh",
+            (
+                "--input",
+                display_path(mesh_input),
+                *_flags(o["mesh"]),
+                "--part",
+                run.part,
+                "--parts",
+                display_path(run.parts_file),
+                "--out",
+                display_path(a.file_mesh if run.placement else a.mesh),
+            ),
+            (mesh_input, run.parts_file),
+            (a.file_mesh if run.placement else a.mesh,),
+            "mesh",
+        ),
         *([placement_step(run, a)] if run.placement else []),
-        Step("reduce", "reduce",
-             ("--mesh", display_path(a.mesh), *_flags(o["reduce"]), *_materials_args(run),
-              "--out", display_path(a.flex)),
-             (a.mesh, run.materials), (a.flex,), "reduce"),
+        Step(
+            "reduce",
+            "reduce",
+            (
+                "--mesh",
+                display_path(a.mesh),
+                *_flags(o["reduce"]),
+                *_materials_args(run),
+                "--out",
+                display_path(a.flex),
+            ),
+            (a.mesh, run.materials),
+            (a.flex,),
+            "reduce",
+        ),
         # the flex artifact's picture is the report's, so a report edit never reruns reduce
-        Step("render flex", "render",
-             ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
-             (a.flex,), (a.flex_render,), "report"),
+        Step(
+            "render flex",
+            "render",
+            ("--flex", display_path(a.flex), "--out", display_path(a.flex_render)),
+            (a.flex,),
+            (a.flex_render,),
+            "report",
+        ),
     ]
-    if full and not run.placement:   # the shipped arm's strength and stiffness checks
+    if full and not run.placement:  # the shipped arm's strength and stiffness checks
         # (summary.json arm_checks; a user's arm has its own interfaces and load case)
-        steps.append(Step("static jounce-3g", "static",
-                          ("--flex", display_path(a.flex), "--fix", "front_bushing",
-                           "--fix", "rear_bushing", "--jounce", "3",
-                           "--vehicle", display_path(run.vehicle_file),
-                           "--out", display_path(a.arm_jounce)),
-                          (a.flex, run.vehicle_file), (a.arm_jounce,), "static"))
+        steps.append(
+            Step(
+                "static jounce-3g",
+                "static",
+                (
+                    "--flex",
+                    display_path(a.flex),
+                    "--fix",
+                    "front_bushing",
+                    "--fix",
+                    "rear_bushing",
+                    "--jounce",
+                    "3",
+                    "--vehicle",
+                    display_path(run.vehicle_file),
+                    "--out",
+                    display_path(a.arm_jounce),
+                ),
+                (a.flex, run.vehicle_file),
+                (a.arm_jounce,),
+                "static",
+            )
+        )
     for part in RIGID_PARTS:
         stl = PROJECT_ROOT / "meshes" / f"{part}.stl"
-        steps.append(Step(f"mesh {part}", "mesh",
-                          ("--input", display_path(stl), "--part", part,
-                           "--parts", display_path(parts_file),
-                           "--out", display_path(a.part_mesh(part))),
-                          (stl, parts_file), (a.part_mesh(part),), "mesh"))
+        steps.append(
+            Step(
+                f"mesh {part}",
+                "mesh",
+                (
+                    "--input",
+                    display_path(stl),
+                    "--part",
+                    part,
+                    "--parts",
+                    display_path(parts_file),
+                    "--out",
+                    display_path(a.part_mesh(part)),
+                ),
+                (stl, parts_file),
+                (a.part_mesh(part),),
+                "mesh",
+            )
+        )
     # every artifact the detailed corner reads is named on its command line (none built inside)
-    vehicle_input = (a.vehicle_overlay if run.placement and run.placement["overlay"]
-                     else run.vehicle_file)
+    vehicle_input = (
+        a.vehicle_overlay if run.placement and run.placement["overlay"] else run.vehicle_file
+    )
     corner = (vehicle_input, a.flex, *(a.part_mesh(p) for p in RIGID_PARTS))
-    corner_args = ("--flex", display_path(a.flex),
-                   *(x for p in RIGID_PARTS for x in ("--rigid", f"{p}={display_path(a.part_mesh(p))}")))
+    corner_args = (
+        "--flex",
+        display_path(a.flex),
+        *(x for p in RIGID_PARTS for x in ("--rigid", f"{p}={display_path(a.part_mesh(p))}")),
+    )
     for m in run.models:
         for e in run.events:
-            steps.append(Step(
-                f"simulate {a.case(m, e)}", "simulate",
-                ("--vehicle", _vehicle_arg(run, a), "--model", m,
-                 "--event", display_path(run.event_file(e)),
-                 *_flags(o["simulate"]), *corner_args, "--out", display_path(a.sim(m, e))),
-                (run.event_file(e), *event_data_files(run.event_file(e)), *corner),
-                (a.sim(m, e),), "simulate"))
+            steps.append(
+                Step(
+                    f"simulate {a.case(m, e)}",
+                    "simulate",
+                    (
+                        "--vehicle",
+                        _vehicle_arg(run, a),
+                        "--model",
+                        m,
+                        "--event",
+                        display_path(run.event_file(e)),
+                        *_flags(o["simulate"]),
+                        *corner_args,
+                        "--out",
+                        display_path(a.sim(m, e)),
+                    ),
+                    (run.event_file(e), *event_data_files(run.event_file(e)), *corner),
+                    (a.sim(m, e),),
+                    "simulate",
+                )
+            )
     if full:
         corner2, args2 = corner, corner_args
-        if run.placement:   # a user's arm: the paper's study 2 keeps the paper's (shipped) arm
+        if run.placement:  # a user's arm: the paper's study 2 keeps the paper's (shipped) arm
             arm_steps, corner2, args2 = shipped_arm_steps(a, corner, corner_args)
             steps += arm_steps
         steps += study2_steps(run, a, corner2, args2)
     for m in run.models:
         for e in run.events:
-            steps.append(Step(
-                f"stress {a.case(m, e)}", "stress",
-                ("--sim", display_path(a.sim(m, e)), "--flex", display_path(a.flex), *_flags(o["stress"]),
-                 "--out", display_path(a.stress(m, e))),
-                (a.sim(m, e), a.flex), (a.stress(m, e),), "stress"))
-            steps.append(Step(
-                f"rainflow {a.case(m, e)}", "rainflow",
-                ("--stress", display_path(a.stress(m, e)), *_flags(o["rainflow"]),
-                 "--out", display_path(a.cycles(m, e))),
-                (a.stress(m, e),), (a.cycles(m, e),), "rainflow"))
+            steps.append(
+                Step(
+                    f"stress {a.case(m, e)}",
+                    "stress",
+                    (
+                        "--sim",
+                        display_path(a.sim(m, e)),
+                        "--flex",
+                        display_path(a.flex),
+                        *_flags(o["stress"]),
+                        "--out",
+                        display_path(a.stress(m, e)),
+                    ),
+                    (a.sim(m, e), a.flex),
+                    (a.stress(m, e),),
+                    "stress",
+                )
+            )
+            steps.append(
+                Step(
+                    f"rainflow {a.case(m, e)}",
+                    "rainflow",
+                    (
+                        "--stress",
+                        display_path(a.stress(m, e)),
+                        *_flags(o["rainflow"]),
+                        "--out",
+                        display_path(a.cycles(m, e)),
+                    ),
+                    (a.stress(m, e),),
+                    (a.cycles(m, e),),
+                    "rainflow",
+                )
+            )
     for m in run.models:
         cycles = [a.cycles(m, e) for e in run.events]
         stresses = [a.stress(m, e) for e in run.events]
-        sims = [a.sim(m, e) for e in run.events]      # their peak states: stress gradients
-        steps.append(Step(
-            f"fatigue {run.vehicle}-{m}", "fatigue",
-            ("--cycles", *map(display_path, cycles), "--stress", *map(display_path, stresses),
-             "--sim", *map(display_path, sims),
-             "--flex", display_path(a.flex), "--mission", display_path(run.mission),
-             "--events-dir", display_path(run.events_dir), *_flags(o["fatigue"]),
-             *_materials_args(run), "--out", display_path(a.damage(m))),
-            (*cycles, *stresses, *sims, a.flex, run.mission, run.materials,
-             *(run.event_file(e) for e in run.events)),
-            (a.damage(m), a.damage_summary(m), a.damage_vtu(m)), "fatigue"))
+        sims = [a.sim(m, e) for e in run.events]  # their peak states: stress gradients
+        steps.append(
+            Step(
+                f"fatigue {run.vehicle}-{m}",
+                "fatigue",
+                (
+                    "--cycles",
+                    *map(display_path, cycles),
+                    "--stress",
+                    *map(display_path, stresses),
+                    "--sim",
+                    *map(display_path, sims),
+                    "--flex",
+                    display_path(a.flex),
+                    "--mission",
+                    display_path(run.mission),
+                    "--events-dir",
+                    display_path(run.events_dir),
+                    *_flags(o["fatigue"]),
+                    *_materials_args(run),
+                    "--out",
+                    display_path(a.damage(m)),
+                ),
+                (
+                    *cycles,
+                    *stresses,
+                    *sims,
+                    a.flex,
+                    run.mission,
+                    run.materials,
+                    *(run.event_file(e) for e in run.events),
+                ),
+                (a.damage(m), a.damage_summary(m), a.damage_vtu(m)),
+                "fatigue",
+            )
+        )
     if full:
-        steps.append(Step(
-            "report", "report",
-            ("--run", display_path(run.file), "--build", display_path(build)),
-            report_inputs(run, a), (a.report, a.summary), "report"))
+        steps.append(
+            Step(
+                "report",
+                "report",
+                ("--run", display_path(run.file), "--build", display_path(build)),
+                report_inputs(run, a),
+                (a.report, a.summary),
+                "report",
+            )
+        )
     return with_options(with_code(steps), build)
 
 
 def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:
     """The files the report reads."""
-    files: list[Path] = [run.file, run.mission, a.flex, a.flex_render,
-                         a.study1_dir / "table.md", *a.study1_figures,
-                         a.study2_dir / "table.md", *a.study2_figures]
+    files: list[Path] = [
+        run.file,
+        run.mission,
+        a.flex,
+        a.flex_render,
+        a.study1_dir / "table.md",
+        *a.study1_figures,
+        a.study2_dir / "table.md",
+        *a.study2_figures,
+    ]
     for m in run.models:
         files += [a.damage(m), a.damage_summary(m)]
         files += [a.sim(m, e) for e in run.events]

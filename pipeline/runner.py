@@ -22,10 +22,11 @@ what follows it, and a build folder shared by two run files reruns what the othe
 Every path and argument of a step must be one line of plain text (:func:`check_step`): a
 newline or a Make special character in a run-file value would end or change a rule.
 """
+
 from __future__ import annotations
 
-import ast
 import argparse
+import ast
 import importlib
 import json
 import os
@@ -53,9 +54,9 @@ class Step:
     argv: tuple[str, ...]
     inputs: tuple[Path, ...]
     outputs: tuple[Path, ...]
-    stage: str = ""                      # the stage it belongs to, for timings ("simulate")
+    stage: str = ""  # the stage it belongs to, for timings ("simulate")
     code: tuple[Path, ...] = field(default=(), compare=False)
-    options: Path | None = None          # its options file (one of ``inputs``), see with_options
+    options: Path | None = None  # its options file (one of ``inputs``), see with_options
 
     @property
     def target(self) -> Path:
@@ -93,8 +94,12 @@ def command_sources(command: str) -> tuple[Path, ...]:
     (with the packages' ``__init__`` files on the way), sorted; third-party code is not followed."""
     script = PROJECT_ROOT / "pipeline" / "commands" / f"{command}.py"
     if not script.is_file():
-        raise InputError(script, None, f"the module of the command 'durability {command}' "
-                         "(a stage of the plan that is not installed)")
+        raise InputError(
+            script,
+            None,
+            f"the module of the command 'durability {command}' "
+            "(a stage of the plan that is not installed)",
+        )
     seen: set[Path] = set()
     todo = [script]
     while todo:
@@ -104,7 +109,7 @@ def command_sources(command: str) -> tuple[Path, ...]:
         seen.add(f)
         for name in _imports(f):
             parts = name.split(".")
-            for k in range(1, len(parts) + 1):      # the module and its parent packages
+            for k in range(1, len(parts) + 1):  # the module and its parent packages
                 m = _module_file(".".join(parts[:k]))
                 if m is not None and m not in seen:
                     todo.append(m)
@@ -118,18 +123,21 @@ def with_code(steps: Sequence[Step]) -> list[Step]:
     for s in steps:
         if s.command not in cache:
             cache[s.command] = command_sources(s.command)
-        out.append(Step(s.name, s.command, s.argv, s.inputs, s.outputs, s.stage,
-                        cache[s.command], s.options))
+        out.append(
+            Step(
+                s.name, s.command, s.argv, s.inputs, s.outputs, s.stage, cache[s.command], s.options
+            )
+        )
     return out
 
 
 OPTIONS_DIR = ".options"
-RUN_MARK = "run"                       # <build>/.options/run: the run file whose options are in place
+RUN_MARK = "run"  # <build>/.options/run: the run file whose options are in place
 
 
 def with_options(steps: Sequence[Step], build: Path) -> list[Step]:
     """The steps, each checked (:func:`check_step`) and with its options file as an input:
-    ``<build>/.options/<target below build>.json``. """
+    ``<build>/.options/<target below build>.json``."""
     out = []
     for s in steps:
         check_step(s)
@@ -138,8 +146,9 @@ def with_options(steps: Sequence[Step], build: Path) -> list[Step]:
         except ValueError:
             rel = Path(s.target.name)
         opt = build / OPTIONS_DIR / rel.with_name(rel.name + ".json")
-        out.append(Step(s.name, s.command, s.argv, (*s.inputs, opt), s.outputs, s.stage, s.code,
-                        opt))
+        out.append(
+            Step(s.name, s.command, s.argv, (*s.inputs, opt), s.outputs, s.stage, s.code, opt)
+        )
     return out
 
 
@@ -148,13 +157,15 @@ def options_text(step: Step) -> str:
     return json.dumps({"command": step.command, "argv": list(step.argv)}, indent=0) + "\n"
 
 
-def write_options(steps: Sequence[Step], build: Path | None = None,
-                  run_file: Path | None = None) -> int:
+def write_options(
+    steps: Sequence[Step], build: Path | None = None, run_file: Path | None = None
+) -> int:
     """Write each step's options file whose content differs (only those: an unchanged one keeps
     its time stamp, so its step stays up to date), and ``<build>/.options/run`` naming the run
     file (Make rereads its rules when another run file used the folder). Returns how many
     options files changed."""
-    from pipeline.artifacts import write_bytes     # pipeline.artifacts imports nothing of ours
+    from pipeline.artifacts import write_bytes  # pipeline.artifacts imports nothing of ours
+
     changed = 0
     for s in steps:
         if s.options is None:
@@ -187,12 +198,21 @@ def check_step(step: Step) -> None:
     for p in (*step.inputs, *step.outputs):
         text = display_path(p)
         if not _SAFE_PATH.fullmatch(text):
-            raise InputError(text, None, f"a path of letters, digits and _.,+@=/- only (step "
-                             f"'{step.name}': Make cannot name other paths safely)")
+            raise InputError(
+                text,
+                None,
+                f"a path of letters, digits and _.,+@=/- only (step "
+                f"'{step.name}': Make cannot name other paths safely)",
+            )
     for a in step.argv:
         if not _SAFE_ARG.fullmatch(a) or a.endswith("\\"):
-            raise InputError(None, f"step '{step.name}'", "option values of one line of printable "
-                             "text (no newline or control character, no trailing backslash)", a)
+            raise InputError(
+                None,
+                f"step '{step.name}'",
+                "option values of one line of printable "
+                "text (no newline or control character, no trailing backslash)",
+                a,
+            )
 
 
 def _mtime(path: Path) -> float | None:
@@ -239,8 +259,12 @@ class StepResult:
     seconds: float
 
 
-def execute(steps: Sequence[Step], *, force: bool = False,
-            on_step: Callable[[StepResult], None] | None = None) -> list[StepResult]:
+def execute(
+    steps: Sequence[Step],
+    *,
+    force: bool = False,
+    on_step: Callable[[StepResult], None] | None = None,
+) -> list[StepResult]:
     """Run the stale steps in order through the CLI's commands (InputError propagates: exit 2).
 
     A step whose input is neither present nor made by an earlier step is refused before
@@ -297,23 +321,37 @@ def display_path(p: Path) -> str:
     return str(p) if rel.startswith("..") else rel
 
 
-def make_rules(steps: Sequence[Step], *, rules_file: Path | None = None,
-               rules_inputs: Sequence[Path] = (), durability: str = "$(DUR)",
-               order_only: Sequence[str] = ("$(STAMP)",)) -> str:
+def make_rules(
+    steps: Sequence[Step],
+    *,
+    rules_file: Path | None = None,
+    rules_inputs: Sequence[Path] = (),
+    durability: str = "$(DUR)",
+    order_only: Sequence[str] = ("$(STAMP)",),
+) -> str:
     """GNU Make rules for the plan: one per step, target = first output, recipe = the step's
     command line; ``order_only`` prerequisites (the installed environment) do not make a
     target stale. ``rules_file`` depends on ``rules_inputs`` (the data files the plan itself
     is read from), so Make regenerates it when they change. Returns an includable makefile."""
-    lines = ["# Generated by `durability run --make-rules` from the plan of `durability run`",
-             "# (pipeline/runner.py): do not edit, edit the run file or the plan instead.", ""]
+    lines = [
+        "# Generated by `durability run --make-rules` from the plan of `durability run`",
+        "# (pipeline/runner.py): do not edit, edit the run file or the plan instead.",
+        "",
+    ]
     options = [display_path(s.options) for s in steps if s.options is not None]
     if rules_file is not None and (rules_inputs or options):
         # a missing options file (or run mark) has an empty rule, so Make rewrites these rules,
         # which writes it, instead of stopping at "no rule to make target"
         own = [display_path(p) for p in rules_inputs]
-        lines += [f"{display_path(rules_file)}: {' '.join(own + options)}", "",
-                  " ".join(options + [display_path(p) for p in rules_inputs
-                                      if p.parent.name == OPTIONS_DIR]) + ":", ""]
+        lines += [
+            f"{display_path(rules_file)}: {' '.join(own + options)}",
+            "",
+            " ".join(
+                options + [display_path(p) for p in rules_inputs if p.parent.name == OPTIONS_DIR]
+            )
+            + ":",
+            "",
+        ]
     targets = []
     # A file a step writes besides its target is reached through that target.
     made_by = {o: s.target for s in steps for o in s.outputs}
@@ -328,7 +366,9 @@ def make_rules(steps: Sequence[Step], *, rules_file: Path | None = None,
         lines.append(f"\t{durability} {s.command} {args}")
         lines.append("")
     lines.append("DURABILITY_TARGETS := " + " ".join(targets))
-    for stage in dict.fromkeys(s.stage for s in steps if s.stage):   # `make <stage>`
-        lines.append(f"DURABILITY_TARGETS_{stage} := "
-                     + " ".join(display_path(s.target) for s in steps if s.stage == stage))
+    for stage in dict.fromkeys(s.stage for s in steps if s.stage):  # `make <stage>`
+        lines.append(
+            f"DURABILITY_TARGETS_{stage} := "
+            + " ".join(display_path(s.target) for s in steps if s.stage == stage)
+        )
     return "\n".join(lines) + "\n"

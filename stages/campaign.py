@@ -2,6 +2,7 @@
 
 Pure computation on arrays (the campaign's machinery lives in ``pipeline/campaign``).
 """
+
 from __future__ import annotations
 
 from typing import Sequence
@@ -38,8 +39,9 @@ def _axes(xlabel: str, ylabel: str) -> tuple[Figure, plt.Axes]:
     return fig, ax
 
 
-def output_against_axis(x: Sequence[float], y: Sequence[float], xlabel: str, ylabel: str,
-                        log: bool = False) -> Figure:
+def output_against_axis(
+    x: Sequence[float], y: Sequence[float], xlabel: str, ylabel: str, log: bool = False
+) -> Figure:
     """One output of every case against one axis (points; the other axes vary too)."""
     fig, ax = _axes(xlabel, ylabel)
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -51,8 +53,9 @@ def output_against_axis(x: Sequence[float], y: Sequence[float], xlabel: str, yla
     return fig
 
 
-def pareto_figure(mass: Sequence[float], life: Sequence[float], front: np.ndarray,
-                  xlabel: str, ylabel: str) -> Figure:
+def pareto_figure(
+    mass: Sequence[float], life: Sequence[float], front: np.ndarray, xlabel: str, ylabel: str
+) -> Figure:
     """Every case in (minimised, maximised) objectives, the Pareto front marked and joined."""
     fig, ax = _axes(xlabel, ylabel)
     m, y = np.asarray(mass, dtype=float), np.asarray(life, dtype=float)

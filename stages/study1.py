@@ -18,6 +18,7 @@ displacements from static equilibrium, time from the start of the run:
 - for a pothole, the lowest sprung displacement while the input lasts (the road below level),
   relative to the depth.
 """
+
 from __future__ import annotations
 
 import math
@@ -71,7 +72,7 @@ def successive_peaks(t: np.ndarray, y: np.ndarray, after: float) -> list[tuple[f
     keep = t > after
     tt, e = t[keep], (y - y[-1])[keep]
     floor = 1e-3 * np.abs(y - y[-1]).max()
-    lobes: list[tuple[int, int]] = []          # (sign, [first, last] index) of each half-wave
+    lobes: list[tuple[int, int]] = []  # (sign, [first, last] index) of each half-wave
     spans: list[list[int]] = []
     for i, v in enumerate(e):
         if abs(v) < floor:
@@ -84,7 +85,7 @@ def successive_peaks(t: np.ndarray, y: np.ndarray, after: float) -> list[tuple[f
             spans.append([i, i])
     peaks = []
     for first, last in spans:
-        k = first + int(np.argmax(np.abs(e[first:last + 1])))
+        k = first + int(np.argmax(np.abs(e[first : last + 1])))
         if k > first:
             peaks.append((float(tt[k]), float(e[k])))
     return peaks
@@ -100,18 +101,22 @@ def log_decrement(t: np.ndarray, y: np.ndarray, after: float) -> tuple[float, fl
     return delta, delta / math.sqrt(4 * math.pi**2 + delta**2)
 
 
-def response_measures(ch: Channels, station: str, start: float, end: float,
-                      step: bool) -> dict[str, float]:
+def response_measures(
+    ch: Channels, station: str, start: float, end: float, step: bool
+) -> dict[str, float]:
     """Peaks, settling and decrement at one station, in m and s; the decrement is of the free
     response, after the step or after a transient input has ended."""
     t = ch["time"]
     body, wheel = ch[f"{station}.body_z"], ch[f"{station}.wheel_z"]
     delta, zeta = log_decrement(t, body, start if step else end)
     return {
-        "unsprung_peak_m": float(wheel.max()), "unsprung_min_m": float(wheel.min()),
-        "sprung_peak_m": float(body.max()), "sprung_min_m": float(body.min()),
+        "unsprung_peak_m": float(wheel.max()),
+        "unsprung_min_m": float(wheel.min()),
+        "sprung_peak_m": float(body.max()),
+        "sprung_min_m": float(body.min()),
         "sprung_settling_2pct_s": settling_time(t, body, start, step),
-        "sprung_log_decrement": delta, "sprung_damping_ratio": zeta,
+        "sprung_log_decrement": delta,
+        "sprung_damping_ratio": zeta,
     }
 
 
@@ -119,10 +124,13 @@ def event_measures(qvm: Channels, fvm: Channels, depth: float | None) -> dict:
     """All measures of one event: QVM, FVM at each corner, and their comparison at rr."""
     road = qvm[f"{STATION}.road_z"]
     start, end = input_window(qvm["time"], road)
-    step = abs(road[-1] - road[0]) > 1e-9          # the road ends at another level
-    out: dict = {"input_start_s": start, "input_end_s": end,
-                 "qvm": response_measures(qvm, STATION, start, end, step),
-                 "fvm": {c: response_measures(fvm, c, start, end, step) for c in CORNER_NAMES}}
+    step = abs(road[-1] - road[0]) > 1e-9  # the road ends at another level
+    out: dict = {
+        "input_start_s": start,
+        "input_end_s": end,
+        "qvm": response_measures(qvm, STATION, start, end, step),
+        "fvm": {c: response_measures(fvm, c, start, end, step) for c in CORNER_NAMES},
+    }
     cmp = {}
     for part, key in (("unsprung", "wheel_z"), ("sprung", "body_z")):
         q, f = qvm[f"{STATION}.{key}"], fvm[f"{STATION}.{key}"]
@@ -134,12 +142,15 @@ def event_measures(qvm: Channels, fvm: Channels, depth: float | None) -> dict:
     if depth is not None:
         during = (qvm["time"] >= start) & (qvm["time"] <= end)
         out["pothole"] = {
-            "depth_m": depth, "duration_s": end - start,
+            "depth_m": depth,
+            "duration_s": end - start,
             "qvm_sprung_descent_rel_depth": float(-qvm[f"{STATION}.body_z"][during].min() / depth),
-            "fvm_rr_sprung_descent_rel_depth":
-                float(-fvm[f"{STATION}.body_z"][during].min() / depth),
-            "qvm_unsprung_descent_rel_depth":
-                float(-qvm[f"{STATION}.wheel_z"][during].min() / depth),
+            "fvm_rr_sprung_descent_rel_depth": float(
+                -fvm[f"{STATION}.body_z"][during].min() / depth
+            ),
+            "qvm_unsprung_descent_rel_depth": float(
+                -qvm[f"{STATION}.wheel_z"][during].min() / depth
+            ),
             "qvm_tyre_force_min_n": float(qvm[f"{STATION}.tyre_force"].min()),
             "fvm_rr_tyre_force_min_n": float(fvm[f"{STATION}.tyre_force"].min()),
         }
@@ -158,22 +169,44 @@ def _axes(title: str, ylabel: str) -> tuple[Figure, plt.Axes]:
 
 def _note(ax: plt.Axes, text: str) -> None:
     """The figure's key numbers, in a box under the axes (never over a curve)."""
-    ax.figure.text(0.5, 0.015, text, ha="center", va="bottom", fontsize=8, family="monospace",
-                   bbox=dict(boxstyle="round", fc="white", ec="0.7"))
+    ax.figure.text(
+        0.5,
+        0.015,
+        text,
+        ha="center",
+        va="bottom",
+        fontsize=8,
+        family="monospace",
+        bbox=dict(boxstyle="round", fc="white", ec="0.7"),
+    )
 
 
 def unsprung_figure(qvm: Channels, fvm: Channels, m: dict, title: str, t_max: float) -> Figure:
     """Paper Fig. 4a / 5a: wheel displacement, QVM against the FVM's rear right, with the input."""
     fig, ax = _axes(title, "unsprung displacement (mm)")
     q, f, c = m["qvm"], m["fvm"][STATION], m["qvm_vs_fvm_rr"]
-    _note(ax, f"peak / min (mm)  QVM {1e3 * q['unsprung_peak_m']:6.2f} / {1e3 * q['unsprung_min_m']:6.2f}\n"
-              f"              FVM rr {1e3 * f['unsprung_peak_m']:6.2f} / {1e3 * f['unsprung_min_m']:6.2f}\n"
-              f"largest difference {100 * c['unsprung_max_difference_rel']:.1f} % of the QVM peak")
+    _note(
+        ax,
+        f"peak / min (mm)  QVM {1e3 * q['unsprung_peak_m']:6.2f} / {1e3 * q['unsprung_min_m']:6.2f}\n"
+        f"              FVM rr {1e3 * f['unsprung_peak_m']:6.2f} / {1e3 * f['unsprung_min_m']:6.2f}\n"
+        f"largest difference {100 * c['unsprung_max_difference_rel']:.1f} % of the QVM peak",
+    )
     t = qvm["time"]
-    ax.plot(t, 1e3 * qvm[f"{STATION}.road_z"], color="0.6", lw=1.0, ls=":",
-            label="road input at the tyre")
-    ax.plot(fvm["time"], 1e3 * fvm[f"{STATION}.wheel_z"], color="tab:blue", lw=1.6,
-            label="FVM rear right")
+    ax.plot(
+        t,
+        1e3 * qvm[f"{STATION}.road_z"],
+        color="0.6",
+        lw=1.0,
+        ls=":",
+        label="road input at the tyre",
+    )
+    ax.plot(
+        fvm["time"],
+        1e3 * fvm[f"{STATION}.wheel_z"],
+        color="tab:blue",
+        lw=1.6,
+        label="FVM rear right",
+    )
     ax.plot(t, 1e3 * qvm[f"{STATION}.wheel_z"], color="tab:red", lw=1.0, ls="--", label="QVM")
     ax.set_xlim(0.0, t_max)
     ax.legend(fontsize=9)
@@ -185,17 +218,26 @@ def sprung_figure(qvm: Channels, fvm: Channels, m: dict, title: str, t_max: floa
     """Paper Fig. 4b / 5b: body displacement above each wheel of the FVM, and the QVM."""
     fig, ax = _axes(title, "sprung displacement (mm)")
     q, f = m["qvm"], m["fvm"][STATION]
-    _note(ax, "            peak/min (mm)  2% settle  log dec\n"
-              f"QVM     {1e3 * q['sprung_peak_m']:6.2f} / {1e3 * q['sprung_min_m']:6.2f}  "
-              f"{q['sprung_settling_2pct_s']:6.2f} s  {q['sprung_log_decrement']:6.2f}\n"
-              f"FVM rr  {1e3 * f['sprung_peak_m']:6.2f} / {1e3 * f['sprung_min_m']:6.2f}  "
-              f"{f['sprung_settling_2pct_s']:6.2f} s  {f['sprung_log_decrement']:6.2f}")
+    _note(
+        ax,
+        "            peak/min (mm)  2% settle  log dec\n"
+        f"QVM     {1e3 * q['sprung_peak_m']:6.2f} / {1e3 * q['sprung_min_m']:6.2f}  "
+        f"{q['sprung_settling_2pct_s']:6.2f} s  {q['sprung_log_decrement']:6.2f}\n"
+        f"FVM rr  {1e3 * f['sprung_peak_m']:6.2f} / {1e3 * f['sprung_min_m']:6.2f}  "
+        f"{f['sprung_settling_2pct_s']:6.2f} s  {f['sprung_log_decrement']:6.2f}",
+    )
     colours = {"fr": "tab:green", "fl": "tab:orange", "rl": "tab:purple", "rr": "tab:blue"}
     for c, name in CORNER_NAMES.items():
-        ax.plot(fvm["time"], 1e3 * fvm[f"{c}.body_z"], color=colours[c],
-                lw=1.6 if c == STATION else 1.0, label=f"FVM {name}")
-    ax.plot(qvm["time"], 1e3 * qvm[f"{STATION}.body_z"], color="tab:red", lw=1.2, ls="--",
-            label="QVM")
+        ax.plot(
+            fvm["time"],
+            1e3 * fvm[f"{c}.body_z"],
+            color=colours[c],
+            lw=1.6 if c == STATION else 1.0,
+            label=f"FVM {name}",
+        )
+    ax.plot(
+        qvm["time"], 1e3 * qvm[f"{STATION}.body_z"], color="tab:red", lw=1.2, ls="--", label="QVM"
+    )
     ax.set_xlim(0.0, t_max)
     ax.legend(fontsize=9, ncol=2)
     fig.tight_layout(rect=(0.0, 0.13, 1.0, 1.0))
@@ -207,52 +249,79 @@ FIGURES = {  # file stem -> (event, drawing, title, end of the time axis as in t
     "fig4b": ("kerb", sprung_figure, "Fig. 4b  Sprung mass response to a 12 mm step", 4.0),
     "fig5a": ("pothole", unsprung_figure, "Fig. 5a  Unsprung mass response to the pothole", 2.0),
     "fig5b": ("pothole", sprung_figure, "Fig. 5b  Sprung mass response to the pothole", 3.0),
-    "fig5a-60mm": ("pothole-60mm", unsprung_figure,
-                   "Fig. 5a, pothole read as 60 mm long (0.06 s)", 2.0),
-    "fig5b-60mm": ("pothole-60mm", sprung_figure,
-                   "Fig. 5b, pothole read as 60 mm long (0.06 s)", 3.0),
+    "fig5a-60mm": (
+        "pothole-60mm",
+        unsprung_figure,
+        "Fig. 5a, pothole read as 60 mm long (0.06 s)",
+        2.0,
+    ),
+    "fig5b-60mm": (
+        "pothole-60mm",
+        sprung_figure,
+        "Fig. 5b, pothole read as 60 mm long (0.06 s)",
+        3.0,
+    ),
 }
 # the paper's events (the pothole at 10 m/s), and the pothole's two sensitivity readings at 1 m/s
 EVENTS = ("kerb", "pothole", "pothole-60mm", "pothole-1mps")
 
 
-def figures(runs: Mapping[tuple[str, str], Channels],
-            measures: Mapping[str, dict]) -> dict[str, Figure]:
+def figures(
+    runs: Mapping[tuple[str, str], Channels], measures: Mapping[str, dict]
+) -> dict[str, Figure]:
     """The figures of study 1 by file stem, each with its key numbers (``event_measures``)."""
-    return {stem: draw(runs[("qvm", event)], runs[("fvm", event)], measures[event], title, t_max)
-            for stem, (event, draw, title, t_max) in FIGURES.items()}
+    return {
+        stem: draw(runs[("qvm", event)], runs[("fvm", event)], measures[event], title, t_max)
+        for stem, (event, draw, title, t_max) in FIGURES.items()
+    }
 
 
-def markdown_table(measures: Mapping[str, dict], descriptions: Mapping[str, str],
-                   solve_seconds: Mapping[str, float]) -> str:
+def markdown_table(
+    measures: Mapping[str, dict],
+    descriptions: Mapping[str, str],
+    solve_seconds: Mapping[str, float],
+) -> str:
     """The study-1 table in Markdown (mm, s)."""
-    rows = [("unsprung peak (mm)", "unsprung_peak_m", 1e3), ("unsprung min (mm)", "unsprung_min_m", 1e3),
-            ("sprung peak (mm)", "sprung_peak_m", 1e3), ("sprung min (mm)", "sprung_min_m", 1e3),
-            ("sprung 2 % settling (s)", "sprung_settling_2pct_s", 1.0),
-            ("sprung log decrement", "sprung_log_decrement", 1.0),
-            ("sprung equivalent damping ratio", "sprung_damping_ratio", 1.0)]
+    rows = [
+        ("unsprung peak (mm)", "unsprung_peak_m", 1e3),
+        ("unsprung min (mm)", "unsprung_min_m", 1e3),
+        ("sprung peak (mm)", "sprung_peak_m", 1e3),
+        ("sprung min (mm)", "sprung_min_m", 1e3),
+        ("sprung 2 % settling (s)", "sprung_settling_2pct_s", 1.0),
+        ("sprung log decrement", "sprung_log_decrement", 1.0),
+        ("sprung equivalent damping ratio", "sprung_damping_ratio", 1.0),
+    ]
     lines = ["# Study 1: saloon, QVM against FVM, event at the rear right wheel", ""]
     for event, m in measures.items():
-        lines += [f"## {event}: {descriptions[event]} (input from {m['input_start_s']:.3f} s to {m['input_end_s']:.3f} s)",
-                  "", "| measure | QVM | FVM rr | FVM rl | FVM fr | FVM fl |",
-                  "|---|---:|---:|---:|---:|---:|"]
+        lines += [
+            f"## {event}: {descriptions[event]} (input from {m['input_start_s']:.3f} s to {m['input_end_s']:.3f} s)",
+            "",
+            "| measure | QVM | FVM rr | FVM rl | FVM fr | FVM fl |",
+            "|---|---:|---:|---:|---:|---:|",
+        ]
         for label, key, scale in rows:
             vals = [m["qvm"][key]] + [m["fvm"][c][key] for c in ("rr", "rl", "fr", "fl")]
             lines.append(f"| {label} | " + " | ".join(f"{scale * v:.3f}" for v in vals) + " |")
         c = m["qvm_vs_fvm_rr"]
-        lines += ["", "| QVM against FVM rr | value |", "|---|---:|",
-                  f"| unsprung: largest difference / QVM peak | {100 * c['unsprung_max_difference_rel']:.1f} % |",
-                  f"| unsprung: FVM rr peak / QVM peak | {c['unsprung_peak_ratio_fvm_qvm']:.3f} |",
-                  f"| sprung: largest difference / QVM peak | {100 * c['sprung_max_difference_rel']:.1f} % |",
-                  f"| sprung: FVM rr peak / QVM peak | {c['sprung_peak_ratio_fvm_qvm']:.3f} |",
-                  f"| sprung: FVM rr settling / QVM settling | {c['settling_ratio_fvm_qvm']:.3f} |"]
+        lines += [
+            "",
+            "| QVM against FVM rr | value |",
+            "|---|---:|",
+            f"| unsprung: largest difference / QVM peak | {100 * c['unsprung_max_difference_rel']:.1f} % |",
+            f"| unsprung: FVM rr peak / QVM peak | {c['unsprung_peak_ratio_fvm_qvm']:.3f} |",
+            f"| sprung: largest difference / QVM peak | {100 * c['sprung_max_difference_rel']:.1f} % |",
+            f"| sprung: FVM rr peak / QVM peak | {c['sprung_peak_ratio_fvm_qvm']:.3f} |",
+            f"| sprung: FVM rr settling / QVM settling | {c['settling_ratio_fvm_qvm']:.3f} |",
+        ]
         if "pothole" in m:
             p = m["pothole"]
-            lines += [f"| sprung descent while the input lasts ({p['duration_s']:.3f} s) / depth, QVM "
-                      f"| {p['qvm_sprung_descent_rel_depth']:.3f} |",
-                      f"| same, FVM rr | {p['fvm_rr_sprung_descent_rel_depth']:.3f} |",
-                      f"| lowest tyre force, QVM / FVM rr (N; negative: the linear tyre pulls) "
-                      f"| {p['qvm_tyre_force_min_n']:.0f} / {p['fvm_rr_tyre_force_min_n']:.0f} |"]
+            lines += [
+                f"| sprung descent while the input lasts ({p['duration_s']:.3f} s) / depth, QVM "
+                f"| {p['qvm_sprung_descent_rel_depth']:.3f} |",
+                f"| same, FVM rr | {p['fvm_rr_sprung_descent_rel_depth']:.3f} |",
+                f"| lowest tyre force, QVM / FVM rr (N; negative: the linear tyre pulls) "
+                f"| {p['qvm_tyre_force_min_n']:.0f} / {p['fvm_rr_tyre_force_min_n']:.0f} |",
+            ]
         lines.append("")
     lines += ["## Solve times (static + dynamic, wall clock)", "", "| run | s |", "|---|---:|"]
     lines += [f"| {run} | {sec:.3f} |" for run, sec in solve_seconds.items()]

@@ -13,6 +13,7 @@ model in ``MODELS``, event in ``EVENTS``. Measures, all from static equilibrium:
 - the ratios the paper's findings are about: FVM / QVM sprung and unsprung peak, FVM / QVM
   impacts.
 """
+
 from __future__ import annotations
 
 from typing import Mapping
@@ -85,19 +86,28 @@ def measures(runs: Mapping[tuple[str, str, str], Channels]) -> dict:
                 q, f = m["qvm"], m["fvm"]
                 m["fvm_over_qvm"] = {
                     k: (f[k] / q[k] if q[k] else float("nan"))
-                    for k in ("unsprung_peak_m", "sprung_peak_m", "bumpstop_impacts",
-                              "bumpstop_peak_n", "bumpstop_impulse_ns")}
+                    for k in (
+                        "unsprung_peak_m",
+                        "sprung_peak_m",
+                        "bumpstop_impacts",
+                        "bumpstop_peak_n",
+                        "bumpstop_impulse_ns",
+                    )
+                }
     return out
 
 
-def figures(runs: Mapping[tuple[str, str, str], Channels], event_titles: Mapping[str, str]
-            ) -> dict[str, Figure]:
+def figures(
+    runs: Mapping[tuple[str, str, str], Channels], event_titles: Mapping[str, str]
+) -> dict[str, Figure]:
     """Figs 7a/7b (12 mm) and 8a/8b (3 mm): unsprung and sprung displacement, the QVM against the
     four corners of the FVM, flexible arm (solid); the rigid arm's fr runs dashed."""
     figs: dict[str, Figure] = {}
     for event, (fig_a, fig_b) in FIGURES.items():
-        for stem, key, what in ((fig_a, "wheel_z", "unsprung (wheel centre)"),
-                                (fig_b, "body_z", "sprung (body above the wheel)")):
+        for stem, key, what in (
+            (fig_a, "wheel_z", "unsprung (wheel centre)"),
+            (fig_b, "body_z", "sprung (body above the wheel)"),
+        ):
             if ("flexible", "qvm", event) not in runs:
                 continue
             fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=110)
@@ -107,13 +117,24 @@ def figures(runs: Mapping[tuple[str, str, str], Channels], event_titles: Mapping
             if f is not None:
                 for c, colour in zip(CORNERS, ("C3", "C0", "C2", "C1")):
                     if f"{c}.{key}" in f:
-                        ax.plot(f["time"], 1e3 * f[f"{c}.{key}"], color=colour, lw=1.1,
-                                label=f"FVM {CORNERS[c]}")
+                        ax.plot(
+                            f["time"],
+                            1e3 * f[f"{c}.{key}"],
+                            color=colour,
+                            lw=1.1,
+                            label=f"FVM {CORNERS[c]}",
+                        )
             for model, colour in (("qvm", "k"), ("fvm", "C3")):
                 r = runs.get(("rigid", model, event))
                 if r is not None:
-                    ax.plot(r["time"], 1e3 * r[f"fr.{key}"], color=colour, lw=0.8, ls="--",
-                            label=f"{model.upper()} fr, rigid arm")
+                    ax.plot(
+                        r["time"],
+                        1e3 * r[f"fr.{key}"],
+                        color=colour,
+                        lw=0.8,
+                        ls="--",
+                        label=f"{model.upper()} fr, rigid arm",
+                    )
             ax.set_xlabel("time (s)")
             ax.set_ylabel(f"{what} displacement (mm)")
             ax.set_title(f"{stem}: {event_titles.get(event, event)}, {what}")
@@ -129,10 +150,12 @@ def _peaks(peaks: list[float]) -> str:
 
 
 def markdown_table(m: dict, solve_seconds: Mapping[str, float]) -> str:
-    rows = ["| event | arm | model | unsprung peak (mm) | sprung peak (mm) | bump-stop impacts (peaks) | "
-            "bump-stop peak (N) | bump-stop impulse (N s) | tyre peak / min (N) | "
-            "tyre off ground (s) | solve (s) |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| event | arm | model | unsprung peak (mm) | sprung peak (mm) | bump-stop impacts (peaks) | "
+        "bump-stop peak (N) | bump-stop impulse (N s) | tyre peak / min (N) | "
+        "tyre off ground (s) | solve (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for event in EVENTS:
         for arm in ARMS:
             for model in MODELS:
@@ -146,18 +169,27 @@ def markdown_table(m: dict, solve_seconds: Mapping[str, float]) -> str:
                     f"{r['bumpstop_peak_n']:.0f} | {r['bumpstop_impulse_ns']:.2f} | "
                     f"{r['tyre_peak_n']:.0f} / {r['tyre_min_n']:.0f} | "
                     f"{r['tyre_airborne_s']:.3f} | "
-                    f"{solve_seconds.get(f'{arm} {model} {event}', float('nan')):.2f} |")
-    lines = ["# Study 2: detailed MPV corner, QVM against FVM, flexible against rigid lower arm",
-             "", "\n".join(rows), "", "## The paper's findings in numbers", ""]
+                    f"{solve_seconds.get(f'{arm} {model} {event}', float('nan')):.2f} |"
+                )
+    lines = [
+        "# Study 2: detailed MPV corner, QVM against FVM, flexible against rigid lower arm",
+        "",
+        "\n".join(rows),
+        "",
+        "## The paper's findings in numbers",
+        "",
+    ]
     for event in EVENTS:
         for arm in ARMS:
             r = m.get(event, {}).get(arm, {})
             if "fvm_over_qvm" not in r:
                 continue
             x = r["fvm_over_qvm"]
-            lines.append(f"- {event}, {arm} arm: FVM/QVM sprung peak {x['sprung_peak_m']:.2f}, "
-                         f"unsprung peak {x['unsprung_peak_m']:.2f}; bump-stop impacts "
-                         f"{r['fvm']['bumpstop_impacts']} (FVM) vs {r['qvm']['bumpstop_impacts']} "
-                         f"(QVM), impulse {r['fvm']['bumpstop_impulse_ns']:.2f} vs "
-                         f"{r['qvm']['bumpstop_impulse_ns']:.2f} N s.")
+            lines.append(
+                f"- {event}, {arm} arm: FVM/QVM sprung peak {x['sprung_peak_m']:.2f}, "
+                f"unsprung peak {x['unsprung_peak_m']:.2f}; bump-stop impacts "
+                f"{r['fvm']['bumpstop_impacts']} (FVM) vs {r['qvm']['bumpstop_impacts']} "
+                f"(QVM), impulse {r['fvm']['bumpstop_impulse_ns']:.2f} vs "
+                f"{r['qvm']['bumpstop_impulse_ns']:.2f} N s."
+            )
     return "\n".join(lines) + "\n"

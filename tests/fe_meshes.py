@@ -6,6 +6,7 @@ neighbours). Tet10 adds one node per unique edge at its midpoint. Element node o
 contract (corners 0-3, then mid-edge 01, 12, 20, 03, 13, 23 = VTK = Exudyn), every element is
 positively oriented, and the outward surface triangles are listed like the mesh artifact.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,15 +14,17 @@ import numpy as np
 from models.tet10 import TET10_EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
 
 # Kuhn's six tetrahedra of the unit cube; cube corner k is at (k & 1, k >> 1 & 1, k >> 2 & 1).
-_KUHN = np.array([[0, 1, 3, 7], [0, 3, 2, 7], [0, 2, 6, 7],
-                  [0, 6, 4, 7], [0, 4, 5, 7], [0, 5, 1, 7]])
+_KUHN = np.array(
+    [[0, 1, 3, 7], [0, 3, 2, 7], [0, 2, 6, 7], [0, 6, 4, 7], [0, 4, 5, 7], [0, 5, 1, 7]]
+)
 # Faces of a tetrahedron, outward for a positive element (corners, then Tet10 mid-node slots).
 _TET_FACES = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
 _TET10_FACE_MIDS = np.array([[6, 5, 4], [4, 8, 7], [5, 9, 8], [7, 9, 6]])
 
 
-def box_tet4(lx: float, ly: float, lz: float, nx: int, ny: int, nz: int
-             ) -> tuple[np.ndarray, np.ndarray]:
+def box_tet4(
+    lx: float, ly: float, lz: float, nx: int, ny: int, nz: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Nodes (n, 3) and positively oriented Tet4 elements (6 nx ny nz, 4) of a box."""
     gx, gy, gz = (np.linspace(0.0, ln, k + 1) for ln, k in ((lx, nx), (ly, ny), (lz, nz)))
     X, Y, Z = np.meshgrid(gx, gy, gz, indexing="ij")
@@ -30,10 +33,12 @@ def box_tet4(lx: float, ly: float, lz: float, nx: int, ny: int, nz: int
     def nid(i, j, k):
         return (i * (ny + 1) + j) * (nz + 1) + k
 
-    i, j, k = (a.ravel() for a in np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz),
-                                              indexing="ij"))
-    corners = np.stack([nid(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) for c in range(8)],
-                       axis=1)
+    i, j, k = (
+        a.ravel() for a in np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
+    )
+    corners = np.stack(
+        [nid(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) for c in range(8)], axis=1
+    )
     elements = corners[:, _KUHN].reshape(-1, 4)
     return nodes, _orient(nodes, elements)
 
@@ -55,8 +60,9 @@ def tet4_to_tet10(nodes: np.ndarray, elements: np.ndarray) -> tuple[np.ndarray, 
     return np.vstack([nodes, mids]), np.hstack([elements, mid_ids])
 
 
-def box_tet10(lx: float, ly: float, lz: float, nx: int, ny: int, nz: int
-              ) -> tuple[np.ndarray, np.ndarray]:
+def box_tet10(
+    lx: float, ly: float, lz: float, nx: int, ny: int, nz: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Nodes and Tet10 elements of a box (see :func:`box_tet4`)."""
     return tet4_to_tet10(*box_tet4(lx, ly, lz, nx, ny, nz))
 
@@ -78,8 +84,15 @@ def nodes_where(nodes: np.ndarray, axis: int, value: float, tol: float = 1e-9) -
     return np.flatnonzero(np.abs(nodes[:, axis] - value) < tol)
 
 
-def beam_mesh_artifact(length: float, width: float, height: float, n_length: int, n_width: int,
-                       n_height: int, element_type: str = "tet10") -> dict[str, np.ndarray]:
+def beam_mesh_artifact(
+    length: float,
+    width: float,
+    height: float,
+    n_length: int,
+    n_width: int,
+    n_height: int,
+    element_type: str = "tet10",
+) -> dict[str, np.ndarray]:
     """A mesh artifact (contract keys) of a beam along x with interfaces at both end faces.
 
     ``interface.root`` is the face x = 0, ``interface.tip`` the face x = length.
@@ -88,8 +101,12 @@ def beam_mesh_artifact(length: float, width: float, height: float, n_length: int
     nodes, elements = make(length, width, height, n_length, n_width, n_height)
     tris = surface_triangles(elements)
     x = nodes[elements[:, :4]]
-    volume = np.einsum("ei,ei->e", np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0]),
-                       x[:, 3] - x[:, 0]).sum() / 6.0
+    volume = (
+        np.einsum(
+            "ei,ei->e", np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0]), x[:, 3] - x[:, 0]
+        ).sum()
+        / 6.0
+    )
     return {
         "nodes": nodes,
         "elements": elements.astype(np.int64),

@@ -1,4 +1,5 @@
 """Artifact I/O: bit-reproducible npz, atomic writes, no pickle, provenance with input hashes."""
+
 import hashlib
 import json
 
@@ -14,8 +15,11 @@ def _sha(path):
 
 
 def test_same_arrays_give_bit_identical_files(tmp_path):
-    arrays = {"time": np.linspace(0, 1, 11), "rr.wheel_z": np.arange(11.0) * 1e-3,
-              "name": np.array("tet10")}
+    arrays = {
+        "time": np.linspace(0, 1, 11),
+        "rr.wheel_z": np.arange(11.0) * 1e-3,
+        "name": np.array("tet10"),
+    }
     src = tmp_path / "input.toml"
     src.write_text("a = 1\n")
     prov = provenance("test", {"step": 1e-3}, {"params": src})
@@ -40,8 +44,11 @@ def test_failed_write_leaves_nothing(tmp_path):
 
 def test_object_arrays_are_refused(tmp_path):
     with pytest.raises(TypeError, match="pickle"):
-        write_npz(tmp_path / "x.npz", {"bad": np.array([{"a": 1}], dtype=object)},
-                  provenance("test", {}, {}))
+        write_npz(
+            tmp_path / "x.npz",
+            {"bad": np.array([{"a": 1}], dtype=object)},
+            provenance("test", {}, {}),
+        )
     assert not (tmp_path / "x.npz").exists()
 
 

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fe_meshes import beam_mesh_artifact
 
+from fe_meshes import beam_mesh_artifact
 from pipeline.artifacts import npz_bytes, provenance, read_npz, write_json, write_npz
 from pipeline.cli import main
 
@@ -1099,24 +1099,40 @@ ROWS = [
     (
         "study2-out-dir-is-a-file",
         {},
-        ["study2", "--sim-dir", "{w}/rigid-runs", "--rigid-dir", "{w}/flex-runs", "--out-dir",
-         "{w}/a-file"],
+        [
+            "study2",
+            "--sim-dir",
+            "{w}/rigid-runs",
+            "--rigid-dir",
+            "{w}/flex-runs",
+            "--out-dir",
+            "{w}/a-file",
+        ],
         2,
         ["--out-dir", "a folder, got the file"],
     ),
     (
         "event-iso8608-unknown-class",
         {
-            "e.toml": "[profile]\nkind = \"iso8608\"\nclass = \"Z\"\n"
-            "length = { value = 50, unit = \"m\" }\nspacing = { value = 0.05, unit = \"m\" }\n"
-            "position = { value = 2, unit = \"m\" }\ntaper = { value = 3, unit = \"m\" }\n"
-            "n_min = { value = 0.011, unit = \"1/m\" }\nn_max = { value = 10, unit = \"1/m\" }\n"
-            "track_spacing = { value = 1.55, unit = \"m\" }\nseed = { value = 1, unit = \"1\" }\n"
-            "[traverse]\nspeed = { value = 10, unit = \"m/s\" }\n"
-            "duration = { value = 1, unit = \"s\" }\ntyre = \"disc\"\n"
+            "e.toml": '[profile]\nkind = "iso8608"\nclass = "Z"\n'
+            'length = { value = 50, unit = "m" }\nspacing = { value = 0.05, unit = "m" }\n'
+            'position = { value = 2, unit = "m" }\ntaper = { value = 3, unit = "m" }\n'
+            'n_min = { value = 0.011, unit = "1/m" }\nn_max = { value = 10, unit = "1/m" }\n'
+            'track_spacing = { value = 1.55, unit = "m" }\nseed = { value = 1, unit = "1" }\n'
+            '[traverse]\nspeed = { value = 10, unit = "m/s" }\n'
+            'duration = { value = 1, unit = "s" }\ntyre = "disc"\n'
         },
-        ["simulate", "--vehicle", "saloon", "--model", "qvm", "--event", "{o}/e.toml",
-         "--out", "{o}/s.npz"],
+        [
+            "simulate",
+            "--vehicle",
+            "saloon",
+            "--model",
+            "qvm",
+            "--event",
+            "{o}/e.toml",
+            "--out",
+            "{o}/s.npz",
+        ],
         2,
         ["classes", "one of the classes", "'Z'"],
     ),

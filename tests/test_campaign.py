@@ -8,6 +8,7 @@ halfway, then a rerun that runs only the missing steps (counted from the store's
 log); a worker killed mid-task, retried by Dask. Shared steps: a study varying only the damper
 generates and reduces the arm once (counted).
 """
+
 from __future__ import annotations
 
 import json
@@ -66,16 +67,19 @@ keys = ["sim.qvm.kerb.rr.body_z.max", "sim.fvm.pothole.rr.body_z.min",
 """
 
 
-def saloon_study(folder: Path, name: str = "saloon4", kerb: float = 1.0,
-                 pothole: float = 1.5) -> Path:
+def saloon_study(
+    folder: Path, name: str = "saloon4", kerb: float = 1.0, pothole: float = 1.5
+) -> Path:
     path = folder / f"{name}.toml"
     path.write_text(SALOON_STUDY.format(kerb=kerb, pothole=pothole))
     return path
 
 
 def _npz_bytes(build: Path) -> dict[str, bytes]:
-    return {p.relative_to(build / "store").as_posix(): p.read_bytes()
-            for p in sorted((build / "store").glob("*/*.npz"))}
+    return {
+        p.relative_to(build / "store").as_posix(): p.read_bytes()
+        for p in sorted((build / "store").glob("*/*.npz"))
+    }
 
 
 # -- a real cluster on localhost ---------------------------------------------------------------
@@ -87,7 +91,7 @@ def _stop(procs: list[subprocess.Popen]) -> None:
         try:
             p.wait(timeout=15)
         except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)      # the process and its children (its session)
+            os.killpg(p.pid, signal.SIGKILL)  # the process and its children (its session)
             p.wait(timeout=5)
 
 
@@ -99,9 +103,26 @@ def cluster(tmp_path_factory):
     sched = d / "scheduler.json"
     log = open(d / "cluster.log", "w")
     env = os.environ | {"MPLBACKEND": "Agg"}
-    procs = [subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", "0",
-                               "--no-dashboard", "--scheduler-file", str(sched)], cwd=d, env=env,
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)]
+    procs = [
+        subprocess.Popen(
+            [
+                str(DASK),
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(sched),
+            ],
+            cwd=d,
+            env=env,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+    ]
     try:
         for _ in range(300):
             if sched.is_file() and sched.stat().st_size > 0:
@@ -109,12 +130,33 @@ def cluster(tmp_path_factory):
             time.sleep(0.1)
         address = json.loads(sched.read_text())["address"]
         for i in range(2):
-            procs.append(subprocess.Popen(
-                [str(DASK), "worker", address, "--nthreads", "1", "--host", "127.0.0.1",
-                 "--no-dashboard", "--memory-limit", "0", "--local-directory", str(d / f"w{i}"),
-                 "--name", f"w{i}"], cwd=d, env=env, stdout=log, stderr=subprocess.STDOUT,
-                start_new_session=True))
+            procs.append(
+                subprocess.Popen(
+                    [
+                        str(DASK),
+                        "worker",
+                        address,
+                        "--nthreads",
+                        "1",
+                        "--host",
+                        "127.0.0.1",
+                        "--no-dashboard",
+                        "--memory-limit",
+                        "0",
+                        "--local-directory",
+                        str(d / f"w{i}"),
+                        "--name",
+                        f"w{i}",
+                    ],
+                    cwd=d,
+                    env=env,
+                    stdout=log,
+                    stderr=subprocess.STDOUT,
+                    start_new_session=True,
+                )
+            )
         from distributed import Client
+
         with Client(address, timeout="30s") as c:
             c.wait_for_workers(2, timeout=120)
         yield address, procs
@@ -129,11 +171,16 @@ def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, clus
     results.csv; every kerb simulation shared by the two pothole depths."""
     address, _ = cluster
     study = load_study(saloon_study(tmp_path))
-    builds = {"serial": tmp_path / "serial", "local": tmp_path / "local",
-              "scheduler": tmp_path / "scheduler"}
-    out = {"serial": run_campaign(study, builds["serial"], workers=0),
-           "local": run_campaign(study, builds["local"], workers=2),
-           "scheduler": run_campaign(study, builds["scheduler"], scheduler=address)}
+    builds = {
+        "serial": tmp_path / "serial",
+        "local": tmp_path / "local",
+        "scheduler": tmp_path / "scheduler",
+    }
+    out = {
+        "serial": run_campaign(study, builds["serial"], workers=0),
+        "local": run_campaign(study, builds["local"], workers=2),
+        "scheduler": run_campaign(study, builds["scheduler"], scheduler=address),
+    }
     # 4 cases x 2 models x 2 events = 16 simulations, of which the kerb's do not depend on the
     # pothole's depth: 2 dampers x 2 models kerb + 4 cases x 2 models pothole = 12 steps
     for o in out.values():
@@ -142,8 +189,7 @@ def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, clus
     assert len(ref) == 12
     for k in ("local", "scheduler"):
         assert _npz_bytes(builds[k]) == ref
-    csv = {k: (b / "campaigns" / "saloon4" / "results.csv").read_bytes()
-           for k, b in builds.items()}
+    csv = {k: (b / "campaigns" / "saloon4" / "results.csv").read_bytes() for k, b in builds.items()}
     assert csv["local"] == csv["serial"] == csv["scheduler"]
     rows = read_results(builds["serial"] / "campaigns" / "saloon4" / "results.csv")
     assert [r["case"] for r in rows] == ["case-000", "case-001", "case-002", "case-003"]
@@ -155,8 +201,10 @@ def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, clus
     # the case folders link the store's artifacts under their plan names
     case = builds["scheduler"] / "campaigns" / "saloon4" / "cases" / "case-003"
     assert (case / "sim" / "saloon-fvm-pothole.npz").is_file()
-    assert tomllib.loads((case / "events" / "pothole.toml").read_text())["profile"]["depth"][
-        "value"] == 50.0
+    assert (
+        tomllib.loads((case / "events" / "pothole.toml").read_text())["profile"]["depth"]["value"]
+        == 50.0
+    )
 
 
 def test_worker_killed_mid_task_is_retried(tmp_path, cluster):
@@ -165,9 +213,21 @@ def test_worker_killed_mid_task_is_retried(tmp_path, cluster):
     address, _ = cluster
     study = load_study(saloon_study(tmp_path, "killed", kerb=1.0, pothole=12.0))
     build = tmp_path / "build"
-    client = subprocess.Popen([str(DURABILITY), "campaign", "--study", str(study.file),
-                               "--scheduler", address, "--build", str(build)],
-                              cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    client = subprocess.Popen(
+        [
+            str(DURABILITY),
+            "campaign",
+            "--study",
+            str(study.file),
+            "--scheduler",
+            address,
+            "--build",
+            str(build),
+        ],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+    )
     killed = None
     try:
         deadline = time.time() + 120
@@ -199,10 +259,17 @@ def test_resume_after_sigkill_runs_only_missing_steps(tmp_path):
     the steps that were not done, and no step ran twice over both invocations."""
     study_file = saloon_study(tmp_path, "resume", kerb=2.0, pothole=3.0)
     build = tmp_path / "build"
-    argv = [str(DURABILITY), "campaign", "--study", str(study_file), "--workers", "0",
-            "--build", str(build)]
-    first = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL)
+    argv = [
+        str(DURABILITY),
+        "campaign",
+        "--study",
+        str(study_file),
+        "--workers",
+        "0",
+        "--build",
+        str(build),
+    ]
+    first = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.time() + 120
         while time.time() < deadline and first.poll() is None:
@@ -237,12 +304,25 @@ def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path):
     only the steps not done."""
     study_file = saloon_study(tmp_path, "ctrlc", kerb=3.0, pothole=4.0)
     build = tmp_path / "build"
-    argv = [str(DURABILITY), "campaign", "--study", str(study_file), "--workers", "2",
-            "--build", str(build)]
+    argv = [
+        str(DURABILITY),
+        "campaign",
+        "--study",
+        str(study_file),
+        "--workers",
+        "2",
+        "--build",
+        str(build),
+    ]
     log = build / "store" / "executions.log"
-    p = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         start_new_session=True,
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    p = subprocess.Popen(
+        argv,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         deadline = time.time() + 120
         while time.time() < deadline and p.poll() is None:
@@ -257,9 +337,10 @@ def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path):
     assert p.returncode == 130, out.decode()[-2000:]
     assert b"interrupted" in out
     left = "?"
-    for _ in range(100):       # the workers' processes end with their nannies (a few s at load)
-        left = subprocess.run(["ps", "-o", "pid=,args=", "-g", str(p.pid)], capture_output=True,
-                              text=True).stdout.strip()
+    for _ in range(100):  # the workers' processes end with their nannies (a few s at load)
+        left = subprocess.run(
+            ["ps", "-o", "pid=,args=", "-g", str(p.pid)], capture_output=True, text=True
+        ).stdout.strip()
         if not left:
             break
         time.sleep(0.2)
@@ -280,7 +361,7 @@ def test_damper_only_study_reduces_the_arm_once(tmp_path):
     a minute on two shared cores; the smoke study's execution log shows the same counts.)"""
     text = (ROOT / "studies" / "smoke.toml").read_text()
     speed = text.index("[axes.speed]")
-    text = text[:speed] + text[text.index("[fixed.duration]"):]      # the damper axis only
+    text = text[:speed] + text[text.index("[fixed.duration]") :]  # the damper axis only
     study_file = tmp_path / "damper.toml"
     study_file.write_text(text)
     study = load_study(study_file)
@@ -302,12 +383,18 @@ def test_damper_only_study_reduces_the_arm_once(tmp_path):
 
 
 # -- bad studies: exit 2, one line ------------------------------------------------------------
-BAD = {   # case: (text replaced, replacement, the field the one line names)
+BAD = {  # case: (text replaced, replacement, the field the one line names)
     "unknown file": ('file = "vehicle"', 'file = "vehicel"', "axes.damper.file"),
-    "unknown key": ('["qvm.suspension_damping", "fvm.front.suspension_damping", '
-                    '"fvm.rear.suspension_damping"]', '"qvm.suspension_dampng"', "axes.damper.key"),
-    "value without unit": ('values = [40, 50]\nunit = "mm"', "values = [40, 50]",
-                           "axes.depth: expected a unit"),
+    "unknown key": (
+        '["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]',
+        '"qvm.suspension_dampng"',
+        "axes.damper.key",
+    ),
+    "value without unit": (
+        'values = [40, 50]\nunit = "mm"',
+        "values = [40, 50]",
+        "axes.depth: expected a unit",
+    ),
     "empty axis": ("values = [0.8, 1.2]", "values = []", "axes.damper.values"),
 }
 
@@ -329,8 +416,10 @@ def test_bad_study_exits_2_with_one_line(tmp_path, capsys, case):
 
 def test_bad_range_and_unit_dimension(tmp_path):
     text = SALOON_STUDY.format(kerb=1.0, pothole=1.0)
-    for old, new, field in (('values = [40, 50]', 'range = [50, 40]\ncount = 2', "axes.depth.range"),
-                            ('unit = "mm"', 'unit = "kg"', "axes.depth.unit")):
+    for old, new, field in (
+        ("values = [40, 50]", "range = [50, 40]\ncount = 2", "axes.depth.range"),
+        ('unit = "mm"', 'unit = "kg"', "axes.depth.unit"),
+    ):
         study = tmp_path / "bad.toml"
         study.write_text(text.replace(old, new))
         with pytest.raises(InputError, match=field):
@@ -339,16 +428,23 @@ def test_bad_range_and_unit_dimension(tmp_path):
 
 # -- pieces -------------------------------------------------------------------------------------
 def test_overlay_toml_round_trips_the_shipped_files():
-    for f in ("models/mpv.toml", "models/saloon.toml", "meshes/lower_arm.toml",
-              "models/materials.toml", "models/events/pave.toml", "models/runs/default.toml"):
+    for f in (
+        "models/mpv.toml",
+        "models/saloon.toml",
+        "meshes/lower_arm.toml",
+        "models/materials.toml",
+        "models/events/pave.toml",
+        "models/runs/default.toml",
+    ):
         data = tomllib.loads((ROOT / f).read_text())
         assert tomllib.loads(toml_text(data)) == data, f
 
 
 def test_lhs_design_one_sample_per_stratum(tmp_path):
     text = SALOON_STUDY.format(kerb=1.0, pothole=1.0)
-    text = text.replace("[axes.damper]", "[design]\nkind = \"lhs\"\ncount = 5\nseed = 3\n"
-                        "[axes.damper]")
+    text = text.replace(
+        "[axes.damper]", '[design]\nkind = "lhs"\ncount = 5\nseed = 3\n[axes.damper]'
+    )
     text = text.replace("values = [0.8, 1.2]", "range = [0.8, 1.2]")
     text = text.replace("values = [40, 50]", "range = [40, 50]")
     study = tmp_path / "lhs.toml"
@@ -358,9 +454,9 @@ def test_lhs_design_one_sample_per_stratum(tmp_path):
     for name, (lo, hi) in (("damper", (0.8, 1.2)), ("depth", (40.0, 50.0))):
         v = np.array([c.values[name] for c in cases])
         strata = np.floor((v - lo) / (hi - lo) * 5).astype(int)
-        assert sorted(strata) == [0, 1, 2, 3, 4]       # a Latin hypercube: one per stratum
+        assert sorted(strata) == [0, 1, 2, 3, 4]  # a Latin hypercube: one per stratum
     again = load_study(study).cases()
-    assert [c.values for c in again] == [c.values for c in cases]     # seeded
+    assert [c.values for c in again] == [c.values for c in cases]  # seeded
 
 
 def test_constraint_grammar():
@@ -369,8 +465,15 @@ def test_constraint_grammar():
     assert c.holds(3e5) and not c.holds(2.9e5) and c.holds(float("inf"))
     assert not c.holds(float("nan"))
     assert parse_constraint("arm.mass<5.5e0").holds(5.4)
-    for bad in ("fvm.life_km >= __import__('os')", "fvm.life_km", ">= 3", "a == 3",
-                "a >= 3; b", "a >= nan", "a >= 1e999"):
+    for bad in (
+        "fvm.life_km >= __import__('os')",
+        "fvm.life_km",
+        ">= 3",
+        "a == 3",
+        "a >= 3; b",
+        "a >= nan",
+        "a >= 1e999",
+    ):
         with pytest.raises(InputError):
             parse_constraint(bad)
 
@@ -390,13 +493,14 @@ def test_report_quotes_the_sensitivity_range_or_says_it_is_absent():
         ratio_range = RatioRange("studies/qvm-fvm-sensitivity.toml", "")
 
     assert "durability campaign --study studies/qvm-fvm-sensitivity.toml" in _ratio_range_text(
-        Data())
+        Data()
+    )
     Data.ratio_range = RatioRange("studies/qvm-fvm-sensitivity.toml", "r.csv", [3.2, 18.8, 7.0])
     assert "ranges from 3.2 to 18.8" in _ratio_range_text(Data())
 
 
 def test_a_worker_that_cannot_see_the_build_folder_is_refused(tmp_path):
-    class OtherMachine:                   # a worker on a machine without the shared folder
+    class OtherMachine:  # a worker on a machine without the shared folder
         def run(self, fn, path):
             return {"tcp://10.0.0.7:4000": fn(str(tmp_path / "elsewhere" / "probe"))}
 

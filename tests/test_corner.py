@@ -6,18 +6,19 @@ Most tests use a rigid arm and point-mass parts at the hardpoints (Table 2 masse
 the corner's topology and elements. The flexible-arm test uses the shipped arm's flex artifact
 (built once per session by the plan's own steps, in a temporary folder).
 """
+
 from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
 
+import exudyn as exu
 import numpy as np
 import pytest
 import scipy.sparse as sp
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-import exudyn as exu
 from models.arm_body import FlexibleArm, RigidArm, marker_subset
 from models.corner import BUMP_LINE, DoubleWishboneCorner, Hardpoints, RigidPart, unit
 from models.corner_rates import CornerRates, Table, tyre_force
@@ -29,9 +30,9 @@ from models.solve import settings
 from models.tyre import TyreOnProfile
 
 ROOT = Path(__file__).resolve().parents[1]
-MPV = PACKAGE_DATA / "mpv.toml"              # the realistic corner of the default run
-PAPER = PACKAGE_DATA / "mpv-paper.toml"      # the paper's corner (study 2)
-G = 9.81                                     # m/s^2, both files' gravity (checked below)
+MPV = PACKAGE_DATA / "mpv.toml"  # the realistic corner of the default run
+PAPER = PACKAGE_DATA / "mpv-paper.toml"  # the paper's corner (study 2)
+G = 9.81  # m/s^2, both files' gravity (checked below)
 
 
 class ConstRoad:
@@ -97,17 +98,25 @@ def hp(vehicle) -> Hardpoints:
 
 def design_parts(hp: Hardpoints) -> dict[str, RigidPart]:
     wc = hp.wheel_centre
-    ring = [wc + d for d in ([0.1, 0, 0], [-0.1, 0, 0], [0, 0, 0.1], [0, 0, -0.1],
-                             [0, 0.05, 0], [0, -0.05, 0])]
-    return {"hub": point_part(38.75, ring),
-            "upper_arm": point_part(2.35, [hp.upper_front, hp.upper_rear, hp.upper_ball]),
-            "tie_rod": point_part(2.2, [hp.tie_outer, hp.tie_inner])}
+    ring = [
+        wc + d
+        for d in ([0.1, 0, 0], [-0.1, 0, 0], [0, 0, 0.1], [0, 0, -0.1], [0, 0.05, 0], [0, -0.05, 0])
+    ]
+    return {
+        "hub": point_part(38.75, ring),
+        "upper_arm": point_part(2.35, [hp.upper_front, hp.upper_rear, hp.upper_ball]),
+        "tie_rod": point_part(2.2, [hp.tie_outer, hp.tie_inner]),
+    }
 
 
 def hardpoint_arm(hp: Hardpoints) -> RigidArm:
-    pts = {"front_bushing": hp.lower_front, "rear_bushing": hp.lower_rear,
-           "ball_joint": hp.lower_ball, "damper_mount": hp.damper_arm,
-           "bumpstop_pad": hp.bumpstop_pad}
+    pts = {
+        "front_bushing": hp.lower_front,
+        "rear_bushing": hp.lower_rear,
+        "ball_joint": hp.lower_ball,
+        "damper_mount": hp.damper_arm,
+        "bumpstop_pad": hp.bumpstop_pad,
+    }
     part = point_part(5.5, list(pts.values()))
     return RigidArm(part.mass, part.centre_of_mass, part.inertia, pts)
 
@@ -155,9 +164,13 @@ def loop_closure(hp: Hardpoints, dz: float, guess: np.ndarray) -> np.ndarray:
     def f(x):
         lo = hp.lower_front + axis_rotation(hp.lower_axis, x[6]) @ (hp.lower_ball - hp.lower_front)
         up = hp.upper_front + axis_rotation(hp.upper_axis, x[7]) @ (hp.upper_ball - hp.upper_front)
-        return np.concatenate([hub(x, hp.lower_ball) - lo, hub(x, hp.upper_ball) - up,
-                               [np.linalg.norm(hub(x, hp.tie_outer) - hp.tie_inner) - L_tie,
-                                x[2] - dz]])
+        return np.concatenate(
+            [
+                hub(x, hp.lower_ball) - lo,
+                hub(x, hp.upper_ball) - up,
+                [np.linalg.norm(hub(x, hp.tie_outer) - hp.tie_inner) - L_tie, x[2] - dz],
+            ]
+        )
 
     sol = least_squares(f, guess, xtol=1e-15, ftol=1e-15, gtol=1e-15)
     assert np.abs(sol.fun).max() < 1e-12, sol.message
@@ -179,7 +192,7 @@ def test_camber_and_toe_over_wheel_travel_match_loop_closure(paper):
     wc0 = value(m, "wheel")
     guess = np.zeros(8)
     rows = []
-    for h in (0.0, 0.03, 0.06, -0.03):      # road raised: bump (the bump stop engages above ~5 mm)
+    for h in (0.0, 0.03, 0.06, -0.03):  # road raised: bump (the bump stop engages above ~5 mm)
         road.h = h
         static(m)
         R = value(m, "hub_rotation").reshape(3, 3)
@@ -188,7 +201,7 @@ def test_camber_and_toe_over_wheel_travel_match_loop_closure(paper):
         guess = x
         rows.append((dz, camber_toe(R), camber_toe(Rotation.from_rotvec(x[3:6]).as_matrix())))
     dzs = [r[0] for r in rows]
-    assert max(dzs) > 0.015 and min(dzs) < -0.015        # the sweep covers +-15 mm or more
+    assert max(dzs) > 0.015 and min(dzs) < -0.015  # the sweep covers +-15 mm or more
     base_sim, base_ref = rows[0][1], rows[0][2]
     for dz, sim, ref in rows[1:]:
         d_sim = np.subtract(sim, base_sim)
@@ -196,8 +209,8 @@ def test_camber_and_toe_over_wheel_travel_match_loop_closure(paper):
         # camber gain of this geometry is about -0.4 deg per 10 mm, bump steer small
         assert abs(d_sim[0] - d_ref[0]) < 1e-4, (dz, d_sim, d_ref)
         assert abs(d_sim[1] - d_ref[1]) < 1e-4, (dz, d_sim, d_ref)
-        assert abs(d_ref[0]) > 0.1               # the test sees a real camber change
-    assert abs(wc0[2] - hp.wheel_centre[2]) < 1e-3   # design position = static ride height
+        assert abs(d_ref[0]) > 0.1  # the test sees a real camber change
+    assert abs(wc0[2] - hp.wheel_centre[2]) < 1e-3  # design position = static ride height
 
 
 def test_no_motion_without_input_after_static_solve(vehicle, hp):
@@ -221,16 +234,21 @@ def test_tyres_carry_the_weight(vehicle, hp, model):
     if model == "qvm":
         weight = (vehicle.quantity("body.qvm.mass", "kg") + corner.corner_mass) * G
     else:
-        tyres += sum(-m.mbs.GetObjectOutput(t, exu.OutputVariableType.Force)
-                     for t in m.simple_tyres.values())
-        weight = (vehicle.quantity("body.fvm.mass", "kg") + corner.corner_mass
-                  + 3 * vehicle.quantity("simple_corner.wheel_mass", "kg")) * G
+        tyres += sum(
+            -m.mbs.GetObjectOutput(t, exu.OutputVariableType.Force) for t in m.simple_tyres.values()
+        )
+        weight = (
+            vehicle.quantity("body.fvm.mass", "kg")
+            + corner.corner_mass
+            + 3 * vehicle.quantity("simple_corner.wheel_mass", "kg")
+        ) * G
     assert abs(tyres / weight - 1.0) < 1e-3
 
 
 def arm_forces(m) -> dict[str, np.ndarray]:
     """Forces on the arm at t = 0 (global = arm axes at design for the static state)."""
     from models.mpv_vehicle import arm_channels
+
     s = settings(1e-3, 1e-3)
     m.mbs.SolveDynamic(s)
     return {k.split(".")[1]: v[0] for k, v in arm_channels(m).items() if k.endswith(".force")}
@@ -244,8 +262,10 @@ def bushing_moments(m) -> dict[str, np.ndarray]:
     stored = m.mbs.GetSensorStoredData
     R_arm = np.asarray(stored(m.corner.arm.rotation_sensor))[0, 1:].reshape(3, 3)
     R_ch = np.asarray(stored(m.chassis_rotation))[0, 1:].reshape(3, 3)
-    return {n: -R_arm.T @ R_ch @ np.asarray(stored(m.corner.sensors[n + "_torque"]))[0, 1:]
-            for n in ("front_bushing", "rear_bushing")}
+    return {
+        n: -R_arm.T @ R_ch @ np.asarray(stored(m.corner.sensors[n + "_torque"]))[0, 1:]
+        for n in ("front_bushing", "rear_bushing")
+    }
 
 
 def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
@@ -254,7 +274,7 @@ def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
     static(m)
     F = arm_forces(m)
     R = np.asarray(m.mbs.GetSensorStoredData(m.corner.arm.rotation_sensor))[0, 1:].reshape(3, 3)
-    weight = R.T @ np.array([0.0, 0.0, -arm.mass * G])     # in arm axes, as the forces
+    weight = R.T @ np.array([0.0, 0.0, -arm.mass * G])  # in arm axes, as the forces
     total = sum(F.values()) + weight
     scale = max(np.linalg.norm(f) for f in F.values())
     assert np.linalg.norm(total) < 1e-6 * scale
@@ -265,13 +285,15 @@ def test_arm_interface_forces_and_torsion_bar_balance(vehicle, hp):
     assert np.linalg.norm(moment) < 1e-5 * scale * 0.35
     # Upper arm: the torsion bar's torque balances the ball-joint force's and the weight's moment
     # about the pivot axis (virtual work of the bar = that of the wheel load).
-    torque = -value(m, "torsion")[0]                  # TorqueLocal is the torque on the body
-    f_ubj = -value(m, "upper_ball_joint")            # force of the hub on the upper arm
+    torque = -value(m, "torsion")[0]  # TorqueLocal is the torque on the body
+    f_ubj = -value(m, "upper_ball_joint")  # force of the hub on the upper arm
     up = corner.parts["upper_arm"]
     axis = hp.upper_axis
-    m_ext = (np.cross(hp.upper_ball - hp.upper_front, f_ubj)
-             + np.cross(up.centre_of_mass - hp.upper_front, [0, 0, -up.mass * G])) @ axis
-    assert abs(torque) > 1000.0                       # 28 deg x 46.74 N m/deg = 1309 N m
+    m_ext = (
+        np.cross(hp.upper_ball - hp.upper_front, f_ubj)
+        + np.cross(up.centre_of_mass - hp.upper_front, [0, 0, -up.mass * G])
+    ) @ axis
+    assert abs(torque) > 1000.0  # 28 deg x 46.74 N m/deg = 1309 N m
     assert abs(torque + m_ext) < 1e-4 * abs(torque)
 
 
@@ -282,6 +304,7 @@ def shipped_flex(tmp_path_factory):
     from pipeline.artifacts import read_npz
     from pipeline.plan import Artifacts, default_plan, load_run
     from pipeline.runner import execute, steps_for
+
     build = tmp_path_factory.mktemp("build")
     run = load_run()
     flex = Artifacts(build, run).flex
@@ -295,6 +318,7 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
     the body force density ``body_force`` (m/s^2, gravity in arm axes)."""
     from stages.reduce.craig_bampton import make_interface, rigid_mapping
     from stages.reduce.factor import SPDFactor
+
     nodes = flex["nodes"]
     n = 3 * len(nodes)
     K = csr_from_arrays(flex, "stiffness_matrix", n)
@@ -305,8 +329,11 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
         ids = flex[f"interface.{name}"]
         boundary[(3 * ids[:, None] + np.arange(3)).ravel()] = True
     interior = np.flatnonzero(~boundary)
-    cols = [sp.csr_matrix((np.ones(len(interior)), (interior, np.arange(len(interior)))),
-                          shape=(n, len(interior)))]
+    cols = [
+        sp.csr_matrix(
+            (np.ones(len(interior)), (interior, np.arange(len(interior)))), shape=(n, len(interior))
+        )
+    ]
     rhs_master = []
     for name in names[1:]:
         iface = make_interface(name, nodes, flex["surface_triangles"], flex[f"interface.{name}"])
@@ -327,11 +354,12 @@ def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, ship
     # the paper's corner: its joints put only forces on the arm, which the full FE solve takes
     from stages.reduce.assembly import Material
     from stages.reduce.stress_modes import stress_modes, von_mises
+
     vehicle, hp = paper, Hardpoints.from_params(paper)
     flex = shipped_flex
     arm = FlexibleArm(flex, 0.02)
     m, road, _ = corner_model(vehicle, hp, arm=arm, lock_body=True)
-    road.h = 0.02                                     # 20 mm bump: a static wheel load of ~6.5 kN
+    road.h = 0.02  # 20 mm bump: a static wheel load of ~6.5 kN
     static(m)
     F = arm_forces(m)
     q = np.asarray(m.mbs.GetSensorStoredData(m.corner.arm.modal_sensor))[0, 1:]
@@ -339,16 +367,19 @@ def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, ship
     sigma_ffrf = np.einsum("nkm,m->nk", flex["stress_modes"], q)
     vm_ffrf = von_mises(sigma_ffrf, axis=1)
     # full FE with the interface loads the corner reports (arm axes) and the arm's weight
-    u = full_fe_solve(flex, {n: F[n] for n in interface_names(flex)[1:]},
-                      R.T @ np.array([0.0, 0.0, -G]))
-    mat = Material(E=float(flex["material.E"]), nu=float(flex["material.nu"]),
-                   rho=float(flex["material.rho"]))
-    sigma_fe = stress_modes(flex["nodes"], flex["elements"], str(flex["element_type"]), mat,
-                            u[:, None])[:, :, 0]
+    u = full_fe_solve(
+        flex, {n: F[n] for n in interface_names(flex)[1:]}, R.T @ np.array([0.0, 0.0, -G])
+    )
+    mat = Material(
+        E=float(flex["material.E"]), nu=float(flex["material.nu"]), rho=float(flex["material.rho"])
+    )
+    sigma_fe = stress_modes(
+        flex["nodes"], flex["elements"], str(flex["element_type"]), mat, u[:, None]
+    )[:, :, 0]
     vm_fe = von_mises(sigma_fe, axis=1)
     surf = flex["surface_nodes"]
     crit = surf[np.argmax(vm_fe[surf])]
-    assert vm_fe[crit] > 20e6                          # a real load case
+    assert vm_fe[crit] > 20e6  # a real load case
     err = vm_ffrf[crit] / vm_fe[crit] - 1.0
     assert abs(err) < 0.02, (vm_fe[crit], err)
     assert np.abs(sigma_ffrf[crit] - sigma_fe[crit]).max() < 0.02 * vm_fe[crit]
@@ -373,6 +404,7 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
     m, road, corner = corner_model(realistic, hp, arm=WeightlessArm(flex, 0.02), lock_body=True)
     static(m)
     W = -value(m, "tyre")[2]
+
     def excess(height: float) -> float:
         road.h = height
         static(m)
@@ -387,7 +419,7 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
         h0, f0, h1 = h1, f1, h1 + 0.01
         f1 = excess(h1)
     for _ in range(12):
-        if abs(f1) < 2e-3 * W:                      # 0.07 % of the 3 g load
+        if abs(f1) < 2e-3 * W:  # 0.07 % of the 3 g load
             break
         h = h1 - f1 * (h1 - h0) / (f1 - f0)
         f = excess(h)
@@ -400,23 +432,29 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
     assert abs(f1) < 2e-3 * W
     F = arm_forces(m)
     M = bushing_moments(m)
-    assert F["bumpstop_pad"] @ F["bumpstop_pad"] > (1.5 * W) ** 2   # the stop carries the jounce
+    assert F["bumpstop_pad"] @ F["bumpstop_pad"] > (1.5 * W) ** 2  # the stop carries the jounce
     q = np.asarray(m.mbs.GetSensorStoredData(m.corner.arm.modal_sensor))[0, 1:]
     vm_ffrf = von_mises_of(np.einsum("nkm,m->nk", flex["stress_modes"], q))
-    loads = {n: np.concatenate([F[n], M.get(n, np.zeros(3))])
-             for n in interface_names(flex) if n != "front_bushing"}
+    loads = {
+        n: np.concatenate([F[n], M.get(n, np.zeros(3))])
+        for n in interface_names(flex)
+        if n != "front_bushing"
+    }
     vm_fe = solve_static(flex, ["front_bushing"], [loads]).von_mises[0]
     surf = flex["surface_nodes"]
     crit = surf[np.argmax(vm_fe[surf])]
     err = vm_ffrf[crit] / vm_fe[crit] - 1.0
-    print(f"3 g jounce: tyre {3 * W:.0f} N, pad {np.linalg.norm(F['bumpstop_pad']):.0f} N, "
-          f"critical von Mises {vm_fe[crit] / 1e6:.1f} MPa (FE) / {vm_ffrf[crit] / 1e6:.1f} MPa "
-          f"(corner), error {100 * err:.2f} %")
+    print(
+        f"3 g jounce: tyre {3 * W:.0f} N, pad {np.linalg.norm(F['bumpstop_pad']):.0f} N, "
+        f"critical von Mises {vm_fe[crit] / 1e6:.1f} MPa (FE) / {vm_ffrf[crit] / 1e6:.1f} MPa "
+        f"(corner), error {100 * err:.2f} %"
+    )
     assert abs(err) < 0.01
 
 
 def von_mises_of(sigma: np.ndarray) -> np.ndarray:
     from stages.reduce.stress_modes import von_mises
+
     return von_mises(sigma, axis=1)
 
 
@@ -441,7 +479,7 @@ def elastic(stop, d: float) -> float:
     if isinstance(stop.elastic, Table):
         return float(np.interp(d, stop.elastic.x, stop.elastic.y))
     k1, k3 = stop.elastic
-    return k1 * d + k3 * d ** 3
+    return k1 * d + k3 * d**3
 
 
 def test_bump_stop_law_and_contact_in_the_model(vehicle, hp):
@@ -449,15 +487,15 @@ def test_bump_stop_law_and_contact_in_the_model(vehicle, hp):
     assert stop.force(-1e-3, -5.0) == 0.0 and stop.force(0.0, 1.0) == 0.0
     for d in (2e-3, 7e-3, 0.02):
         assert stop.force(d, 0.0) == pytest.approx(elastic(stop, d), rel=1e-12)
-    assert stop.force(1e-4, -10.0) == 0.0             # separating fast: no tension
+    assert stop.force(1e-4, -10.0) == 0.0  # separating fast: no tension
     m, road, _ = corner_model(vehicle, hp, lock_body=True)
     static(m)
-    assert value(m, "bumpstop")[0] == 0.0            # out of contact at ride height
-    road.h = 0.06                                     # push the wheel up into the stop
+    assert value(m, "bumpstop")[0] == 0.0  # out of contact at ride height
+    road.h = 0.06  # push the wheel up into the stop
     static(m)
     L = value(m, "bumpstop_length")[0]
     f = -value(m, "bumpstop")[0]
-    L0 = BUMP_LINE - stop.gap                        # the element's line along the bumper axis
+    L0 = BUMP_LINE - stop.gap  # the element's line along the bumper axis
     compression = L0 - L
     assert compression > 1e-3
     assert f == pytest.approx(elastic(stop, compression), rel=1e-9)
@@ -478,11 +516,11 @@ def test_qvm_body_free_decay_damping_ratio(realistic):
     m.mbs.SolveDynamic(settings(1e-3, 3.0))
     z = np.asarray(m.mbs.GetSensorStoredData(m.body_sensor))[:, 3]
     x = z - z[-1]
-    k = np.flatnonzero((np.diff(x[:-1]) * np.diff(x[1:])) < 0) + 1     # extrema
+    k = np.flatnonzero((np.diff(x[:-1]) * np.diff(x[1:])) < 0) + 1  # extrema
     a = np.abs(x[k])
-    assert len(a) >= 4 and a[0] > 5e-3                 # about 12 mm first swing
-    delta = np.log(a[:2] / a[2:4])                     # two decrements (up-up, down-down)
-    zeta = delta / np.sqrt(4 * np.pi ** 2 + delta ** 2)
+    assert len(a) >= 4 and a[0] > 5e-3  # about 12 mm first swing
+    delta = np.log(a[:2] / a[2:4])  # two decrements (up-up, down-down)
+    zeta = delta / np.sqrt(4 * np.pi**2 + delta**2)
     print("QVM body free decay: damping ratio", zeta)
     assert np.all((zeta >= 0.2) & (zeta <= 0.4)), zeta
 
@@ -494,7 +532,7 @@ def test_stops_first_contact_within_their_travel_ranges(realistic):
     hp = Hardpoints.from_params(realistic)
     m, road, corner = corner_model(realistic, hp, lock_body=True)
     stop = corner.rates.bump_stop
-    L0 = BUMP_LINE - stop.gap                        # the element's line along the bumper axis
+    L0 = BUMP_LINE - stop.gap  # the element's line along the bumper axis
     travel, compression = [], []
     for h in np.arange(0.0, 0.0501, 0.005):
         road.h = h
@@ -503,11 +541,12 @@ def test_stops_first_contact_within_their_travel_ranges(realistic):
         compression.append(L0 - value(m, "bumpstop_length")[0])
     first = float(np.interp(0.0, compression, travel))
     assert 0.020 <= first <= 0.040, first
-    road.h = -0.3                                   # no road: the wheel hangs on the rebound stop
+    road.h = -0.3  # no road: the wheel hangs on the rebound stop
     static(m)
     rebound = corner.rates.rebound_stop
     extension = value(m, "reboundstop_length")[0] - (
-        np.linalg.norm(hp.damper_body - hp.damper_arm) + rebound.gap)
+        np.linalg.norm(hp.damper_body - hp.damper_arm) + rebound.gap
+    )
     hang = value(m, "wheel")[2] - hp.wheel_centre[2]
     assert value(m, "reboundstop")[0] > 0.0 and 0.0 < extension < rebound.table_end
     assert -0.110 < hang < -0.070, hang
@@ -516,18 +555,18 @@ def test_stops_first_contact_within_their_travel_ranges(realistic):
 
 def test_tyre_lifts_off_without_pulling(vehicle, hp):
     assert tyre_force(-1e-3, 0.0, 239e3, 100.0) == 0.0
-    assert tyre_force(1e-4, -5.0, 239e3, 100.0) == 0.0     # damping never pulls
+    assert tyre_force(1e-4, -5.0, 239e3, 100.0) == 0.0  # damping never pulls
     assert tyre_force(1e-3, 0.0, 239e3, 100.0) == pytest.approx(239.0)
     m, road, _ = corner_model(vehicle, hp, lock_body=True)
     static(m)
-    road.h = -0.15                                    # road drops away: the wheel hangs free
+    road.h = -0.15  # road drops away: the wheel hangs free
     m.mbs.SetPreStepUserFunction(lambda mbs, t: True)
     s = settings(1e-3, 0.3)
     m.mbs.SolveDynamic(s)
     f = -np.asarray(m.mbs.GetSensorStoredData(m.corner.sensors["tyre"]))[:, 3]
     assert f.min() >= 0.0 and f[-1] == 0.0
     wheel = np.asarray(m.mbs.GetSensorStoredData(m.corner.sensors["wheel"]))[:, 3]
-    assert wheel[-1] < wheel[0] - 0.01                # it dropped, held only by the suspension
+    assert wheel[-1] < wheel[0] - 0.01  # it dropped, held only by the suspension
 
 
 @pytest.mark.parametrize("model", ["qvm", "fvm"])
@@ -537,9 +576,11 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
     within its table (no extrapolation)."""
     from models.mpv_vehicle import solve
     from stages.simulate.corner import profile_road
+
     hp = Hardpoints.from_params(realistic)
-    corner = DoubleWishboneCorner(hp, CornerRates.from_params(realistic), design_parts(hp),
-                                  hardpoint_arm(hp))
+    corner = DoubleWishboneCorner(
+        hp, CornerRates.from_params(realistic), design_parts(hp), hardpoint_arm(hp)
+    )
     event = Event.load("pave")
     gate = RoadGate()
     stations = ("fr",) if model == "qvm" else STATIONS
@@ -550,10 +591,12 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
     contact = ch["fr.bumpstop_force"] > 0.0
     share = contact.mean()
     travel = 1e3 * ch["fr.suspension_travel"]
-    print(f"{model}: bump stop in contact {100 * share:.2f} % of {event.duration:g} s on pave; "
-          f"peak {ch['fr.bumpstop_force'].max():.0f} N, rebound stop peak "
-          f"{ch['fr.reboundstop_force'].max():.0f} N, travel {travel.min():.1f} to "
-          f"{travel.max():.1f} mm")
+    print(
+        f"{model}: bump stop in contact {100 * share:.2f} % of {event.duration:g} s on pave; "
+        f"peak {ch['fr.bumpstop_force'].max():.0f} N, rebound stop peak "
+        f"{ch['fr.reboundstop_force'].max():.0f} N, travel {travel.min():.1f} to "
+        f"{travel.max():.1f} mm"
+    )
     assert share < 0.02
     L_bump = BUMP_LINE - bump.gap
     stored = m.mbs.GetSensorStoredData
@@ -563,39 +606,59 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
     extension = np.asarray(stored(m.corner.sensors["reboundstop_length"]))[:, 1] - L_reb
     on = ch["fr.reboundstop_force"] > 0.0
     assert np.all(extension[on] > 0.0) and extension.max() < rebound.table_end
-    assert ch["fr.tyre_force_x"].std() > 50.0           # the tyre pushes fore-aft on the setts
+    assert ch["fr.tyre_force_x"].std() > 50.0  # the tyre pushes fore-aft on the setts
 
 
 # -- bad parameter files --------------------------------------------------------------------------
 def _simulate(capsys, *args: str) -> tuple[int, str]:
     """``durability simulate ...`` in this process (the CLI's own entry): exit code, stderr."""
     from pipeline.cli import main
+
     capsys.readouterr()
     rc = main(["simulate", *args])
     return rc, capsys.readouterr().err
 
 
-@pytest.mark.parametrize("edit, field", [
-    (("rate = { value = 46.74, unit = \"N m/deg\"", "rate = { value = 46.74, unit = \"kg\""),
-     "torsion_bar.rate"),
-    (("gap = { value = 14, unit = \"mm\"", "gap = { value = -14, unit = \"mm\""), "bump_stop.gap"),
-    (("law = \"table\"\nvelocity", "law = \"tabel\"\nvelocity"), "damper.law"),
-    (("force = { value = [0, 100, 250,", "force = { value = [100, 250,"), "bump_stop.force"),
-    (("radial = { value = [4000, 1500]", "radial = { value = [4000]"), "bushings.radial"),
-    (("model = \"radial-spring\"",
-      "model = \"radial-spring\"\nstiffness = { value = 1, unit = \"N/mm\" }"), "tyre.stiffness"),
-    (("rear_anchor = { value = [-1.100, -0.51230, 0.490]", "rear_anchor = { value = [-1.100, -0.45, 0.490]"),
-     "hardpoints.torsion_bar.rear_anchor"),
-    (("mass = { value = 535, unit = \"kg\"", "mass = { value = -535, unit = \"kg\""), "body.qvm.mass"),
-])
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (
+            ('rate = { value = 46.74, unit = "N m/deg"', 'rate = { value = 46.74, unit = "kg"'),
+            "torsion_bar.rate",
+        ),
+        (('gap = { value = 14, unit = "mm"', 'gap = { value = -14, unit = "mm"'), "bump_stop.gap"),
+        (('law = "table"\nvelocity', 'law = "tabel"\nvelocity'), "damper.law"),
+        (("force = { value = [0, 100, 250,", "force = { value = [100, 250,"), "bump_stop.force"),
+        (("radial = { value = [4000, 1500]", "radial = { value = [4000]"), "bushings.radial"),
+        (
+            (
+                'model = "radial-spring"',
+                'model = "radial-spring"\nstiffness = { value = 1, unit = "N/mm" }',
+            ),
+            "tyre.stiffness",
+        ),
+        (
+            (
+                "rear_anchor = { value = [-1.100, -0.51230, 0.490]",
+                "rear_anchor = { value = [-1.100, -0.45, 0.490]",
+            ),
+            "hardpoints.torsion_bar.rear_anchor",
+        ),
+        (
+            ('mass = { value = 535, unit = "kg"', 'mass = { value = -535, unit = "kg"'),
+            "body.qvm.mass",
+        ),
+    ],
+)
 def test_bad_parameter_file_exits_2_one_line(tmp_path, capsys, edit, field):
     text = MPV.read_text()
     assert edit[0] in text
     bad = tmp_path / "mpv.toml"
     bad.write_text(text.replace(edit[0], edit[1], 1))
     out = tmp_path / "sim.npz"
-    rc, err = _simulate(capsys, "--vehicle", str(bad), "--model", "qvm", "--event", "kerb",
-                        "--out", str(out))
+    rc, err = _simulate(
+        capsys, "--vehicle", str(bad), "--model", "qvm", "--event", "kerb", "--out", str(out)
+    )
     assert rc == 2, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and str(bad) in lines[0] and field in lines[0], err

@@ -5,24 +5,30 @@ frequency (1.8751^2 / 2 pi) sqrt(EI / rho A L^4)); free-free bar, axial f_n = n 
 c = sqrt(E / rho). A beam of L/h = 20 keeps Timoshenko shear (about 0.2 % in deflection) and
 rotary inertia well inside the 2 % tolerance.
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
 
-from fe_meshes import box_tet4, box_tet10, nodes_where, surface_triangles
 import models.tet10 as el
-from stages.reduce.assembly import (Material, element_volumes, mass_matrix, physical_gradients,
-                                    stiffness_matrix)
+from fe_meshes import box_tet4, box_tet10, nodes_where, surface_triangles
+from stages.reduce.assembly import (
+    Material,
+    element_volumes,
+    mass_matrix,
+    physical_gradients,
+    stiffness_matrix,
+)
 from stages.reduce.stress_modes import stress_modes
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
-L, B, H = 1.0, 0.05, 0.05           # m: cantilever length, width (y), height (z)
-F = 1000.0                          # N, tip load in -z
-I_AREA = B * H**3 / 12.0            # m^4
+L, B, H = 1.0, 0.05, 0.05  # m: cantilever length, width (y), height (z)
+F = 1000.0  # N, tip load in -z
+I_AREA = B * H**3 / 12.0  # m^4
 DELTA_EB = F * L**3 / (3 * STEEL.E * I_AREA)
-BETA1 = 1.875104068711961           # first root of cos(b) cosh(b) = -1
+BETA1 = 1.875104068711961  # first root of cos(b) cosh(b) = -1
 
 
 def _mesh(kind: str, n: tuple[int, int, int]):
@@ -38,9 +44,9 @@ def _tip_load(nodes, elements, kind):
     x = nodes[tris[:, :3]]
     area = 0.5 * np.linalg.norm(np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0]), axis=1)
     f = np.zeros(3 * len(nodes))
-    if kind == "tet10":   # quadratic triangle: int N_corner = 0, int N_mid = A/3
+    if kind == "tet10":  # quadratic triangle: int N_corner = 0, int N_mid = A/3
         np.add.at(f, 3 * tris[:, 3:].ravel() + 2, np.repeat(-F / (B * H) * area / 3.0, 3))
-    else:                 # linear triangle: A/3 per corner
+    else:  # linear triangle: A/3 per corner
         np.add.at(f, 3 * tris[:, :3].ravel() + 2, np.repeat(-F / (B * H) * area / 3.0, 3))
     return f
 
@@ -69,6 +75,7 @@ def tet10_cantilever():
 def test_quadrature_rules_integrate_monomials_exactly():
     # int over the reference tet of L^a: a! b! c! d! 3! / (|a| + 3)! * (1/6)
     from math import factorial
+
     for rule, degree in ((el.rule_degree2, 2), (el.rule_degree5, 5)):
         pts, w = rule()
         Lb = el.barycentric(pts)
@@ -119,7 +126,7 @@ def test_tet10_cantilever_root_stress_within_2_percent(tet10_cantilever):
     top = np.flatnonzero((np.abs(nodes[:, 0] - x0) < 1e-9) & (np.abs(nodes[:, 2] - H) < 1e-9))
     bottom = np.flatnonzero((np.abs(nodes[:, 0] - x0) < 1e-9) & (np.abs(nodes[:, 2]) < 1e-9))
     assert len(top) and len(bottom)
-    err_top = S[top].mean() / sigma_eb - 1           # tension on top for a downward tip load
+    err_top = S[top].mean() / sigma_eb - 1  # tension on top for a downward tip load
     err_bottom = -S[bottom].mean() / sigma_eb - 1
     assert abs(err_top) < 0.02 and abs(err_bottom) < 0.02, (err_top, err_bottom)
 
@@ -155,6 +162,7 @@ def test_free_free_bar_axial_frequencies():
 def test_tet4_is_too_stiff_in_bending_and_converges():
     """Linear tetrahedra lock in bending (known): on the same mesh as the Tet10 check the tip
     deflection falls far short of beam theory, and refining the mesh reduces the shortfall."""
+
     def error(n):
         nodes, _, _, u, _ = _clamped_solve("tet4", n)
         return _tip_deflection(nodes, u) / DELTA_EB - 1
@@ -177,9 +185,12 @@ def test_tet10_gradients_exact_for_quadratic_and_curved_linear_fields():
     for nodes, quadratic in ((straight, True), (curved, False)):
         u = nodes @ A.T + (np.einsum("ijk,nj,nk->ni", Q, nodes, nodes) if quadratic else 0.0)
         _, G, _ = physical_gradients(nodes, elements, "tet10", el.tet10_node_points())
-        grad = np.einsum("eqak,eai->eqik", G, u[elements])        # du_i/dx_k at element nodes
-        exact = A[None, None] + (np.einsum("ijk,eqk->eqij", Q + Q.transpose(0, 2, 1),
-                                           nodes[elements]) if quadratic else 0.0)
+        grad = np.einsum("eqak,eai->eqik", G, u[elements])  # du_i/dx_k at element nodes
+        exact = A[None, None] + (
+            np.einsum("ijk,eqk->eqij", Q + Q.transpose(0, 2, 1), nodes[elements])
+            if quadratic
+            else 0.0
+        )
         assert np.abs(grad - exact).max() < 1e-11 * np.abs(exact).max()
 
 
@@ -189,7 +200,7 @@ def test_inverted_curved_tet10_is_straightened_and_corner_inversion_refused():
 
     nodes, elements = box_tet10(0.1, 0.1, 0.1, 2, 2, 2)
     tris = surface_triangles(elements)
-    mid = int(tris[0, 3])                       # a surface mid-edge node, pushed across its face
+    mid = int(tris[0, 3])  # a surface mid-edge node, pushed across its face
     bent = nodes.copy()
     bent[mid] += 0.6 * 0.05 * np.array([1.0, 1.0, 1.0]) * np.sign(0.05 - nodes[mid])
     pts = np.vstack([el.rule_degree2()[0], el.rule_degree5()[0], el.tet10_node_points()])
@@ -203,7 +214,7 @@ def test_inverted_curved_tet10_is_straightened_and_corner_inversion_refused():
     assert none == 0 and np.array_equal(same, nodes)
     # an element inverted at its corners cannot be repaired: the assembly refuses it
     flipped = elements.copy()
-    flipped[0, [1, 2, 4, 6, 8, 9]] = flipped[0, [2, 1, 6, 4, 9, 8]]   # mirrored, mids consistent
+    flipped[0, [1, 2, 4, 6, 8, 9]] = flipped[0, [2, 1, 6, 4, 9, 8]]  # mirrored, mids consistent
     assert straighten_inverted(nodes, flipped, "tet10")[1] == 1
     with pytest.raises(InputError, match="inverted"):
         stiffness_matrix(nodes, flipped, "tet10", STEEL)

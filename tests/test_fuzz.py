@@ -14,11 +14,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fe_meshes import beam_mesh_artifact
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
 
+from fe_meshes import beam_mesh_artifact
 from models.csv_table import _read_csv_module, read_csv_table
 from models.errors import InputError
 from pipeline.artifacts import provenance, write_npz

@@ -6,6 +6,7 @@ order, into a build folder of the test's own (BUILD=...), and the dry run (-n) a
 (-q) show what Make would do. The run file, mission and event files are copies in the test's
 folder, so editing them touches nothing of the project.
 """
+
 from __future__ import annotations
 
 import os
@@ -33,16 +34,26 @@ def project(tmp_path):
         shutil.copy2(f, events / f.name)
     shutil.copy2(PROJECT_ROOT / "models" / "missions" / "default.toml", tmp_path / "mission.toml")
     text = DEFAULT_RUN.read_text()
-    text = re.sub(r'^mission = .*$', f'mission = "{tmp_path / "mission.toml"}"', text, flags=re.M)
-    text = re.sub(r'^events_dir = .*$', f'events_dir = "{events}"', text, flags=re.M)
+    text = re.sub(r"^mission = .*$", f'mission = "{tmp_path / "mission.toml"}"', text, flags=re.M)
+    text = re.sub(r"^events_dir = .*$", f'events_dir = "{events}"', text, flags=re.M)
     run = tmp_path / "run.toml"
     run.write_text(text)
     return tmp_path, run
 
 
 def make(tmp: Path, run: Path, *flags: str) -> subprocess.CompletedProcess:
-    cmd = ["make", "-C", str(PROJECT_ROOT), "--no-print-directory", f"BUILD={tmp / 'build'}",
-           f"RUN={run}", f"DUR={DUR}", "STAMP=", *flags, "durability"]
+    cmd = [
+        "make",
+        "-C",
+        str(PROJECT_ROOT),
+        "--no-print-directory",
+        f"BUILD={tmp / 'build'}",
+        f"RUN={run}",
+        f"DUR={DUR}",
+        "STAMP=",
+        *flags,
+        "durability",
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
 
 
@@ -77,6 +88,7 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
     # 2 models x the mission's events with the flexible arm; study 2's paper corner, 2 models x
     # 2 events x (flexible, rigid arm)
     from stages import study1
+
     n = 2 * len(re.findall(r"^\[events\.", (tmp / "mission.toml").read_text(), flags=re.M))
     stages = [c.split()[0] for c in every]
     assert stages.count("mesh") == 4 and stages.count("reduce") == 1
@@ -87,45 +99,73 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
     assert stages[-1] == "report"
     # the same command lines as `durability run --dry-run` of the same plan (Make orders them
     # depth first, the runner in plan order)
-    plan = subprocess.run([str(DUR), "run", "--run", str(run), "--build", str(tmp / "build"),
-                           "--dry-run"], capture_output=True, text=True, cwd=PROJECT_ROOT,
-                          timeout=60)
+    plan = subprocess.run(
+        [str(DUR), "run", "--run", str(run), "--build", str(tmp / "build"), "--dry-run"],
+        capture_output=True,
+        text=True,
+        cwd=PROJECT_ROOT,
+        timeout=60,
+    )
     assert plan.returncode == 0, plan.stderr
-    make_lines = [ln.strip().replace(f"{DUR} ", "durability ", 1) for ln in dry.stdout.splitlines()
-                  if ln.strip().startswith(str(DUR)) and "--make-rules" not in ln]
+    make_lines = [
+        ln.strip().replace(f"{DUR} ", "durability ", 1)
+        for ln in dry.stdout.splitlines()
+        if ln.strip().startswith(str(DUR)) and "--make-rules" not in ln
+    ]
     assert sorted(make_lines) == sorted(plan.stdout.splitlines())
 
     _make_folders(tmp, run)
     touched = make(tmp, run, "-t")
     assert touched.returncode == 0, touched.stderr
-    assert make(tmp, run, "-q").returncode == 0            # up to date: nothing to do
+    assert make(tmp, run, "-q").returncode == 0  # up to date: nothing to do
     assert commands(make(tmp, run, "-n").stdout) == []
 
     _edit(tmp / "events" / "pothole.toml")
     rerun = commands(make(tmp, run, "-n").stdout)
-    assert sorted(rerun) == sorted([
-        "simulate mpv-qvm-pothole.npz", "simulate mpv-fvm-pothole.npz",
-        "stress mpv-qvm-pothole.npz", "stress mpv-fvm-pothole.npz",
-        "rainflow mpv-qvm-pothole.npz", "rainflow mpv-fvm-pothole.npz",
-        "fatigue mpv-qvm.npz", "fatigue mpv-fvm.npz", "report report"])
+    assert sorted(rerun) == sorted(
+        [
+            "simulate mpv-qvm-pothole.npz",
+            "simulate mpv-fvm-pothole.npz",
+            "stress mpv-qvm-pothole.npz",
+            "stress mpv-fvm-pothole.npz",
+            "rainflow mpv-qvm-pothole.npz",
+            "rainflow mpv-fvm-pothole.npz",
+            "fatigue mpv-qvm.npz",
+            "fatigue mpv-fvm.npz",
+            "report report",
+        ]
+    )
     assert make(tmp, run, "-q").returncode == 1
 
     make(tmp, run, "-t")
     _edit(tmp / "mission.toml")
-    assert sorted(commands(make(tmp, run, "-n").stdout)) == sorted([
-        "fatigue mpv-qvm.npz", "fatigue mpv-fvm.npz", "report report"])
+    assert sorted(commands(make(tmp, run, "-n").stdout)) == sorted(
+        ["fatigue mpv-qvm.npz", "fatigue mpv-fvm.npz", "report report"]
+    )
 
 
-def make_goals(tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
-               ) -> subprocess.CompletedProcess:
-    cmd = ["make", "-C", str(PROJECT_ROOT), "--no-print-directory", f"BUILD={tmp / 'build'}",
-           f"RUN={run}", f"DUR={DUR}", "STAMP=", *flags, *goals]
+def make_goals(
+    tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
+) -> subprocess.CompletedProcess:
+    cmd = [
+        "make",
+        "-C",
+        str(PROJECT_ROOT),
+        "--no-print-directory",
+        f"BUILD={tmp / 'build'}",
+        f"RUN={run}",
+        f"DUR={DUR}",
+        "STAMP=",
+        *flags,
+        *goals,
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
 
 
 def _make_folders(tmp: Path, run: Path) -> None:
     """Every folder the plan writes into (Make's touch mode makes no folders)."""
     from pipeline.plan import default_plan, load_run
+
     for s in default_plan(load_run(run), tmp / "build"):
         for o in s.outputs:
             o.parent.mkdir(parents=True, exist_ok=True)
@@ -163,7 +203,7 @@ def test_each_run_file_has_its_own_rules(project):
     other = tmp / "other.toml"
     other.write_text(re.sub(r"^modes = \d+", "modes = 4", run.read_text(), flags=re.M))
     _touch_all(tmp, run)
-    assert make(tmp, other, "-q").returncode == 1          # the other run's reduce differs
+    assert make(tmp, other, "-q").returncode == 1  # the other run's reduce differs
     assert "reduce lower_arm.npz" in commands(make(tmp, other, "-n").stdout)
     make(tmp, other, "-t")
     assert make(tmp, other, "-q").returncode == 0
@@ -172,17 +212,33 @@ def test_each_run_file_has_its_own_rules(project):
     assert len(rules) == 2 and rules[0].startswith("other-") and rules[1].startswith("run-")
 
 
-@pytest.mark.parametrize("value", ['"1e6\\nDUR = touch INJECTED; true\\nX ="', '"a\\rb"',
-                                   '"x\\\\"'])
+@pytest.mark.parametrize(
+    "value", ['"1e6\\nDUR = touch INJECTED; true\\nX ="', '"a\\rb"', '"x\\\\"']
+)
 def test_option_text_cannot_end_a_make_line(project, value):
     """A run-file option value with a newline (or a carriage return, or a trailing backslash
     that would continue the line) is refused with exit 2 and one line, before any rule is
     written; nothing is touched."""
     tmp, run = project
-    run.write_text(run.read_text().replace("[stress.options]\n", f"[stress.options]\ngate = {value}\n"))
-    res = subprocess.run([str(DUR), "run", "--run", str(run), "--build", str(tmp / "build"),
-                          "--make-rules", str(tmp / "rules.mk")], capture_output=True, text=True,
-                         cwd=tmp, timeout=60)
+    run.write_text(
+        run.read_text().replace("[stress.options]\n", f"[stress.options]\ngate = {value}\n")
+    )
+    res = subprocess.run(
+        [
+            str(DUR),
+            "run",
+            "--run",
+            str(run),
+            "--build",
+            str(tmp / "build"),
+            "--make-rules",
+            str(tmp / "rules.mk"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp,
+        timeout=60,
+    )
     assert res.returncode == 2, res.stderr
     assert len(res.stderr.strip().splitlines()) == 1 and "gate" in res.stderr, res.stderr
     assert not (tmp / "rules.mk").exists()
@@ -200,5 +256,9 @@ def test_clean_then_goal_runs_one_after_the_other(project):
     assert res.returncode == 0, res.stderr
     build = tmp / "build"
     assert sorted(p.name for p in (build / "mesh").glob("*.npz")) == [
-        "hub.npz", "lower_arm.npz", "tie_rod.npz", "upper_arm.npz"]
+        "hub.npz",
+        "lower_arm.npz",
+        "tie_rod.npz",
+        "upper_arm.npz",
+    ]
     assert not (build / "flex").exists() and not (build / "report").exists()

@@ -1,5 +1,6 @@
 """durability mesh: every format round-trips a known Tet4/Tet10 mesh, STL mass properties match
 formulas, bad input exits 2 with one line and writes nothing, and the shipped arm imports."""
+
 from __future__ import annotations
 
 import math
@@ -19,8 +20,8 @@ from tests.fe_meshes import box_tet4, box_tet10, surface_triangles
 ROOT = Path(__file__).resolve().parent.parent
 ARM = ROOT / "meshes" / "lower_arm.msh"
 PARTS = ROOT / "meshes" / "parts.toml"
-STEEL = 7850.0           # kg/m^3, models/materials.toml [steel]
-GMSH_NATIVE_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]   # gmsh numbers the last mid nodes 23, 13
+STEEL = 7850.0  # kg/m^3, models/materials.toml [steel]
+GMSH_NATIVE_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]  # gmsh numbers the last mid nodes 23, 13
 # kg, Levesley et al., "Dynamic Simulation of Vehicle Suspension Systems for Durability
 # Analysis" (University of Leeds), Table 2: hub with wheel 38.75, upper arm 2.35, tie rod 2.2
 TABLE_2_MASS = {"hub": 38.75, "upper_arm": 2.35, "tie_rod": 2.2}
@@ -36,12 +37,16 @@ def distorted_box(kind: str, nx=3, ny=2, nz=2, seed=1):
     make = box_tet10 if kind == "tet10" else box_tet4
     nodes, elements = make(0.3, 0.2, 0.1, nx, ny, nz)
     corners = np.unique(elements[:, :4])
-    inner = corners[np.all((nodes[corners] > 1e-9) & (nodes[corners] < [0.3 - 1e-9, 0.2 - 1e-9,
-                                                                        0.1 - 1e-9]), axis=1)]
+    inner = corners[
+        np.all(
+            (nodes[corners] > 1e-9) & (nodes[corners] < [0.3 - 1e-9, 0.2 - 1e-9, 0.1 - 1e-9]),
+            axis=1,
+        )
+    ]
     rng = np.random.default_rng(seed)
     nodes = nodes.copy()
     nodes[inner] += rng.uniform(-0.01, 0.01, (len(inner), 3))
-    if kind == "tet10":   # mid nodes back onto the midpoints of the jittered corners
+    if kind == "tet10":  # mid nodes back onto the midpoints of the jittered corners
         e = elements
         for k, (a, b) in enumerate(quality.EDGES):
             nodes[e[:, 4 + k]] = 0.5 * (nodes[e[:, a]] + nodes[e[:, b]])
@@ -66,6 +71,7 @@ def assert_refused(capsys, tmp_path, argv, *words):
 # ---------------------------------------------------------------------------------------------
 # formats round-trip
 
+
 def write_format(path: Path, nodes, elements, kind, root):
     """Write the box with the face x = 0 as a named set, in the format of ``path``'s suffix."""
     cell = "tetra10" if kind == "tet10" else "tetra"
@@ -74,22 +80,26 @@ def write_format(path: Path, nodes, elements, kind, root):
         # the root face as surface triangles in a physical group (Gmsh's way of naming sets)
         tri = surface_triangles(elements)
         tri = tri[np.all(np.isin(tri[:, :3], root), axis=1)]
-        if path.stem.endswith("22"):     # meshio's writer, Gmsh 2.2 ASCII
+        if path.stem.endswith("22"):  # meshio's writer, Gmsh 2.2 ASCII
             tri_type = "triangle6" if kind == "tet10" else "triangle"
-            mesh = meshio.Mesh(nodes, [(tri_type, tri), (cell, elements)],
-                               cell_data={"gmsh:physical": [np.full(len(tri), 1),
-                                                            np.full(len(elements), 2)],
-                                          "gmsh:geometrical": [np.full(len(tri), 1),
-                                                               np.full(len(elements), 1)]},
-                               field_data={"root": np.array([1, 2]), "body": np.array([2, 3])})
+            mesh = meshio.Mesh(
+                nodes,
+                [(tri_type, tri), (cell, elements)],
+                cell_data={
+                    "gmsh:physical": [np.full(len(tri), 1), np.full(len(elements), 2)],
+                    "gmsh:geometrical": [np.full(len(tri), 1), np.full(len(elements), 1)],
+                },
+                field_data={"root": np.array([1, 2]), "body": np.array([2, 3])},
+            )
             meshio.write(path, mesh, file_format="gmsh22", binary=False)
-        else:                            # gmsh itself, Gmsh 4.1 binary (its native Tet10 order)
+        else:  # gmsh itself, Gmsh 4.1 binary (its native Tet10 order)
             write_gmsh41(path, nodes, elements, tri)
     elif suffix == ".inp":
         meshio.write(path, meshio.Mesh(nodes, [(cell, elements)], point_sets={"root": root}))
     elif suffix in (".bdf", ".nas"):
-        meshio.write(path, meshio.Mesh(np.round(nodes, 9), [(cell, elements)]),
-                     file_format="nastran")
+        meshio.write(
+            path, meshio.Mesh(np.round(nodes, 9), [(cell, elements)]), file_format="nastran"
+        )
         # an RBE2 spider on the root face (grid ids are meshio's: index + 1), continuation lines
         grids = [str(i + 1) for i in root]
         fields = ["RBE2", "101", str(len(nodes) + 1), "123456"] + grids
@@ -120,8 +130,9 @@ def write_gmsh41(path: Path, nodes, elements, tri):
         vol, surf = gmsh.model.addDiscreteEntity(3), gmsh.model.addDiscreteEntity(2)
         gmsh.model.mesh.addNodes(3, vol, list(range(1, len(nodes) + 1)), nodes.ravel().tolist())
         order = GMSH_NATIVE_TET10 if tet10 else [0, 1, 2, 3]
-        gmsh.model.mesh.addElementsByType(vol, 11 if tet10 else 4, [],
-                                          (elements[:, order] + 1).ravel().tolist())
+        gmsh.model.mesh.addElementsByType(
+            vol, 11 if tet10 else 4, [], (elements[:, order] + 1).ravel().tolist()
+        )
         gmsh.model.mesh.addElementsByType(surf, 9 if tet10 else 2, [], (tri + 1).ravel().tolist())
         gmsh.model.addPhysicalGroup(2, [surf], name="root")
         gmsh.model.addPhysicalGroup(3, [vol], name="body")
@@ -148,19 +159,21 @@ def test_format_round_trip(tmp_path, kind, name):
         # no named sets in VTK: a cylinder selector 1 mm long at x = 0 whose wide tolerance
         # takes every surface node within 0.5 mm of the plane, i.e. the root face
         part = tmp_path / "parts.toml"
-        part.write_text('[box.selectors.root]\nshape = "cylinder"\n'
-                        'centre = { value = [0, 100, 50], unit = "mm" }\n'
-                        'axis = { value = [1, 0, 0], unit = "1" }\n'
-                        'radius = { value = 1000, unit = "mm" }\n'
-                        'tolerance = { value = 1000, unit = "mm" }\n'
-                        'length = { value = 1, unit = "mm" }\n')
+        part.write_text(
+            '[box.selectors.root]\nshape = "cylinder"\n'
+            'centre = { value = [0, 100, 50], unit = "mm" }\n'
+            'axis = { value = [1, 0, 0], unit = "1" }\n'
+            'radius = { value = 1000, unit = "mm" }\n'
+            'tolerance = { value = 1000, unit = "mm" }\n'
+            'length = { value = 1, unit = "mm" }\n'
+        )
         argv += ["--part", "box", "--parts", part]
     assert run_mesh(*argv) == 0
     art = read_npz(tmp_path / "m.npz")
     assert str(art["element_type"]) == kind
-    tol = 1e-9 if path.suffix != ".bdf" else 1e-8   # Nastran fields hold ~9 digits
+    tol = 1e-9 if path.suffix != ".bdf" else 1e-8  # Nastran fields hold ~9 digits
     np.testing.assert_allclose(art["nodes"], nodes, atol=tol)
-    np.testing.assert_array_equal(art["elements"], elements)   # same node order, no flips
+    np.testing.assert_array_equal(art["elements"], elements)  # same node order, no flips
     assert float(art["volume"]) == pytest.approx(0.3 * 0.2 * 0.1, rel=1e-9)
     name_ = SET_NAME[path.suffix]
     assert list(art["interface_names"]) == [name_]
@@ -171,7 +184,7 @@ def test_format_round_trip(tmp_path, kind, name):
     area = 0.5 * np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
     assert np.linalg.norm(area, axis=1).sum() == pytest.approx(2 * (0.06 + 0.03 + 0.02), rel=1e-9)
     centroid = x.mean(axis=1) - np.array([0.15, 0.1, 0.05])
-    assert np.all(np.einsum("ij,ij->i", area, centroid) > 0)      # every normal points out
+    assert np.all(np.einsum("ij,ij->i", area, centroid) > 0)  # every normal points out
     assert tri.shape[1] == (6 if kind == "tet10" else 3)
     np.testing.assert_array_equal(art["surface_nodes"], np.unique(tri))
 
@@ -191,9 +204,12 @@ def test_inside_out_elements_are_flipped(tmp_path):
 def test_permuted_tet10_order_is_caught(tmp_path, capsys):
     """Mid nodes in gmsh's native order (23 and 13 swapped) written as VTK order: refused."""
     nodes, elements = distorted_box("tet10")
-    meshio.write(tmp_path / "p.vtu", meshio.Mesh(nodes, [("tetra10", elements[:, GMSH_NATIVE_TET10])]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "p.vtu"], "p.vtu", "elements[",
-                   "mid-edge")
+    meshio.write(
+        tmp_path / "p.vtu", meshio.Mesh(nodes, [("tetra10", elements[:, GMSH_NATIVE_TET10])])
+    )
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "p.vtu"], "p.vtu", "elements[", "mid-edge"
+    )
 
 
 def test_midpoint_check_accepts_curved_and_rejects_every_other_order():
@@ -201,6 +217,7 @@ def test_midpoint_check_accepts_curved_and_rejects_every_other_order():
     assert quality.midnode_order_ok(nodes, elements).all()
     # each of the 719 other orders of the six mid nodes fails in some element
     import itertools
+
     for perm in itertools.permutations(range(6)):
         if perm == tuple(range(6)):
             continue
@@ -211,13 +228,25 @@ def test_midpoint_check_accepts_curved_and_rejects_every_other_order():
 # ---------------------------------------------------------------------------------------------
 # STL rigid parts: mass properties against formulas
 
+
 def test_stl_box_mass_properties(tmp_path):
     a, b, c = 0.3, 0.2, 0.1
-    box = trimesh.creation.box(extents=[a * 1e3, b * 1e3, c * 1e3])   # in mm
+    box = trimesh.creation.box(extents=[a * 1e3, b * 1e3, c * 1e3])  # in mm
     box.apply_translation([100.0, -50.0, 20.0])
     box.export(tmp_path / "box.stl")
-    assert run_mesh("--input", tmp_path / "box.stl", "--units", "mm", "--density", STEEL,
-                    "--out", tmp_path / "box.npz") == 0
+    assert (
+        run_mesh(
+            "--input",
+            tmp_path / "box.stl",
+            "--units",
+            "mm",
+            "--density",
+            STEEL,
+            "--out",
+            tmp_path / "box.npz",
+        )
+        == 0
+    )
     art = read_npz(tmp_path / "box.npz")
     m = STEEL * a * b * c
     assert float(art["mass"]) == pytest.approx(m, rel=1e-12)
@@ -233,12 +262,14 @@ def test_stl_cylinder_mass_properties(tmp_path):
     r, h, n = 0.05, 0.2, 128
     cyl = trimesh.creation.cylinder(radius=r, height=h, sections=n)
     cyl.export(tmp_path / "cyl.stl")
-    assert run_mesh("--input", tmp_path / "cyl.stl", "--density", STEEL,
-                    "--out", tmp_path / "cyl.npz") == 0
+    assert (
+        run_mesh("--input", tmp_path / "cyl.stl", "--density", STEEL, "--out", tmp_path / "cyl.npz")
+        == 0
+    )
     art = read_npz(tmp_path / "cyl.npz")
     alpha = 2 * math.pi / n
-    area = n / 2 * r * r * math.sin(alpha)                      # regular N-gon, circumradius r
-    polar = n * r ** 4 * math.sin(alpha) * (2 + math.cos(alpha)) / 12
+    area = n / 2 * r * r * math.sin(alpha)  # regular N-gon, circumradius r
+    polar = n * r**4 * math.sin(alpha) * (2 + math.cos(alpha)) / 12
     m = STEEL * area * h
     i_axial, i_diam = STEEL * h * polar, m * (polar / (2 * area) + h * h / 12)
     # STL stores 32-bit floats: coordinates carry a relative rounding of 6e-8
@@ -246,28 +277,36 @@ def test_stl_cylinder_mass_properties(tmp_path):
     np.testing.assert_allclose(np.diag(art["inertia"]), [i_diam, i_diam, i_axial], rtol=1e-6)
     np.testing.assert_allclose(art["centre_of_mass"], 0, atol=1e-8)
     m_circle = STEEL * math.pi * r * r * h
-    assert abs(float(art["mass"]) / m_circle - 1) <= alpha ** 2 / 6
-    assert abs(art["inertia"][2, 2] / (0.5 * m_circle * r * r) - 1) <= alpha ** 2 / 3
+    assert abs(float(art["mass"]) / m_circle - 1) <= alpha**2 / 6
+    assert abs(art["inertia"][2, 2] / (0.5 * m_circle * r * r) - 1) <= alpha**2 / 3
 
 
 # ---------------------------------------------------------------------------------------------
 # bad input: exit 2, one line naming file and field, nothing written
 
+
 def test_open_stl_refused(tmp_path, capsys):
     box = trimesh.creation.box(extents=[0.1, 0.1, 0.1])
     box.update_faces(np.arange(len(box.faces)) != 0)
     box.export(tmp_path / "open.stl")
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "open.stl", "--density", 7850],
-                   "open.stl", "surface", "watertight")
+    assert_refused(
+        capsys,
+        tmp_path,
+        ["--input", tmp_path / "open.stl", "--density", 7850],
+        "open.stl",
+        "surface",
+        "watertight",
+    )
 
 
 def test_tangled_element_refused(tmp_path, capsys):
     nodes, elements = distorted_box("tet4", 2, 2, 2)
     centre = np.argmin(np.linalg.norm(nodes - [0.15, 0.1, 0.05], axis=1))
-    nodes[centre] += [0.2, 0, 0]          # through its neighbours: elements fold over
+    nodes[centre] += [0.2, 0, 0]  # through its neighbours: elements fold over
     meshio.write(tmp_path / "t.vtu", meshio.Mesh(nodes, [("tetra", elements)]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "t.vtu"], "t.vtu", "elements",
-                   "inverted")
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "t.vtu"], "t.vtu", "elements", "inverted"
+    )
 
 
 def test_inverted_curved_tet10_refused(tmp_path, capsys):
@@ -280,7 +319,7 @@ def test_inverted_curved_tet10_refused(tmp_path, capsys):
     t = (b - a) / length
     side = np.cross(t, [0, 0, 1.0]) if abs(t[2]) < 0.9 else np.cross(t, [1.0, 0, 0])
     side /= np.linalg.norm(side)
-    assert quality.tet10_jacobians_at_nodes(nodes, elements).min() > 0    # valid before
+    assert quality.tet10_jacobians_at_nodes(nodes, elements).min() > 0  # valid before
     best = None
     for s in (side, -side, np.cross(t, side), -np.cross(t, side)):
         trial = nodes.copy()
@@ -290,51 +329,73 @@ def test_inverted_curved_tet10_refused(tmp_path, capsys):
             best = (det, trial)
     assert best is not None and best[0] < 0
     meshio.write(tmp_path / "c.vtu", meshio.Mesh(best[1], [("tetra10", elements)]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "c.vtu"], "c.vtu", "elements[",
-                   "Jacobian")
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "c.vtu"], "c.vtu", "elements[", "Jacobian"
+    )
 
 
 def test_flat_element_refused(tmp_path, capsys):
     nodes = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]])
     meshio.write(tmp_path / "f.vtu", meshio.Mesh(nodes, [("tetra", np.array([[0, 1, 2, 3]]))]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "f.vtu"], "f.vtu", "elements[0]",
-                   "flat")
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "f.vtu"], "f.vtu", "elements[0]", "flat"
+    )
 
 
 def test_mm_mesh_without_units_refused(tmp_path, capsys):
     nodes, elements = distorted_box("tet4")
     meshio.write(tmp_path / "mm.vtu", meshio.Mesh(nodes * 1e3, [("tetra", elements)]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "mm.vtu"], "mm.vtu", "--units",
-                   "millimetres")
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "mm.vtu"], "mm.vtu", "--units", "millimetres"
+    )
     # with --units mm it imports, in metres
-    assert run_mesh("--input", tmp_path / "mm.vtu", "--units", "mm", "--out", tmp_path / "m.npz") == 0
+    assert (
+        run_mesh("--input", tmp_path / "mm.vtu", "--units", "mm", "--out", tmp_path / "m.npz") == 0
+    )
     np.testing.assert_allclose(read_npz(tmp_path / "m.npz")["nodes"], nodes, atol=1e-12)
 
 
 def test_unknown_format_refused(tmp_path, capsys):
     (tmp_path / "part.xyz").write_text("1 2 3\n")
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "part.xyz"], "part.xyz", "format",
-                   ".msh")
+    assert_refused(
+        capsys, tmp_path, ["--input", tmp_path / "part.xyz"], "part.xyz", "format", ".msh"
+    )
 
 
 def test_empty_interface_refused(tmp_path, capsys):
     nodes, elements = distorted_box("tet4")
     meshio.write(tmp_path / "b.vtu", meshio.Mesh(nodes, [("tetra", elements)]))
     part = tmp_path / "parts.toml"
-    part.write_text('[box.selectors.far]\nshape = "sphere"\n'
-                    'centre = { value = [5, 5, 5], unit = "m" }\n'
-                    'radius = { value = 10, unit = "mm" }\n')
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "b.vtu", "--part", "box",
-                                      "--parts", part], "b.vtu", "interface.far", "no nodes")
+    part.write_text(
+        '[box.selectors.far]\nshape = "sphere"\n'
+        'centre = { value = [5, 5, 5], unit = "m" }\n'
+        'radius = { value = 10, unit = "mm" }\n'
+    )
+    assert_refused(
+        capsys,
+        tmp_path,
+        ["--input", tmp_path / "b.vtu", "--part", "box", "--parts", part],
+        "b.vtu",
+        "interface.far",
+        "no nodes",
+    )
 
 
 def test_two_pieces_refused(tmp_path, capsys):
     nodes, elements = distorted_box("tet4")
     both = np.vstack([nodes, nodes + [1.0, 0, 0]])
-    meshio.write(tmp_path / "two.vtu", meshio.Mesh(both, [("tetra", np.vstack(
-        [elements, elements + len(nodes)]))]))
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "two.vtu"], "two.vtu", "elements",
-                   "2 separate bodies")
+    meshio.write(
+        tmp_path / "two.vtu",
+        meshio.Mesh(both, [("tetra", np.vstack([elements, elements + len(nodes)]))]),
+    )
+    assert_refused(
+        capsys,
+        tmp_path,
+        ["--input", tmp_path / "two.vtu"],
+        "two.vtu",
+        "elements",
+        "2 separate bodies",
+    )
 
 
 def test_two_piece_stl_refused(tmp_path, capsys):
@@ -342,18 +403,37 @@ def test_two_piece_stl_refused(tmp_path, capsys):
     b = a.copy()
     b.apply_translation([1, 0, 0])
     trimesh.util.concatenate([a, b]).export(tmp_path / "two.stl")
-    assert_refused(capsys, tmp_path, ["--input", tmp_path / "two.stl", "--density", 7850],
-                   "two.stl", "surface", "2 separate bodies")
+    assert_refused(
+        capsys,
+        tmp_path,
+        ["--input", tmp_path / "two.stl", "--density", 7850],
+        "two.stl",
+        "surface",
+        "2 separate bodies",
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # STL as a flexible part: tetrahedralised by gmsh
 
+
 def test_flexible_stl_is_tetrahedralised(tmp_path):
-    box = trimesh.creation.box(extents=[60.0, 40.0, 20.0])        # mm
+    box = trimesh.creation.box(extents=[60.0, 40.0, 20.0])  # mm
     box.export(tmp_path / "box.stl")
-    assert run_mesh("--input", tmp_path / "box.stl", "--units", "mm", "--flexible",
-                    "--size", 10, "--out", tmp_path / "m.npz") == 0
+    assert (
+        run_mesh(
+            "--input",
+            tmp_path / "box.stl",
+            "--units",
+            "mm",
+            "--flexible",
+            "--size",
+            10,
+            "--out",
+            tmp_path / "m.npz",
+        )
+        == 0
+    )
     art = read_npz(tmp_path / "m.npz")
     assert str(art["element_type"]) == "tet10"
     assert float(art["volume"]) == pytest.approx(60e-3 * 40e-3 * 20e-3, rel=1e-9)
@@ -362,6 +442,7 @@ def test_flexible_stl_is_tetrahedralised(tmp_path):
 
 # ---------------------------------------------------------------------------------------------
 # the shipped arm
+
 
 @pytest.fixture(scope="module")
 def arm(tmp_path_factory):
@@ -380,8 +461,7 @@ def test_shipped_arm_imports(arm):
     mass = float(arm["volume"]) * STEEL
     assert 12.4 * 0.98 <= mass <= 12.4 * 1.02, mass
     names = list(arm["interface_names"])
-    assert names == ["front_bushing", "rear_bushing", "ball_joint", "damper_mount",
-                     "bumpstop_pad"]
+    assert names == ["front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad"]
     surface = set(arm["surface_nodes"].tolist())
     for n in names:
         assert len(arm[f"interface.{n}"]) > 20 and set(arm[f"interface.{n}"]) <= surface
@@ -396,12 +476,15 @@ def test_shipped_arm_bores_on_their_hardpoints(arm):
     front, rear = hp.quantity("front_pivot", "m"), hp.quantity("rear_pivot", "m")
     axis = (front - rear) / np.linalg.norm(front - rear)
     x = arm["nodes"]
-    for name, centre, ax in (("front_bushing", front, axis), ("rear_bushing", rear, axis),
-                             ("ball_joint", hp.quantity("ball_joint", "m"), np.array([0, 0, 1.0]))):
+    for name, centre, ax in (
+        ("front_bushing", front, axis),
+        ("rear_bushing", rear, axis),
+        ("ball_joint", hp.quantity("ball_joint", "m"), np.array([0, 0, 1.0])),
+    ):
         rel = x[arm[f"interface.{name}"]] - centre
         radial = np.linalg.norm(rel - np.outer(rel @ ax, ax), axis=1)
         bore = geo.quantity(f"{name}.bore", "m") / 2
-        np.testing.assert_allclose(radial, bore, atol=2e-5)   # on the CAD cylinder (20 um)
+        np.testing.assert_allclose(radial, bore, atol=2e-5)  # on the CAD cylinder (20 um)
     pad = x[arm["interface.bumpstop_pad"]]
     np.testing.assert_allclose(pad[:, 2], hp.quantity("bumpstop_pad", "m")[2], atol=1e-9)
 
@@ -434,14 +517,17 @@ def test_cylinder_selector_matches_physical_group(tmp_path, arm):
     front, rear = hp.quantity("front_pivot", "m"), hp.quantity("rear_pivot", "m")
     axis = (front - rear) / np.linalg.norm(front - rear)
     part = tmp_path / "parts.toml"
-    part.write_text(f'[arm]\ninterfaces = "bore"\n[arm.selectors.bore]\nshape = "cylinder"\n'
-                    f'centre = {{ value = {front.tolist()}, unit = "m" }}\n'
-                    f'axis = {{ value = {axis.tolist()}, unit = "1" }}\n'
-                    'radius = { value = 20, unit = "mm" }\n'
-                    'tolerance = { value = 0.05, unit = "mm" }\n'
-                    'length = { value = 102, unit = "mm" }\n')   # the eye is 100 mm long
-    assert run_mesh("--input", ARM, "--part", "arm", "--parts", part,
-                    "--out", tmp_path / "m.npz") == 0
+    part.write_text(
+        f'[arm]\ninterfaces = "bore"\n[arm.selectors.bore]\nshape = "cylinder"\n'
+        f'centre = {{ value = {front.tolist()}, unit = "m" }}\n'
+        f'axis = {{ value = {axis.tolist()}, unit = "1" }}\n'
+        'radius = { value = 20, unit = "mm" }\n'
+        'tolerance = { value = 0.05, unit = "mm" }\n'
+        'length = { value = 102, unit = "mm" }\n'
+    )  # the eye is 100 mm long
+    assert (
+        run_mesh("--input", ARM, "--part", "arm", "--parts", part, "--out", tmp_path / "m.npz") == 0
+    )
     art = read_npz(tmp_path / "m.npz")
     assert list(art["interface_names"]) == ["bore"]
     np.testing.assert_array_equal(art["interface.bore"], arm["interface.front_bushing"])
@@ -454,8 +540,19 @@ def test_shipped_rigid_parts_weigh_table_2(tmp_path, name):
     whose density was derived from them); its centre of mass lies between its hardpoints and
     the inertia is positive definite."""
     out = tmp_path / f"{name}.npz"
-    assert run_mesh("--input", ROOT / "meshes" / f"{name}.stl", "--part", name, "--parts", PARTS,
-                    "--out", out) == 0
+    assert (
+        run_mesh(
+            "--input",
+            ROOT / "meshes" / f"{name}.stl",
+            "--part",
+            name,
+            "--parts",
+            PARTS,
+            "--out",
+            out,
+        )
+        == 0
+    )
     art = read_npz(out)
     assert float(art["mass"]) == pytest.approx(TABLE_2_MASS[name], rel=1e-3)
     hp = Params.load(ROOT / "models" / "mpv.toml").section(f"hardpoints.{name}")

@@ -10,6 +10,7 @@ and that the numbers agree across stages:
 - fatigue: the damage per node equals the Miner sum recomputed from the stored cycles of every
   event, weighted by the mission's passes; summary and report agree with it.
 """
+
 from __future__ import annotations
 
 import json
@@ -53,8 +54,9 @@ class _Images(HTMLParser):
 
 def _shorten(name: str, text: str) -> str:
     for field, value in SHORT[name].items():
-        text, n = re.subn(rf"^{field} = {{ value = [^,]+,", f"{field} = {{ value = {value},",
-                          text, flags=re.M)
+        text, n = re.subn(
+            rf"^{field} = {{ value = [^,]+,", f"{field} = {{ value = {value},", text, flags=re.M
+        )
         assert n == 1, f"{name}.toml: field {field} not found"
     return text
 
@@ -67,8 +69,8 @@ def chain(tmp_path_factory):
     for name in SHORT:
         (events / f"{name}.toml").write_text(_shorten(name, (EVENTS / f"{name}.toml").read_text()))
     text = (PACKAGE_DATA / "runs" / "default.toml").read_text()
-    text = re.sub(r'^events_dir = .*$', f'events_dir = "{events}"', text, flags=re.M)
-    text = re.sub(r'^modes = \d+', f"modes = {MODES}", text, flags=re.M)
+    text = re.sub(r"^events_dir = .*$", f'events_dir = "{events}"', text, flags=re.M)
+    text = re.sub(r"^modes = \d+", f"modes = {MODES}", text, flags=re.M)
     run = tmp / "run.toml"
     run.write_text(text)
     build = tmp / "build"
@@ -83,7 +85,7 @@ def test_every_artifact_exists(chain):
     for s in steps:
         for out in s.outputs:
             assert out.exists(), f"{s.name}: {out} missing"
-    assert not any(is_stale(s) for s in steps)      # a rerun would do nothing
+    assert not any(is_stale(s) for s in steps)  # a rerun would do nothing
 
 
 def test_contract_summary_and_vtu(chain):
@@ -102,8 +104,7 @@ def test_contract_summary_and_vtu(chain):
         assert np.nanmax(d) == pytest.approx(s["damage"], rel=1e-6)
         safety = vtu.point_data["static_safety"]
         assert s["min_static_safety"] == pytest.approx(float(np.nanmin(safety)), rel=1e-6)
-        assert s["min_static_safety"] == pytest.approx(float(fat["static_safety"].min()),
-                                                       rel=1e-12)
+        assert s["min_static_safety"] == pytest.approx(float(fat["static_safety"].min()), rel=1e-12)
         assert s["method"] == "strain-life"
     assert "Infinity" not in a.summary.read_text() and "NaN" not in a.summary.read_text()
     ratio = summary["ratio_qvm_fvm"]["mission"]
@@ -113,24 +114,34 @@ def test_contract_summary_and_vtu(chain):
 def _fkm_support(G, mat):
     """n_sigma(G) of the FKM guideline, G in 1/m (written out here, not the stage's)."""
     g, r = G * 1e-3, mat.ultimate / mat.support_b_G
-    return np.where(g <= 0.1, 1 + g * 10 ** -(mat.support_a_G - 0.5 + r),
-                    np.where(g <= 1, 1 + np.sqrt(g) * 10 ** -(mat.support_a_G + r),
-                             1 + g ** 0.25 * 10 ** -(mat.support_a_G + r)))
+    return np.where(
+        g <= 0.1,
+        1 + g * 10 ** -(mat.support_a_G - 0.5 + r),
+        np.where(
+            g <= 1,
+            1 + np.sqrt(g) * 10 ** -(mat.support_a_G + r),
+            1 + g**0.25 * 10 ** -(mat.support_a_G + r),
+        ),
+    )
 
 
 def _miner(rng, mean, count, offsets, mat, support):
     """Miner sum per channel / D_M: FKM mean-stress factor over its four R regimes, the
     amplitude over the support factor, S-N curve with Haibach's slope 2k - 1 below the knee."""
     sa, sm, m = rng / 2, mean, mat.mean_stress_sensitivity
-    s_eq = np.select([sm < -sa, sm <= sa, sm < 3 * sa],
-                     [sa * (1 - m), sa + m * sm, (1 + m) * (sa + m * sm / 3) / (1 + m / 3)],
-                     3 * sa * (1 + m) ** 2 / (3 + m))
+    s_eq = np.select(
+        [sm < -sa, sm <= sa, sm < 3 * sa],
+        [sa * (1 - m), sa + m * sm, (1 + m) * (sa + m * sm / 3) / (1 + m / 3)],
+        3 * sa * (1 + m) ** 2 / (3 + m),
+    )
     ch = np.repeat(np.arange(offsets.size - 1), np.diff(offsets))
     x = s_eq / support[ch] / (mat.fatigue_strength * mat.surface_factor * mat.size_factor)
     k = mat.basquin_slope
-    per_cycle = np.where(x >= 1, x ** k, x ** (2 * k - 1)) / mat.knee_cycles
-    return np.bincount(ch, weights=count * per_cycle, minlength=offsets.size - 1) \
+    per_cycle = np.where(x >= 1, x**k, x ** (2 * k - 1)) / mat.knee_cycles
+    return (
+        np.bincount(ch, weights=count * per_cycle, minlength=offsets.size - 1)
         / mat.allowable_damage_sum
+    )
 
 
 def test_damage_equals_miner_sum_of_stored_cycles(chain):
@@ -152,11 +163,16 @@ def test_damage_equals_miner_sum_of_stored_cycles(chain):
         for e in config.events:
             cyc = read_npz(a.cycles(m, e))
             n_planes = int(cyc["channel_plane"].max()) + 1
-            per_channel = _miner(cyc["range"], cyc["mean"], cyc["count"], cyc["offsets"],
-                                 material, np.repeat(support, n_planes))
+            per_channel = _miner(
+                cyc["range"],
+                cyc["mean"],
+                cyc["count"],
+                cyc["offsets"],
+                material,
+                np.repeat(support, n_planes),
+            )
             per_node = per_channel.reshape(-1, n_planes).max(axis=1)
-            np.testing.assert_allclose(fat[f"alternative.damage.{e}"], per_node, rtol=1e-12,
-                                       atol=0)
+            np.testing.assert_allclose(fat[f"alternative.damage.{e}"], per_node, rtol=1e-12, atol=0)
             total += float(fat[f"passes.{e}"]) * per_node
             strain_total += float(fat[f"passes.{e}"]) * fat[f"damage.{e}"]
         np.testing.assert_allclose(fat["alternative.damage"], total, rtol=1e-10, atol=0)
@@ -176,11 +192,17 @@ def test_critical_cycles_and_stress_across_stages(chain):
         node = int(fat["critical_node"])
         for e in config.events:
             tp = fat[f"critical.turning_points.{e}"]
-            ref = sorted((round(r, 3), round(mn, 3), c) for r, mn, c, _, _ in
-                         rainflow_ref.extract_cycles(tp))
-            ours = sorted((round(r, 3), round(mn, 3), c) for r, mn, c in
-                          zip(fat[f"critical.range.{e}"], fat[f"critical.mean.{e}"],
-                              fat[f"critical.count.{e}"]))
+            ref = sorted(
+                (round(r, 3), round(mn, 3), c) for r, mn, c, _, _ in rainflow_ref.extract_cycles(tp)
+            )
+            ours = sorted(
+                (round(r, 3), round(mn, 3), c)
+                for r, mn, c in zip(
+                    fat[f"critical.range.{e}"],
+                    fat[f"critical.mean.{e}"],
+                    fat[f"critical.count.{e}"],
+                )
+            )
             assert ours == ref
             sim = read_npz(a.sim(m, e), required=("arm.modal_q",))
             sigma = np.einsum("cj,tj->tc", flex["stress_modes"][node], sim["arm.modal_q"])
@@ -213,10 +235,11 @@ def test_view_towards_faces_the_node():
     """The damage map's camera looks at the critical node from outside: from above for a node
     in the middle of a box's top face, from below for the bottom, along +x for the +x face."""
     import sys
+
     sys.path.insert(0, str(PROJECT_ROOT / "tests"))
     from fe_meshes import box_tet10, surface_triangles
-
     from stages.report.durability import view_towards
+
     nodes, elements = box_tet10(0.4, 0.2, 0.1, 4, 2, 2)
     tris = surface_triangles(elements)
 
@@ -231,6 +254,7 @@ def test_view_towards_faces_the_node():
 
 def test_markdown_tables_become_html_tables():
     from stages.report.page import _markdown
+
     html = _markdown("# Title\n\ntext & more\n\n| a | b |\n|---|---:|\n| 1 | <2> |\n")
     assert "<h4>Title</h4>" in html and "<p>text &amp; more</p>" in html
     assert "<th>a</th><th>b</th>" in html and "<td>&lt;2&gt;</td>" in html

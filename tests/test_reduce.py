@@ -3,6 +3,7 @@
 References: a full (unreduced) FE solve of the same mesh with the same rigid interfaces;
 Exudyn's own ComputeHurtyCraigBamptonModes and ComputePostProcessingModes on the same matrices.
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -12,8 +13,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
-from fe_meshes import beam_mesh_artifact
 
+from fe_meshes import beam_mesh_artifact
 from models.flexible_body import fem_from_arrays, interface_centres
 from pipeline.artifacts import read_npz
 from stages.reduce import reduce_body
@@ -38,8 +39,10 @@ def _beam(kind: str, n=(12, 2, 2)) -> dict[str, np.ndarray]:
     # a third interface in the middle of the top face (a pad), so that there are two
     # non-frame interfaces and 12 static modes
     nodes = mesh["nodes"]
-    pad = np.flatnonzero((np.abs(nodes[:, 2] - HEIGHT) < 1e-12)
-                         & (np.abs(nodes[:, 0] - LENGTH / 2) < LENGTH / 12 + 1e-12))
+    pad = np.flatnonzero(
+        (np.abs(nodes[:, 2] - HEIGHT) < 1e-12)
+        & (np.abs(nodes[:, 0] - LENGTH / 2) < LENGTH / 12 + 1e-12)
+    )
     mesh["interface.pad"] = pad
     mesh["interface_names"] = np.array(["root", "tip", "pad"])
     return mesh
@@ -55,8 +58,14 @@ def _full_static_solve(flex, load_iface: str, load6: np.ndarray) -> np.ndarray:
     held, and the generalized force ``load6`` on the rigid coordinates of ``load_iface``."""
     nodes = flex["nodes"]
     n = 3 * len(nodes)
-    K = sp.csr_matrix((flex["stiffness_matrix.data"], flex["stiffness_matrix.indices"],
-                       flex["stiffness_matrix.indptr"]), shape=(n, n))
+    K = sp.csr_matrix(
+        (
+            flex["stiffness_matrix.data"],
+            flex["stiffness_matrix.indices"],
+            flex["stiffness_matrix.indptr"],
+        ),
+        shape=(n, n),
+    )
     names = [str(s) for s in flex["interface_names"]]
     # map the unknowns (interior DoFs, then 6 rigid coordinates per non-frame interface) to u
     boundary = np.zeros(n, bool)
@@ -64,8 +73,11 @@ def _full_static_solve(flex, load_iface: str, load6: np.ndarray) -> np.ndarray:
         ids = flex[f"interface.{name}"]
         boundary[(3 * ids[:, None] + np.arange(3)).ravel()] = True
     interior = np.flatnonzero(~boundary)
-    rows = [sp.csr_matrix((np.ones(len(interior)), (interior, np.arange(len(interior)))),
-                          shape=(n, len(interior)))]
+    rows = [
+        sp.csr_matrix(
+            (np.ones(len(interior)), (interior, np.arange(len(interior)))), shape=(n, len(interior))
+        )
+    ]
     rhs = [np.zeros(len(interior))]
     for name in names[1:]:
         iface = make_interface(name, nodes, flex["surface_triangles"], flex[f"interface.{name}"])
@@ -86,7 +98,7 @@ def test_interface_weights_tet10_mid_nodes_and_centre():
     nodes, tris = mesh["nodes"], mesh["surface_triangles"]
     tip = mesh["interface.tip"]
     w = interface_weights(nodes, tris, tip)
-    assert abs(w.sum() - 1) < 1e-14 and np.all(w > 0)      # mid-edge nodes carry area too
+    assert abs(w.sum() - 1) < 1e-14 and np.all(w > 0)  # mid-edge nodes carry area too
     centre = w @ nodes[tip]
     assert np.allclose(centre, [LENGTH, WIDTH / 2, HEIGHT / 2], atol=1e-14)
     # a set that covers no whole triangle gets equal weights
@@ -115,14 +127,23 @@ def test_flex_arrays_contract(flex10):
 def test_reduced_body_exact_for_interface_loads(flex10, load):
     """A load through an interface: the reduced solution (modal stiffness) gives the same
     displacements and stresses as the full FE solve of the same mesh (1e-6 relative)."""
-    load6 = np.array([0, 0, -2000.0, 0, 0, 0]) if load == "force" else \
-        np.array([0, 0, 0, 30.0, 50.0, -20.0])
+    load6 = (
+        np.array([0, 0, -2000.0, 0, 0, 0])
+        if load == "force"
+        else np.array([0, 0, 0, 30.0, 50.0, -20.0])
+    )
     u_full = _full_static_solve(flex10, "tip", load6)
     psi = flex10["mode_basis"]
     n = 3 * len(flex10["nodes"])
-    K = sp.csr_matrix((flex10["stiffness_matrix.data"], flex10["stiffness_matrix.indices"],
-                       flex10["stiffness_matrix.indptr"]), shape=(n, n))
-    tip_cols = slice(0, 6)          # tip is the second interface: static columns 0-5
+    K = sp.csr_matrix(
+        (
+            flex10["stiffness_matrix.data"],
+            flex10["stiffness_matrix.indices"],
+            flex10["stiffness_matrix.indptr"],
+        ),
+        shape=(n, n),
+    )
+    tip_cols = slice(0, 6)  # tip is the second interface: static columns 0-5
     f_modal = np.zeros(psi.shape[1])
     f_modal[tip_cols] = load6
     q = np.linalg.solve(psi.T @ (K @ psi), f_modal)
@@ -157,15 +178,25 @@ def test_exudyn_ffrf_body_from_arrays_static_load_and_stress_sensor(flex10):
     ground = mbs.AddObject(ObjectGround())
     root_centre = interface_centres(flex10)["root"]
     m_ground = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=root_centre))
-    mbs.AddObject(ObjectJointGeneric(markerNumbers=[m_ground, markers["root"]],
-                                     constrainedAxes=[1] * 6))
+    mbs.AddObject(
+        ObjectJointGeneric(markerNumbers=[m_ground, markers["root"]], constrainedAxes=[1] * 6)
+    )
     force = np.array([0.0, 0.0, -2000.0])
     mbs.AddLoad(LoadForceVector(markerNumber=markers["tip"], loadVector=force))
-    probe = int(np.flatnonzero((np.abs(flex10["nodes"][:, 0] - LENGTH / 4) < 1e-9)
-                               & (np.abs(flex10["nodes"][:, 2] - HEIGHT) < 1e-9))[0])
-    sensor = mbs.AddSensor(SensorSuperElement(bodyNumber=obj, meshNodeNumber=probe,
-                                              outputVariableType=exu.OutputVariableType.StressLocal,
-                                              storeInternal=True))
+    probe = int(
+        np.flatnonzero(
+            (np.abs(flex10["nodes"][:, 0] - LENGTH / 4) < 1e-9)
+            & (np.abs(flex10["nodes"][:, 2] - HEIGHT) < 1e-9)
+        )[0]
+    )
+    sensor = mbs.AddSensor(
+        SensorSuperElement(
+            bodyNumber=obj,
+            meshNodeNumber=probe,
+            outputVariableType=exu.OutputVariableType.StressLocal,
+            storeInternal=True,
+        )
+    )
     mbs.Assemble()
     settings = exu.SimulationSettings()
     settings.solution.file.write = False
@@ -192,8 +223,11 @@ def test_ffrf_interface_from_arrays_equals_exudyn(flex10):
     assert set(ref) == set(ours)
     for key, r in ref.items():
         if key in ("postProcessingModes", "rigidBodyNodeType"):
-            assert str(ours[key]) == str(r) if key == "rigidBodyNodeType" else \
-                np.array_equal(ours[key]["matrix"], r["matrix"])
+            assert (
+                str(ours[key]) == str(r)
+                if key == "rigidBodyNodeType"
+                else np.array_equal(ours[key]["matrix"], r["matrix"])
+            )
             continue
         r, o = np.asarray(r, float), np.asarray(ours[key], float)
         assert r.shape == o.shape, key
@@ -206,8 +240,10 @@ def test_stress_modes_tet4_equal_exudyn_postprocessing_modes():
     mesh = _beam("tet4", n=(8, 2, 2))
     flex = reduce_body(mesh, STEEL, 4, solver="superlu")
     fem = fem_from_arrays(flex)
-    fem.ComputePostProcessingModes(material=KirchhoffMaterial(STEEL.E, STEEL.nu, STEEL.rho),
-                                   outputVariableType="OutputVariableType.StressLocal")
+    fem.ComputePostProcessingModes(
+        material=KirchhoffMaterial(STEEL.E, STEEL.nu, STEEL.rho),
+        outputVariableType="OutputVariableType.StressLocal",
+    )
     ref = np.asarray(fem.postProcessingModes["matrix"])
     ours = np.asarray(fem_from_arrays(flex).postProcessingModes["matrix"])
     assert ref.shape == ours.shape
@@ -220,8 +256,10 @@ def test_basis_equals_exudyn_hurty_craig_bampton(flex10, solver):
         pytest.skip("pypardiso not installed (a dependency on x86_64 only)")
     fem = fem_from_arrays(flex10)
     nodes = flex10["nodes"]
-    interfaces = [make_interface(n, nodes, flex10["surface_triangles"], flex10[f"interface.{n}"])
-                  for n in flex10["interface_names"]]
+    interfaces = [
+        make_interface(n, nodes, flex10["surface_triangles"], flex10[f"interface.{n}"])
+        for n in flex10["interface_names"]
+    ]
     ref = hcb_modes_exudyn(fem, interfaces, N_MODES)
     ours = hcb_modes(fem.stiffnessMatrix, fem.massMatrix, nodes, interfaces, N_MODES, solver)
     assert ours.solver == solver
@@ -230,8 +268,9 @@ def test_basis_equals_exudyn_hurty_craig_bampton(flex10, solver):
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pipeline", "reduce", *args],
-                          capture_output=True, text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "pipeline", "reduce", *args], capture_output=True, text=True
+    )
 
 
 @pytest.fixture(scope="module")
@@ -241,8 +280,9 @@ def mesh_file(tmp_path_factory):
     return path
 
 
-@pytest.mark.parametrize("case", ["unknown material", "modes < 1", "missing mesh",
-                                  "empty interface"])
+@pytest.mark.parametrize(
+    "case", ["unknown material", "modes < 1", "missing mesh", "empty interface"]
+)
 def test_cli_bad_input_exits_2_one_line_nothing_written(tmp_path, mesh_file, case):
     out = tmp_path / "flex" / "x.npz"
     args = {"--mesh": str(mesh_file), "--material": "steel", "--modes": "4", "--out": str(out)}
@@ -267,14 +307,37 @@ def test_cli_bad_input_exits_2_one_line_nothing_written(tmp_path, mesh_file, cas
 def test_cli_writes_flex_artifact_and_its_picture(tmp_path, mesh_file):
     out = tmp_path / "flex.npz"
     png = tmp_path / "flex.png"
-    r = _cli("--mesh", str(mesh_file), "--material", "steel", "--modes", "3", "--out", str(out),
-             "--solver", "superlu")
+    r = _cli(
+        "--mesh",
+        str(mesh_file),
+        "--material",
+        "steel",
+        "--modes",
+        "3",
+        "--out",
+        str(out),
+        "--solver",
+        "superlu",
+    )
     assert r.returncode == 0, r.stderr
     flex = read_npz(out, required=("mass", "fixed_interface_hz", "stress_modes", "mode_basis"))
     assert abs(float(flex["mass"]) / (STEEL.rho * LENGTH * WIDTH * HEIGHT) - 1) < 1e-12
     # the picture is the report's own step (durability render), not a side output of reduce
-    r = subprocess.run([sys.executable, "-m", "pipeline", "--quiet", "render", "--flex", str(out),
-                        "--out", str(png)], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "--quiet",
+            "render",
+            "--flex",
+            str(out),
+            "--out",
+            str(png),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.with_suffix(".json").exists()
@@ -288,7 +351,7 @@ def test_interface_order_from_mesh_names_or_frame_option():
     assert interface_order(mesh) == ["root", "tip", "pad"]
     assert interface_order(mesh, frame="pad") == ["pad", "root", "tip"]
     del mesh["interface_names"]
-    assert interface_order(mesh) == ["pad", "root", "tip"]          # alphabetical
+    assert interface_order(mesh) == ["pad", "root", "tip"]  # alphabetical
     with pytest.raises(InputError):
         interface_order(mesh, frame="hub")
 
@@ -327,14 +390,16 @@ def test_traction_residual_flags_stress_that_loads_a_free_surface(capsys, monkey
     np.testing.assert_allclose([along[0], across[0]], [0.0, 1.0], atol=1e-12)
     mesh = _beam("tet10")
     nodes = mesh["nodes"]
-    ifaces = [make_interface(n, nodes, mesh["surface_triangles"], mesh[f"interface.{n}"])
-              for n in ("root", "tip")]
+    ifaces = [
+        make_interface(n, nodes, mesh["surface_triangles"], mesh[f"interface.{n}"])
+        for n in ("root", "tip")
+    ]
     S = np.zeros((len(nodes), 6, 1))
     top = np.flatnonzero(np.abs(nodes[:, 2] - HEIGHT) < 1e-12)
-    S[top, 0, 0] = 100e6                       # bending stress along the top face: no traction
+    S[top, 0, 0] = 100e6  # bending stress along the top face: no traction
     warn_unconverged_hot_spots(nodes, mesh, ifaces, S)
     assert "warning" not in capsys.readouterr().err
-    S[top, 2, 0] = 30e6                        # a 30 % normal stress on the free top face
+    S[top, 2, 0] = 30e6  # a 30 % normal stress on the free top face
     warn_unconverged_hot_spots(nodes, mesh, ifaces, S)
     err = capsys.readouterr().err
     assert "warning" in err and "traction" in err, err

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fe_meshes import beam_mesh_artifact
 
+from fe_meshes import beam_mesh_artifact
 from pipeline.artifacts import provenance, write_npz
 from pipeline.cli import main
 

@@ -1,4 +1,5 @@
 """The road module against geometry: profiles, the rolling disc's path, timing and axle delay."""
+
 from __future__ import annotations
 
 import math
@@ -8,27 +9,38 @@ import numpy as np
 import pytest
 
 from models.params import Params
-from models.road import (PROFILE_KINDS, STATIONS, Event, RoadGate, SampledProfile, profile_kind,
-                         station_roads, tyre_envelope)
+from models.road import (
+    PROFILE_KINDS,
+    STATIONS,
+    Event,
+    RoadGate,
+    SampledProfile,
+    profile_kind,
+    station_roads,
+    tyre_envelope,
+)
 from stages.simulate import simulate
 
-R = 0.30          # m, the saloon's rolling radius
+R = 0.30  # m, the saloon's rolling radius
 SALOON = Params.load(Path(__file__).resolve().parents[1] / "models" / "saloon.toml")
 
 
-def event_file(tmp_path: Path, profile: str, tyre: str = "disc", speed: float = 1.0,
-               duration: float = 2.0) -> Path:
+def event_file(
+    tmp_path: Path, profile: str, tyre: str = "disc", speed: float = 1.0, duration: float = 2.0
+) -> Path:
     path = tmp_path / "event.toml"
-    path.write_text(f"[profile]\n{profile}\n[traverse]\n"
-                    f'speed = {{ value = {speed}, unit = "m/s" }}\n'
-                    f'duration = {{ value = {duration}, unit = "s" }}\ntyre = "{tyre}"\n')
+    path.write_text(
+        f"[profile]\n{profile}\n[traverse]\n"
+        f'speed = {{ value = {speed}, unit = "m/s" }}\n'
+        f'duration = {{ value = {duration}, unit = "s" }}\ntyre = "{tyre}"\n'
+    )
     return path
 
 
 def test_kerb_step_height_and_position():
     ev = Event.load("kerb")
     x, z = ev.profile.x, ev.profile.z
-    step = x[np.argmax(z > 0)]                        # the step: 0.5 s into the run at 40 km/h
+    step = x[np.argmax(z > 0)]  # the step: 0.5 s into the run at 40 km/h
     assert step / ev.speed == pytest.approx(0.5, abs=(x[1] - x[0]) / ev.speed)
     assert np.all(z[x < step - 1e-9] == 0.0)
     assert np.all(z[x >= step - 1e-9] == pytest.approx(0.012, abs=1e-15))
@@ -61,9 +73,9 @@ def test_pothole_depth_and_length():
 def test_disc_path_at_an_edge_is_the_analytic_circle():
     x = np.arange(0, 2001) * 1e-3
     h = 0.05
-    z = np.where(x >= 1.0 - 1e-12, h, 0.0)                # step up of 50 mm at x = 1 m
+    z = np.where(x >= 1.0 - 1e-12, h, 0.0)  # step up of 50 mm at x = 1 m
     env = tyre_envelope(x, z, R)
-    a = math.sqrt(2 * R * h - h * h)                       # contact with the corner begins
+    a = math.sqrt(2 * R * h - h * h)  # contact with the corner begins
     on_arc = (x > 1.0 - a + 1e-9) & (x < 1.0 - 1e-9)
     circle = h - R + np.sqrt(R**2 - (1.0 - x[on_arc]) ** 2)
     assert np.abs(env[on_arc] - circle).max() < 1e-12
@@ -88,7 +100,7 @@ def test_disc_on_a_slope_and_on_any_sampled_profile():
     zr = rng.normal(0, 0.02, (2, 80))
     env = tyre_envelope(xr, zr, R)
     assert env.shape == (2, 80)
-    dense = np.union1d(np.linspace(xr[0] - R, xr[-1] + R, 400001), xr)   # keeps the vertices
+    dense = np.union1d(np.linspace(xr[0] - R, xr[-1] + R, 400001), xr)  # keeps the vertices
     for k in range(2):
         zd = np.interp(dense, xr, zr[k])
         for i in range(0, 80, 7):
@@ -105,8 +117,11 @@ def test_registry_extends_the_event_kinds(tmp_path):
         return SampledProfile(x, np.clip(x - 1.0, 0, None) * p.number("slope") + seed * 0.0)
 
     try:
-        ev = Event.load(event_file(tmp_path, 'kind = "test-ramp"\nslope = { value = 0.01, unit = "1" }',
-                                   tyre="point"))
+        ev = Event.load(
+            event_file(
+                tmp_path, 'kind = "test-ramp"\nslope = { value = 0.01, unit = "1" }', tyre="point"
+            )
+        )
         assert ev.profile.z[-1] == pytest.approx(0.02)
     finally:
         del PROFILE_KINDS["test-ramp"]
@@ -115,7 +130,7 @@ def test_registry_extends_the_event_kinds(tmp_path):
 def test_gate_closed_reads_level_road():
     gate = RoadGate()
     road = station_roads(Event.load("kerb"), ("rr",), "rr", R, 2.76, gate)["rr"]
-    assert road.z(1.0) == 0.0                  # the static solve runs at t = 1 s
+    assert road.z(1.0) == 0.0  # the static solve runs at t = 1 s
     gate.open = True
     assert road.z(1.0) == pytest.approx(0.012) and road.z(0.4) == 0.0
 
@@ -124,9 +139,13 @@ def test_no_response_before_the_event():
     ev = Event.load("pothole")
     ch = simulate(SALOON, "qvm", ev, duration=1.0)
     t = ch["time"]
-    before = t <= 0.5                         # the disc leaves the level road at the edge, x = 0.5 m
-    for key, zero in (("rr.road_z", 1e-12), ("rr.wheel_z", 1e-12), ("rr.body_z", 1e-12),
-                      ("rr.damper_force", 1e-9)):            # m, m, m, N (round-off of 3.4 kN)
+    before = t <= 0.5  # the disc leaves the level road at the edge, x = 0.5 m
+    for key, zero in (
+        ("rr.road_z", 1e-12),
+        ("rr.wheel_z", 1e-12),
+        ("rr.body_z", 1e-12),
+        ("rr.damper_force", 1e-9),
+    ):  # m, m, m, N (round-off of 3.4 kN)
         assert np.abs(ch[key][before]).max() < zero, key
         assert np.abs(ch[key][t > 0.52]).max() > 1e-4, key
 
@@ -136,9 +155,14 @@ def test_axle_delay_and_tracks(tmp_path):
     x = ", ".join(f"{v:g}" for v in np.arange(0, 2.001, 0.01))
     zl = ", ".join("20" if v >= 0.2 - 1e-9 else "0" for v in np.arange(0, 2.001, 0.01))
     zr = ", ".join("10" if v >= 0.2 - 1e-9 else "0" for v in np.arange(0, 2.001, 0.01))
-    path = event_file(tmp_path, f'kind = "sampled"\nx = {{ value = [{x}], unit = "m" }}\n'
-                                f'z = {{ value = [[{zl}], [{zr}]], unit = "mm" }}',
-                      tyre="point", speed=2.0, duration=2.0)
+    path = event_file(
+        tmp_path,
+        f'kind = "sampled"\nx = {{ value = [{x}], unit = "m" }}\n'
+        f'z = {{ value = [[{zl}], [{zr}]], unit = "mm" }}',
+        tyre="point",
+        speed=2.0,
+        duration=2.0,
+    )
     ev = Event.load(path)
     gate = RoadGate(open=True)
     roads = station_roads(ev, STATIONS, "all", R, 2.76, gate)
@@ -152,9 +176,12 @@ def test_axle_delay_and_tracks(tmp_path):
     ch = simulate(SALOON, "fvm", ev, station="all", duration=2.0)
     t = ch["time"]
     start = lambda key: t[np.argmax(np.abs(ch[key]) > 1e-9)]  # noqa: E731
-    assert 0.095 < start("fl.road_z") <= 0.1      # the sampled edge spans x = 0.19..0.20 m
+    assert 0.095 < start("fl.road_z") <= 0.1  # the sampled edge spans x = 0.19..0.20 m
     assert start("rl.road_z") - start("fl.road_z") == pytest.approx(delay, abs=1.5e-3)
-    assert np.abs(ch["rl.wheel_z"][t < 0.1 + delay]).max() < 2e-4 * np.abs(ch["fl.wheel_z"]).max() + 0.01
+    assert (
+        np.abs(ch["rl.wheel_z"][t < 0.1 + delay]).max()
+        < 2e-4 * np.abs(ch["fl.wheel_z"]).max() + 0.01
+    )
     # Only one station: the other three stay on level road.
     ch1 = simulate(SALOON, "fvm", ev, station="rl", duration=0.5)
     assert np.abs(ch1["fl.road_z"]).max() == 0.0 and ch1["rl.road_z"].max() == pytest.approx(0.02)

@@ -1,5 +1,6 @@
 """Random roads against their definitions: ISO 8608 spectra and classes, the isotropic two-track
 coherence against its defining integral, and the pavé's documented statistics."""
+
 from __future__ import annotations
 
 import math
@@ -11,24 +12,49 @@ from scipy import integrate, signal, stats
 from models.errors import InputError
 from models.params import Params
 from models.road import EVENTS_DIR, Event
-from models.road_random import (iso8608_class, iso8608_psd, iso8608_tracks, isotropic_coherence,
-                                pave_layout, pave_surface, pave_tracks)
+from models.road_random import (
+    iso8608_class,
+    iso8608_psd,
+    iso8608_tracks,
+    isotropic_coherence,
+    pave_layout,
+    pave_surface,
+    pave_tracks,
+)
 
-SPACING = 1.55          # m, about the MPV's front track
-PAVE = dict(course_min=0.100, course_max=0.150, joint_min=0.010, joint_max=0.020,
-            joint_depth=0.010, height_sd=0.005, height_limit=0.0125, crown=0.002)
+SPACING = 1.55  # m, about the MPV's front track
+PAVE = dict(
+    course_min=0.100,
+    course_max=0.150,
+    joint_min=0.010,
+    joint_max=0.020,
+    joint_depth=0.010,
+    height_sd=0.005,
+    height_limit=0.0125,
+    crown=0.002,
+)
 
 
 def _welch(z: np.ndarray, dx: float, nperseg: int = 8192):
-    return signal.welch(z, fs=1.0 / dx, nperseg=nperseg)      # one-sided, m^2/(cycles/m)
+    return signal.welch(z, fs=1.0 / dx, nperseg=nperseg)  # one-sided, m^2/(cycles/m)
 
 
 @pytest.fixture(scope="module")
 def class_c_road():
     cls = iso8608_class("C")
     dx = 0.05
-    x, z = iso8608_tracks(6000.0, dx, cls.gd_n0, n_min=0.011, n_max=10.0, spacing=SPACING,
-                          taper=0.0, seed=8608, n0=cls.n0, w=cls.w)
+    x, z = iso8608_tracks(
+        6000.0,
+        dx,
+        cls.gd_n0,
+        n_min=0.011,
+        n_max=10.0,
+        spacing=SPACING,
+        taper=0.0,
+        seed=8608,
+        n0=cls.n0,
+        w=cls.w,
+    )
     return cls, dx, x, z
 
 
@@ -38,8 +64,18 @@ def test_generated_psd_falls_in_its_class(name):
     class's limits, and within 10 % of the class's geometric mean."""
     cls = iso8608_class(name)
     dx = 0.05
-    _, z = iso8608_tracks(4000.0, dx, cls.gd_n0, n_min=0.011, n_max=10.0, spacing=SPACING,
-                          taper=0.0, seed=7 + ord(name), n0=cls.n0, w=cls.w)
+    _, z = iso8608_tracks(
+        4000.0,
+        dx,
+        cls.gd_n0,
+        n_min=0.011,
+        n_max=10.0,
+        spacing=SPACING,
+        taper=0.0,
+        seed=7 + ord(name),
+        n0=cls.n0,
+        w=cls.w,
+    )
     for track in z:
         n, g = _welch(track, dx)
         band = (n >= 0.02) & (n <= cls.n_high)
@@ -63,10 +99,16 @@ def test_variance_equals_integral_of_psd():
     (analytic for w = 2: Gd(n0) n0^2 (1/n_min - 1/n_max)), within 6 % averaged over 12 seeds
     (the longest waves dominate the variance, so one realisation scatters by about 10 %)."""
     cls = iso8608_class("C")
-    expected = cls.gd_n0 * cls.n0 ** 2 * (1.0 / 0.011 - 1.0 / 10.0)
-    var = [np.var(iso8608_tracks(2000.0, 0.05, cls.gd_n0, n_min=0.011, n_max=10.0,
-                                 spacing=SPACING, taper=0.0, seed=s)[1], axis=1)
-           for s in range(12)]
+    expected = cls.gd_n0 * cls.n0**2 * (1.0 / 0.011 - 1.0 / 10.0)
+    var = [
+        np.var(
+            iso8608_tracks(
+                2000.0, 0.05, cls.gd_n0, n_min=0.011, n_max=10.0, spacing=SPACING, taper=0.0, seed=s
+            )[1],
+            axis=1,
+        )
+        for s in range(12)
+    ]
     assert np.mean(var) == pytest.approx(expected, rel=0.06)
 
 
@@ -82,8 +124,9 @@ def test_isotropic_coherence_against_its_integral(w):
 
         num = integrate.quad(f, 0, np.inf, weight="cos", wvar=SPACING)[0]
         den = integrate.quad(f, 0, np.inf)[0]
-        assert isotropic_coherence(np.array([n]), SPACING, w)[0] == pytest.approx(num / den,
-                                                                                  abs=1e-6)
+        assert isotropic_coherence(np.array([n]), SPACING, w)[0] == pytest.approx(
+            num / den, abs=1e-6
+        )
 
 
 def test_two_tracks_have_isotropic_coherence(class_c_road):
@@ -113,8 +156,7 @@ def test_iso_road_seeded_and_fades_in():
 
 
 def test_psd_formula_at_reference():
-    assert iso8608_psd(np.array([0.1, 0.2, 1.0]), 256e-6) == pytest.approx(
-        [256e-6, 64e-6, 2.56e-6])
+    assert iso8608_psd(np.array([0.1, 0.2, 1.0]), 256e-6) == pytest.approx([256e-6, 64e-6, 2.56e-6])
     with pytest.raises(InputError):
         iso8608_class("Z")
 
@@ -122,8 +164,9 @@ def test_psd_formula_at_reference():
 # --- pavé -------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def long_pave():
-    return pave_layout(2000.0, seed=42, **{k: v for k, v in PAVE.items()
-                                            if k not in ("joint_depth", "crown")})
+    return pave_layout(
+        2000.0, seed=42, **{k: v for k, v in PAVE.items() if k not in ("joint_depth", "crown")}
+    )
 
 
 def test_pave_stone_sizes_as_documented(long_pave):
@@ -147,8 +190,9 @@ def test_pave_heights_as_documented(long_pave):
     h = long_pave.height
     a = PAVE["height_limit"] / PAVE["height_sd"]
     tail = stats.norm.sf(a)
-    clipped_var = PAVE["height_sd"] ** 2 * ((1 - 2 * tail) - 2 * a * stats.norm.pdf(a)
-                                            + 2 * a * a * tail)
+    clipped_var = PAVE["height_sd"] ** 2 * (
+        (1 - 2 * tail) - 2 * a * stats.norm.pdf(a) + 2 * a * a * tail
+    )
     assert np.abs(h).max() <= PAVE["height_limit"]
     for track in h:
         assert track.std() == pytest.approx(math.sqrt(clipped_var), rel=0.04)
@@ -202,12 +246,13 @@ def test_shipped_events_load_and_are_enveloped():
     assert env.shape == z.shape and np.all(env >= z - 1e-12)
     # In a 10-20 mm joint 10 mm deep the disc sags at most R - sqrt(R^2 - (w/2)^2) = 0.17 mm
     # below the stones' edges, so the joints' depth is gone from the input.
-    lay = pave_layout(60.0, seed=[1342, 0], **{k: v for k, v in PAVE.items()
-                                               if k not in ("joint_depth", "crown")})
+    lay = pave_layout(
+        60.0, seed=[1342, 0], **{k: v for k, v in PAVE.items() if k not in ("joint_depth", "crown")}
+    )
     jx = 2.0 + (lay.start + lay.stone + lay.joint / 2)[:-1]
     edge = np.minimum(lay.height[:, :-1], lay.height[:, 1:]) - 2 * PAVE["crown"] / 3
     z_env = np.array([np.interp(jx, x, env[k]) for k in range(2)])
-    sag = 0.30 - math.sqrt(0.30 ** 2 - 0.010 ** 2)
+    sag = 0.30 - math.sqrt(0.30**2 - 0.010**2)
     assert np.all(z_env >= edge - sag - 1e-6)
 
 
@@ -220,16 +265,18 @@ def test_event_seed_and_fields(tmp_path):
     assert not np.allclose(a.profile.z, c.profile.z)
     text = (EVENTS_DIR / "pave.toml").read_text()
     for old, new, field in [
-            ('course_max = { value = 150', 'course_max = { value = 50', "course_max"),
-            ('seed = { value = 1342,', 'seed = { value = 13.5,', "seed"),
-            ('position = { value = 2,', 'position = { value = 62,', "position")]:
+        ("course_max = { value = 150", "course_max = { value = 50", "course_max"),
+        ("seed = { value = 1342,", "seed = { value = 13.5,", "seed"),
+        ("position = { value = 2,", "position = { value = 62,", "position"),
+    ]:
         f = tmp_path / "bad.toml"
         f.write_text(text.replace(old, new))
         with pytest.raises(InputError, match=field):
             Event.load(f)
     iso = (EVENTS_DIR / "iso8608-c.toml").read_text()
     f = tmp_path / "bad_iso.toml"
-    f.write_text(iso.replace('spacing = { value = 10, unit = "mm"',
-                             'spacing = { value = 100, unit = "mm"'))
+    f.write_text(
+        iso.replace('spacing = { value = 10, unit = "mm"', 'spacing = { value = 100, unit = "mm"')
+    )
     with pytest.raises(InputError, match="n_max"):
         Event.load(f)

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fe_meshes import beam_mesh_artifact
 
+from fe_meshes import beam_mesh_artifact
 from pipeline.artifacts import read_npz, write_npz
 from pipeline.cli import main
 from stages.reduce import reduce_body

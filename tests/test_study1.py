@@ -1,5 +1,6 @@
 """Study-1 measures against closed forms: settling time and logarithmic decrement of a damped
 oscillator, and the pothole's descent ratio."""
+
 from __future__ import annotations
 
 import math
@@ -9,7 +10,7 @@ import pytest
 
 from stages.study1 import event_measures, log_decrement, settling_time
 
-ZETA, FN = 0.2, 1.3                       # damping ratio, natural frequency (Hz)
+ZETA, FN = 0.2, 1.3  # damping ratio, natural frequency (Hz)
 WN = 2 * math.pi * FN
 WD = WN * math.sqrt(1 - ZETA**2)
 
@@ -48,10 +49,17 @@ def test_pothole_descent_ratio():
     t = np.arange(0, 5, 1e-3)
     road = np.where((t > 0.5) & (t < 1.1), -0.05, 0.0)
     body = np.where(t > 0.5, -0.0125 * np.sin(np.pi * (t - 0.5) / 0.6), 0.0) * (t < 1.1)
-    run = {"time": t, "rr.road_z": road, "rr.body_z": body, "rr.wheel_z": road,
-           "rr.tyre_force": np.full_like(t, 3800.0)}
-    fvm = {**run, **{f"{c}.{k}": run[f"rr.{k}"] for c in ("fl", "fr", "rl") for k in
-                     ("body_z", "wheel_z")}}
+    run = {
+        "time": t,
+        "rr.road_z": road,
+        "rr.body_z": body,
+        "rr.wheel_z": road,
+        "rr.tyre_force": np.full_like(t, 3800.0),
+    }
+    fvm = {
+        **run,
+        **{f"{c}.{k}": run[f"rr.{k}"] for c in ("fl", "fr", "rl") for k in ("body_z", "wheel_z")},
+    }
     m = event_measures(run, fvm, depth=0.05)
     assert m["pothole"]["qvm_sprung_descent_rel_depth"] == pytest.approx(0.25, rel=1e-4)
     assert m["input_start_s"] == pytest.approx(0.501) and m["input_end_s"] == pytest.approx(1.099)
@@ -62,13 +70,14 @@ def test_study1_pothole_at_road_speed_descends_a_quarter_of_its_depth():
     pothole depth' while the input lasts: the QVM over the 50 mm x 600 mm pothole at 10 m/s."""
     from models.params import PACKAGE_DATA, Params
     from models.road import Event
-    from stages.study1 import input_window
     from stages.simulate import simulate
+    from stages.study1 import input_window
+
     event = Event.load("pothole")
     assert event.speed == 10.0
     ch = simulate(Params.load(PACKAGE_DATA / "saloon.toml"), "qvm", event, duration=1.5)
     start, end = input_window(ch["time"], ch["rr.road_z"])
-    assert 0.05 < end - start < 0.08                  # about 0.06 s: "approximately an impulse"
+    assert 0.05 < end - start < 0.08  # about 0.06 s: "approximately an impulse"
     during = (ch["time"] >= start) & (ch["time"] <= end)
     descent = -ch["rr.body_z"][during].min() / 0.05
     assert 0.15 <= descent <= 0.35, descent
@@ -84,13 +93,32 @@ def test_study1_command_writes_figures_and_table(tmp_path, capsys):
     assert "saloon-qvm-kerb.npz" in capsys.readouterr().err and not out.exists()
     for model in ("qvm", "fvm"):
         for event in EVENTS:
-            assert main(["--quiet", "simulate", "--vehicle", "saloon", "--model", model,
-                         "--event", event, "--duration", "2", "--step", "0.002",
-                         "--out", str(sims / f"saloon-{model}-{event}.npz")]) == 0
+            assert (
+                main(
+                    [
+                        "--quiet",
+                        "simulate",
+                        "--vehicle",
+                        "saloon",
+                        "--model",
+                        model,
+                        "--event",
+                        event,
+                        "--duration",
+                        "2",
+                        "--step",
+                        "0.002",
+                        "--out",
+                        str(sims / f"saloon-{model}-{event}.npz"),
+                    ]
+                )
+                == 0
+            )
     assert main(["--quiet", "study1", "--sim-dir", str(sims), "--out-dir", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        [f"{stem}.png" for stem in FIGURES] + ["table.json", "table.md"])
+        [f"{stem}.png" for stem in FIGURES] + ["table.json", "table.md"]
+    )
     table = read_json(out / "table.json")
     kerb = table["measures"]["kerb"]
-    assert kerb["qvm"]["sprung_peak_m"] == pytest.approx(0.0186, abs=3e-4)    # 2 ms steps
+    assert kerb["qvm"]["sprung_peak_m"] == pytest.approx(0.0186, abs=3e-4)  # 2 ms steps
     assert "| sprung peak (mm) | 18.5" in (out / "table.md").read_text()

@@ -4,6 +4,7 @@
 decimal number (``3e5`` allowed). Nothing else is accepted, nothing is evaluated: the text of a
 command line never reaches ``eval``.
 """
+
 from __future__ import annotations
 
 import math
@@ -12,8 +13,10 @@ from dataclasses import dataclass
 
 from models.errors import InputError
 
-_GRAMMAR = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.\-]*)\s*(>=|<=|>|<)\s*"
-                      r"([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*")
+_GRAMMAR = re.compile(
+    r"\s*([A-Za-z_][A-Za-z0-9_.\-]*)\s*(>=|<=|>|<)\s*"
+    r"([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*"
+)
 OPERATORS = (">=", "<=", ">", "<")
 
 
@@ -27,8 +30,12 @@ class Constraint:
         """Whether ``value`` satisfies it (NaN never does; an infinite life exceeds any bound)."""
         if math.isnan(value):
             return False
-        return {">=": value >= self.bound, "<=": value <= self.bound,
-                ">": value > self.bound, "<": value < self.bound}[self.op]
+        return {
+            ">=": value >= self.bound,
+            "<=": value <= self.bound,
+            ">": value > self.bound,
+            "<": value < self.bound,
+        }[self.op]
 
     def margin(self, value: float) -> float:
         """How far inside (positive) or outside (negative) the bound ``value`` lies."""
@@ -42,8 +49,9 @@ def parse_constraint(text: str, field: str = "--subject-to") -> Constraint:
     """``'fvm.life_km >= 300000'`` -> Constraint; anything else: InputError (exit 2)."""
     m = _GRAMMAR.fullmatch(text)
     if m is None:
-        raise InputError(None, field, "'<output key> >=|<=|>|< <number>', e.g. "
-                         "'fvm.life_km >= 300000'", text)
+        raise InputError(
+            None, field, "'<output key> >=|<=|>|< <number>', e.g. 'fvm.life_km >= 300000'", text
+        )
     bound = float(m.group(3))
     if not math.isfinite(bound):
         raise InputError(None, field, "a finite bound", text)

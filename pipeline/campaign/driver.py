@@ -5,6 +5,7 @@ from the store), ``build/store/<key>/`` (each distinct step's outputs, shared by
 in the build folder), ``build/campaigns/<name>/results.csv``, ``campaign.json`` (counts and
 wall time of this invocation) and ``index.html``.
 """
+
 from __future__ import annotations
 
 import logging
@@ -35,12 +36,13 @@ def campaign_folder(build: Path, name: str) -> Path:
     return build / "campaigns" / name
 
 
-def prepare(study: Study, build: Path, cases: list[Case] | None = None,
-            folder: Path | None = None) -> Graph:
+def prepare(
+    study: Study, build: Path, cases: list[Case] | None = None, folder: Path | None = None
+) -> Graph:
     """Write every case's inputs and plan its steps (nothing runs)."""
     folder = folder or campaign_folder(build, study.name)
     graph = Graph((build / "store").resolve())
-    for case in (study.cases() if cases is None else cases):
+    for case in study.cases() if cases is None else cases:
         case_dir = (folder / "cases" / case.id).resolve()
         graph.add_case(case.id, case.values, write_case(study, case, case_dir), case_dir)
     graph.store_root.mkdir(parents=True, exist_ok=True)
@@ -62,12 +64,22 @@ def executor(scheduler: str | None, workers: int, store: Path) -> Iterator[objec
         try:
             client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError) as exc:
-            raise InputError(None, "--scheduler", "the address of a running dask scheduler "
-                             "(tcp://HOST:PORT)", f"{scheduler}: {exc}") from None
+            raise InputError(
+                None,
+                "--scheduler",
+                "the address of a running dask scheduler (tcp://HOST:PORT)",
+                f"{scheduler}: {exc}",
+            ) from None
     else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None, memory_limit=0,
-                               silence_logs=logging.ERROR)
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            memory_limit=0,
+            silence_logs=logging.ERROR,
+        )
         client = Client(cluster)
     try:
         check_workers(client, store)
@@ -107,14 +119,21 @@ def run_graph(graph: Graph, client: object | None, name: str) -> dict:
             run_here(todo, deps, on_done)
         elif todo:
             n = len(client.scheduler_info()["workers"])
-            say(f"campaign {name}: {len(todo)} of {len(keys)} steps to run on {n} "
-                f"worker{'s' if n != 1 else ''}")
+            say(
+                f"campaign {name}: {len(todo)} of {len(keys)} steps to run on {n} "
+                f"worker{'s' if n != 1 else ''}"
+            )
             run_dask(client, todo, deps, on_done)
     finally:
         progress.close()
-    return {"steps_total": len(keys), "steps_ran": ran, "steps_reused": len(keys) - ran,
-            "steps_submitted": len(todo), "wall_seconds": time.perf_counter() - t0,
-            "steps_by_command": _by_command(graph)}
+    return {
+        "steps_total": len(keys),
+        "steps_ran": ran,
+        "steps_reused": len(keys) - ran,
+        "steps_submitted": len(todo),
+        "wall_seconds": time.perf_counter() - t0,
+        "steps_by_command": _by_command(graph),
+    }
 
 
 def _by_command(graph: Graph) -> dict[str, int]:
@@ -129,26 +148,35 @@ def collect(study: Study, graph: Graph) -> list[dict]:
     rows = []
     for plan in graph.cases:
         graph.link_case(plan)
-        rows.append({"case": plan.case_id, "values": plan.values,
-                     "outputs": case_outputs(plan, study.outputs),
-                     "folder": os.path.relpath(plan.folder, plan.folder.parent.parent)})
+        rows.append(
+            {
+                "case": plan.case_id,
+                "values": plan.values,
+                "outputs": case_outputs(plan, study.outputs),
+                "folder": os.path.relpath(plan.folder, plan.folder.parent.parent),
+            }
+        )
     return rows
 
 
-def run_campaign(study: Study, build: Path, scheduler: str | None = None,
-                 workers: int | None = None) -> Outcome:
+def run_campaign(
+    study: Study, build: Path, scheduler: str | None = None, workers: int | None = None
+) -> Outcome:
     """The whole campaign; a rerun runs only the steps that are not done."""
     if workers is None:
         workers = os.cpu_count() or 1
     folder = campaign_folder(build, study.name)
     graph = prepare(study, build)
-    if all(graph.is_done(k) for k in graph.tasks):       # nothing to run: no cluster
+    if all(graph.is_done(k) for k in graph.tasks):  # nothing to run: no cluster
         scheduler, workers = None, 0
     with executor(scheduler, workers, graph.store_root) as client:
         meta = run_graph(graph, client, study.name)
     rows = collect(study, graph)
-    meta |= {"study": str(study.file), "cases": len(rows),
-             "scheduler": scheduler or ("this process" if workers == 0 else
-                                        f"LocalCluster of {workers} workers")}
+    meta |= {
+        "study": str(study.file),
+        "cases": len(rows),
+        "scheduler": scheduler
+        or ("this process" if workers == 0 else f"LocalCluster of {workers} workers"),
+    }
     write_results(study, rows, folder, meta)
     return Outcome(rows, meta, graph)

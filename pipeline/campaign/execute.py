@@ -7,6 +7,7 @@ are the step keys, so a task that a killed client left running, or that a lost w
 is the same task on a rerun; Dask retries a task whose worker died. Workers must see the build
 folder at the same path (a shared file system): :func:`check_workers` refuses one that cannot.
 """
+
 from __future__ import annotations
 
 import os
@@ -42,9 +43,11 @@ def run_step(spec: dict, *upstream: object) -> dict:
 
     store = Path(spec["store"])
     if not store.parent.is_dir():
-        raise StepFailed(f"worker {socket.gethostname()} pid {os.getpid()}: cannot see the "
-                         f"campaign store {store.parent} (campaign workers need the build folder "
-                         "on a shared file system, at the same path)")
+        raise StepFailed(
+            f"worker {socket.gethostname()} pid {os.getpid()}: cannot see the "
+            f"campaign store {store.parent} (campaign workers need the build folder "
+            "on a shared file system, at the same path)"
+        )
     if task_done(spec):
         return {"key": spec["key"], "ran": False, "seconds": 0.0, "host": socket.gethostname()}
     store.mkdir(exist_ok=True)
@@ -52,10 +55,10 @@ def run_step(spec: dict, *upstream: object) -> dict:
     running.write_text(spec["name"] + "\n")
     os.environ.setdefault("MPLBACKEND", "Agg")
     quiet = is_quiet()
-    set_quiet(True)                  # the stages' bars and lines: the campaign has its own bar
+    set_quiet(True)  # the stages' bars and lines: the campaign has its own bar
     t0 = time.perf_counter()
     try:
-        try:    # the command module's own parser and code, as `durability run` calls it
+        try:  # the command module's own parser and code, as `durability run` calls it
             code = run_command(spec["command"], spec["argv"], spec["name"])
         except InputError as exc:
             raise StepBadInput(f"step '{spec['name']}': {exc}") from None
@@ -63,10 +66,17 @@ def run_step(spec: dict, *upstream: object) -> dict:
             raise StepFailed(f"step '{spec['name']}' exited with status {code}")
         seconds = time.perf_counter() - t0
         _log_execution(store.parent, spec, seconds)
-        write_json(store / DONE, {"key": spec["key"], "name": spec["name"],
-                                  "command": ["durability", spec["command"], *spec["argv"]],
-                                  "seconds": seconds, "host": socket.gethostname(),
-                                  "pid": os.getpid()})
+        write_json(
+            store / DONE,
+            {
+                "key": spec["key"],
+                "name": spec["name"],
+                "command": ["durability", spec["command"], *spec["argv"]],
+                "seconds": seconds,
+                "host": socket.gethostname(),
+                "pid": os.getpid(),
+            },
+        )
     finally:
         set_quiet(quiet)
         running.unlink(missing_ok=True)
@@ -121,25 +131,30 @@ def check_workers(client, folder: Path) -> int:
         raise InputError(None, "--scheduler", "a scheduler with at least one worker", "none")
     for worker, got in sorted(replies.items()):
         if got != token:
-            raise InputError(None, "--build", f"a build folder every worker sees at the same path "
-                             f"(a shared file system): worker {worker} cannot read {path}",
-                             got if got.startswith("unreadable") else "another file")
+            raise InputError(
+                None,
+                "--build",
+                f"a build folder every worker sees at the same path "
+                f"(a shared file system): worker {worker} cannot read {path}",
+                got if got.startswith("unreadable") else "another file",
+            )
     return len(replies)
 
 
-def run_here(specs: list[dict], deps: dict[str, tuple[str, ...]],
-             on_done: Callable[[dict], None]) -> None:
+def run_here(
+    specs: list[dict], deps: dict[str, tuple[str, ...]], on_done: Callable[[dict], None]
+) -> None:
     """The tasks in this process, in their (topological) order."""
     for spec in specs:
         try:
             on_done(run_step(spec))
         except StepBadInput as exc:
-            raise InputError(None, "campaign", "case inputs every step accepts",
-                             str(exc)) from None
+            raise InputError(None, "campaign", "case inputs every step accepts", str(exc)) from None
 
 
-def run_dask(client, specs: list[dict], deps: dict[str, tuple[str, ...]],
-             on_done: Callable[[dict], None]) -> None:
+def run_dask(
+    client, specs: list[dict], deps: dict[str, tuple[str, ...]], on_done: Callable[[dict], None]
+) -> None:
     """The tasks on the cluster behind ``client``; ``on_done`` for each as it finishes. A task
     that fails is retried twice (a worker lost mid-task is rescheduled by Dask itself)."""
     from distributed import as_completed
@@ -147,15 +162,17 @@ def run_dask(client, specs: list[dict], deps: dict[str, tuple[str, ...]],
     futures = {}
     for spec in specs:
         up = [futures[k] for k in deps[spec["key"]] if k in futures]
-        futures[spec["key"]] = client.submit(run_step, spec, *up, key=spec["key"], retries=2,
-                                             pure=False)
+        futures[spec["key"]] = client.submit(
+            run_step, spec, *up, key=spec["key"], retries=2, pure=False
+        )
     try:
         for fut in as_completed(list(futures.values())):
             try:
                 on_done(fut.result())
             except StepBadInput as exc:
-                raise InputError(None, "campaign", "case inputs every step accepts",
-                                 str(exc)) from None
+                raise InputError(
+                    None, "campaign", "case inputs every step accepts", str(exc)
+                ) from None
     finally:
         for f in futures.values():
             if not f.done():

@@ -10,6 +10,7 @@ event), its outputs in the store ``<build>/store/<key>/`` under their plan names
 folders link to them. A step is done when its store folder holds ``step.json`` (written after
 every output); a rerun submits only the steps that are not done.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -22,7 +23,7 @@ from models.params import file_sha256
 from pipeline.plan import RunConfig, default_plan, load_run
 from pipeline.runner import Step, display_path
 
-CAMPAIGN_STAGES_LEFT_OUT = ("study1", "study2", "report")   # the default run's, not a case's
+CAMPAIGN_STAGES_LEFT_OUT = ("study1", "study2", "report")  # the default run's, not a case's
 DONE = "step.json"
 
 
@@ -34,24 +35,30 @@ class Task:
     name: str
     command: str
     stage: str
-    argv: tuple[str, ...]          # absolute paths; outputs in the store
-    deps: tuple[str, ...]          # keys of the tasks whose artifacts it reads
-    store: str                     # folder of its outputs
-    outputs: tuple[str, ...]       # file names in the store (the first is the target)
+    argv: tuple[str, ...]  # absolute paths; outputs in the store
+    deps: tuple[str, ...]  # keys of the tasks whose artifacts it reads
+    store: str  # folder of its outputs
+    outputs: tuple[str, ...]  # file names in the store (the first is the target)
 
     def spec(self) -> dict:
         """What a worker needs (plain data: Dask sends it to other machines)."""
-        return {"key": self.key, "name": self.name, "command": self.command,
-                "argv": list(self.argv), "store": self.store, "outputs": list(self.outputs)}
+        return {
+            "key": self.key,
+            "name": self.name,
+            "command": self.command,
+            "argv": list(self.argv),
+            "store": self.store,
+            "outputs": list(self.outputs),
+        }
 
 
 @dataclass
 class CasePlan:
     case_id: str
-    values: dict[str, float]       # axis name -> value (the axis's unit)
+    values: dict[str, float]  # axis name -> value (the axis's unit)
     folder: Path
     run: RunConfig
-    steps: list[tuple[Step, str]] = field(default_factory=list)    # (plan step, task key)
+    steps: list[tuple[Step, str]] = field(default_factory=list)  # (plan step, task key)
 
 
 class Hasher:
@@ -83,15 +90,15 @@ def _split(token: str, *maps: dict) -> tuple[str, str]:
     """``NAME=PATH`` (``--rigid hub=build/mesh/hub.npz``) -> ("NAME=", PATH) when PATH is a
     known path or a file; else ("", token)."""
     name, sep, rest = token.partition("=")
-    if sep and not token.startswith("-") and (any(rest in m for m in maps)
-                                              or Path(rest).exists()):
+    if sep and not token.startswith("-") and (any(rest in m for m in maps) or Path(rest).exists()):
         return name + sep, rest
     return "", token
 
 
 def _looks_like_path(token: str) -> bool:
-    return not token.startswith("-") and ("/" in token or token.endswith(
-        (".toml", ".npz", ".msh", ".stl", ".json", ".csv")))
+    return not token.startswith("-") and (
+        "/" in token or token.endswith((".toml", ".npz", ".msh", ".stl", ".json", ".csv"))
+    )
 
 
 class Graph:
@@ -99,7 +106,7 @@ class Graph:
 
     def __init__(self, store_root: Path) -> None:
         self.store_root = store_root
-        self.tasks: dict[str, Task] = {}         # insertion order is a topological order
+        self.tasks: dict[str, Task] = {}  # insertion order is a topological order
         self.cases: list[CasePlan] = []
         self.hasher = Hasher()
         self._code: dict[str, str] = {}
@@ -112,11 +119,12 @@ class Graph:
             self._code[step.command] = h.hexdigest()
         return self._code[step.command]
 
-    def add_case(self, case_id: str, values: dict[str, float], run_file: Path,
-                 folder: Path) -> CasePlan:
+    def add_case(
+        self, case_id: str, values: dict[str, float], run_file: Path, folder: Path
+    ) -> CasePlan:
         run = load_run(run_file)
         plan = CasePlan(case_id, values, folder, run)
-        made: dict[Path, tuple[str, str]] = {}    # artifact path -> (producer key, file name)
+        made: dict[Path, tuple[str, str]] = {}  # artifact path -> (producer key, file name)
         for s in case_steps(run, folder):
             key, task = self._task(s, made)
             for o in s.outputs:
@@ -128,8 +136,9 @@ class Graph:
 
     def _task(self, s: Step, made: dict[Path, tuple[str, str]]) -> tuple[str, Task]:
         outs = {display_path(o): Path(o).name for o in s.outputs}
-        ins = {display_path(p): made[Path(p).resolve()] for p in s.inputs
-               if Path(p).resolve() in made}
+        ins = {
+            display_path(p): made[Path(p).resolve()] for p in s.inputs if Path(p).resolve() in made
+        }
         words, deps = [s.command], []
         for whole in s.argv:
             head, tok = _split(whole, outs, ins)
@@ -146,8 +155,11 @@ class Graph:
             else:
                 words.append(whole)
         # (the step's options file, if the plan gives one, holds its command line: hashed above)
-        data = sorted(self.hasher.file(Path(p)) for p in s.inputs
-                      if Path(p).resolve() not in made and p != getattr(s, "options", None))
+        data = sorted(
+            self.hasher.file(Path(p))
+            for p in s.inputs
+            if Path(p).resolve() not in made and p != getattr(s, "options", None)
+        )
         blob = json.dumps({"argv": words, "data": data, "code": self._code_hash(s)})
         key = f"{s.command}-{hashlib.sha256(blob.encode()).hexdigest()[:24]}"
         store = self.store_root / key
@@ -163,8 +175,16 @@ class Graph:
                 argv.append(head + str(Path(tok).resolve()))
             else:
                 argv.append(whole)
-        task = Task(key, s.name, s.command, s.stage, tuple(argv), tuple(dict.fromkeys(deps)),
-                    str(store), tuple(Path(o).name for o in s.outputs))
+        task = Task(
+            key,
+            s.name,
+            s.command,
+            s.stage,
+            tuple(argv),
+            tuple(dict.fromkeys(deps)),
+            str(store),
+            tuple(Path(o).name for o in s.outputs),
+        )
         return key, task
 
     def is_done(self, key: str) -> bool:
@@ -177,8 +197,10 @@ class Graph:
             store = self.store_root / key
             for o in s.outputs:
                 o = Path(o)
-                for src, dst in ((store / o.name, o),
-                                 (store / o.with_suffix(".json").name, o.with_suffix(".json"))):
+                for src, dst in (
+                    (store / o.name, o),
+                    (store / o.with_suffix(".json").name, o.with_suffix(".json")),
+                ):
                     if src.exists():
                         _link(src, dst)
 
@@ -200,7 +222,8 @@ def _link(src: Path, dst: Path) -> None:
         tmp.unlink()
     try:
         os.link(src, tmp)
-    except OSError:                      # another file system: a copy
+    except OSError:  # another file system: a copy
         import shutil
+
         shutil.copyfile(src, tmp)
     os.replace(tmp, dst)

@@ -18,6 +18,7 @@ monotonicity cannot return an infeasible design; it is reported if seen). Every 
 a campaign case, a full chain from the regenerated mesh, run as Dask tasks; evaluations already
 in the store (a rerun, or another study's identical case) are not recomputed.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,7 +34,7 @@ from pipeline.campaign.study import Study
 @dataclass
 class Evaluation:
     case: str
-    x: float                      # the axis value (the axis's unit)
+    x: float  # the axis value (the axis's unit)
     objective: float
     constrained: float
     feasible: bool
@@ -57,8 +58,9 @@ class Search:
         return min(ok, key=lambda e: e.objective) if ok else None
 
 
-def optimise_axis(evaluate, lo: float, hi: float, tolerance: float, per_round: int,
-                  max_rounds: int = 12) -> Search:
+def optimise_axis(
+    evaluate, lo: float, hi: float, tolerance: float, per_round: int, max_rounds: int = 12
+) -> Search:
     """Run the search (see the module docstring); ``evaluate(list of x) -> list[Evaluation]``."""
     s = Search(lo, hi, tolerance, max(2, per_round))
     ends = evaluate([lo, hi])
@@ -70,10 +72,12 @@ def optimise_axis(evaluate, lo: float, hi: float, tolerance: float, per_round: i
         return s
     cheap, dear = (a, b) if a.objective <= b.objective else (b, a)
     if cheap.feasible:
-        s.notes.append("the end with the smaller objective meets the constraint: it is the "
-                       "optimum (no trade-off in this range)")
+        s.notes.append(
+            "the end with the smaller objective meets the constraint: it is the "
+            "optimum (no trade-off in this range)"
+        )
         return s
-    fail, ok = cheap.x, dear.x                    # the boundary lies between them
+    fail, ok = cheap.x, dear.x  # the boundary lies between them
     while abs(ok - fail) > tolerance and s.rounds < max_rounds:
         xs = list(np.linspace(fail, ok, s.per_round + 2)[1:-1])
         evs = evaluate(xs)
@@ -83,14 +87,18 @@ def optimise_axis(evaluate, lo: float, hi: float, tolerance: float, per_round: i
         seq = [(fail, False)] + [(e.x, e.feasible) for e in evs] + [(ok, True)]
         flips = sum(1 for (_, f1), (_, f2) in zip(seq, seq[1:]) if f1 and not f2)
         if flips:
-            s.notes.append(f"round {s.rounds}: the constraint is not monotone along the axis "
-                           "(a feasible point before a failing one); the bracket keeps the "
-                           "boundary nearest the cheaper end")
+            s.notes.append(
+                f"round {s.rounds}: the constraint is not monotone along the axis "
+                "(a feasible point before a failing one); the bracket keeps the "
+                "boundary nearest the cheaper end"
+            )
         first_ok = next(i for i, (_, f) in enumerate(seq) if f)
         fail, ok = seq[first_ok - 1][0], seq[first_ok][0]
     if abs(ok - fail) > tolerance:
-        s.notes.append(f"stopped after {s.rounds} rounds, bracket {abs(ok - fail):g} wider "
-                       f"than the tolerance {tolerance:g}")
+        s.notes.append(
+            f"stopped after {s.rounds} rounds, bracket {abs(ok - fail):g} wider "
+            f"than the tolerance {tolerance:g}"
+        )
     return s
 
 
@@ -98,17 +106,29 @@ def check_study(study: Study, objective: str, constraint: Constraint) -> tuple[f
     """The study is fit for the search: one axis with a range, the objective and the
     constrained output among its outputs; returns (lo, hi, tolerance)."""
     if len(study.axes) != 1:
-        raise InputError(study.file, "axes", "exactly one design axis (the bracketing search "
-                         "is one-dimensional)", [a.name for a in study.axes])
+        raise InputError(
+            study.file,
+            "axes",
+            "exactly one design axis (the bracketing search is one-dimensional)",
+            [a.name for a in study.axes],
+        )
     axis = study.axes[0]
     for field_name, key in (("--minimise", objective), ("--subject-to", constraint.key)):
         if key not in study.outputs:
-            raise InputError(study.file, "outputs.keys", f"the {field_name} output {key!r} "
-                             "among the study's outputs", study.outputs)
+            raise InputError(
+                study.file,
+                "outputs.keys",
+                f"the {field_name} output {key!r} among the study's outputs",
+                study.outputs,
+            )
     lo, hi = axis.bounds
     opt = study.optimise or {}
     tol = opt.get("tolerance")
     if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol > 0:
-        raise InputError(study.file, "optimise.tolerance", "a positive number (the design "
-                         f"axis's resolution, in {axis.unit})", tol)
+        raise InputError(
+            study.file,
+            "optimise.tolerance",
+            f"a positive number (the design axis's resolution, in {axis.unit})",
+            tol,
+        )
     return lo, hi, float(tol)

@@ -7,6 +7,7 @@ and ``run.toml``: the base run file pointing at them (``vehicle_file``, ``materi
 ``arm_generator``, ``mission``, ``events_dir``; the rest as in the base run). Files are written
 atomically and only when their bytes change, so a rerun leaves a finished case untouched.
 """
+
 from __future__ import annotations
 
 import json
@@ -39,7 +40,7 @@ def _scalar(v: Any) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)     # a TOML basic string
+        return json.dumps(v, ensure_ascii=False)  # a TOML basic string
     if isinstance(v, list):
         return "[" + ", ".join(_scalar(x) for x in v) + "]"
     if isinstance(v, dict):
@@ -67,18 +68,21 @@ def toml_text(data: dict, _prefix: str = "") -> str:
 # -- overrides --------------------------------------------------------------------------------
 def apply(data: dict, overrides: list[Override], study: str) -> dict:
     """A copy of ``data`` with each override's quantity replaced (keys checked by the study)."""
-    out = json.loads(json.dumps(data))          # a deep copy of plain TOML data
+    out = json.loads(json.dumps(data))  # a deep copy of plain TOML data
     for o in overrides:
         parts = o.key.split(".")
         node = out
         for p in parts[:-1]:
             node = node[p]
         old = node[parts[-1]]
-        if o.scale:     # a factor on the file's value, in the file's unit
+        if o.scale:  # a factor on the file's value, in the file's unit
             v = old["value"]
             scaled = [x * o.value for x in v] if isinstance(v, list) else v * o.value
-            new = {"value": scaled, "unit": old["unit"],
-                   "source": f"study {study}: {o.file} {o.key} x {o.value:g}"}
+            new = {
+                "value": scaled,
+                "unit": old["unit"],
+                "source": f"study {study}: {o.file} {o.key} x {o.value:g}",
+            }
         else:
             new = {"value": o.value, "unit": o.unit, "source": f"study {study}: {o.file} {o.key}"}
         if old.get("uncertain"):
@@ -107,13 +111,20 @@ def write_case(study: Study, case: Case, folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     raw = tomllib.loads(run.file.read_text())
     paths: dict[str, Path] = {}
-    for kind, name in (("vehicle", "vehicle_file"), ("mission", "mission"),
-                       ("materials", "materials"), ("arm", "arm_generator")):
+    for kind, name in (
+        ("vehicle", "vehicle_file"),
+        ("mission", "mission"),
+        ("materials", "materials"),
+        ("arm", "arm_generator"),
+    ):
         src = base_file(run, kind)
         if src is None:
             continue
-        paths[name] = (_overlay(folder / f"{kind}.toml", src, by_file[kind], study.name)
-                       if kind in by_file else src.resolve())
+        paths[name] = (
+            _overlay(folder / f"{kind}.toml", src, by_file[kind], study.name)
+            if kind in by_file
+            else src.resolve()
+        )
     if any(f.startswith("events/") for f in by_file):
         events_dir = folder / "events"
         events_dir.mkdir(exist_ok=True)
@@ -130,16 +141,18 @@ def write_case(study: Study, case: Case, folder: Path) -> Path:
         # the arm's geometry follows the hardpoints only: a case that overrides other fields of
         # the vehicle (the damper) builds the same arm as the base run, which is generated once
         moved = any(o.key.startswith("hardpoints.") for o in by_file.get("vehicle", []))
-        paths["arm_hardpoints"] = (paths["vehicle_file"] if moved else
-                                   Path(getattr(run, "arm_hardpoints", None)
-                                        or run.vehicle_file))
+        paths["arm_hardpoints"] = (
+            paths["vehicle_file"]
+            if moved
+            else Path(getattr(run, "arm_hardpoints", None) or run.vehicle_file)
+        )
     for name, p in paths.items():
         raw[name] = str(p.resolve())
     if raw.get("mesh_file") and run.mesh_file is not None:
         raw["mesh_file"] = str(run.mesh_file.resolve())
     raw["description"] = f"study {study.name}, {case.id}: " + ", ".join(
-        f"{k} = {v:g}" for k, v in case.values.items())
+        f"{k} = {v:g}" for k, v in case.values.items()
+    )
     run_file = folder / "run.toml"
     _write_if_changed(run_file, toml_text(raw).encode())
     return run_file
-

@@ -5,6 +5,7 @@ report's, :func:`stages.report.durability.summary_json`, from the same fatigue a
 output key is a dotted path into it, ``arm.mass`` (kg, the flex artifact's) or
 ``sim.<model>.<event>.<channel>.<max|min>`` (a simulation channel's extreme, SI).
 """
+
 from __future__ import annotations
 
 import csv
@@ -36,15 +37,24 @@ def case_summary(plan: CasePlan) -> dict | None:
         return None
     a = Artifacts(plan.folder, run)
     fatigue = {m: _fatigue(a, m, run.events) for m in run.models}
-    for f in fatigue.values():      # JSON's null is a non-finite value: a life of no damage
+    for f in fatigue.values():  # JSON's null is a non-finite value: a life of no damage
         for k in ("life_km", "life_missions"):
             if f.summary.get(k) is None:
                 f.summary[k] = math.inf
     mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
-    data = ReportData(title="", description=run.description, vehicle=run.vehicle, part=run.part,
-                      events=list(run.events), models=list(run.models), mission=mission,
-                      nodes=np.zeros((0, 3)), surface_triangles=np.zeros((0, 3), dtype=int),
-                      fatigue=fatigue, loads={})
+    data = ReportData(
+        title="",
+        description=run.description,
+        vehicle=run.vehicle,
+        part=run.part,
+        events=list(run.events),
+        models=list(run.models),
+        mission=mission,
+        nodes=np.zeros((0, 3)),
+        surface_triangles=np.zeros((0, 3), dtype=int),
+        fatigue=fatigue,
+        loads={},
+    )
     summary = summary_json(data)
     write_json(plan.folder / "summary.json", summary)
     return summary
@@ -75,8 +85,11 @@ def case_outputs(plan: CasePlan, keys: list[str]) -> dict[str, float]:
                 sims[(model, event)] = read_npz(a.sim(model, event))
             arr = sims[(model, event)]
             if channel not in arr:
-                raise InputError(a.sim(model, event), channel, "a channel of the simulation, one "
-                                 "of " + ", ".join(sorted(arr)))
+                raise InputError(
+                    a.sim(model, event),
+                    channel,
+                    "a channel of the simulation, one of " + ", ".join(sorted(arr)),
+                )
             v = arr[channel]
             out[k] = float(np.max(v) if stat == "max" else np.min(v))
         elif k == "arm.mass":
@@ -97,11 +110,16 @@ def results_csv(study: Study, rows: list[dict]) -> str:
     """One row per case: id, axis values (in the axes' units), outputs (SI), folder."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["case", *(column(a.name, a.unit) for a in study.axes), *study.outputs,
-                "folder"])
+    w.writerow(["case", *(column(a.name, a.unit) for a in study.axes), *study.outputs, "folder"])
     for r in rows:
-        w.writerow([r["case"], *(repr(r["values"][a.name]) for a in study.axes),
-                    *(repr(r["outputs"][k]) for k in study.outputs), r["folder"]])
+        w.writerow(
+            [
+                r["case"],
+                *(repr(r["values"][a.name]) for a in study.axes),
+                *(repr(r["outputs"][k]) for k in study.outputs),
+                r["folder"],
+            ]
+        )
     return buf.getvalue()
 
 
@@ -130,15 +148,21 @@ def write_results(study: Study, rows: list[dict], folder: Path, meta: dict) -> P
             for k in study.outputs:
                 name = f"{k}-vs-{a.name}.png".replace("/", "_")
                 y = [r["outputs"][k] for r in rows]
-                fig = output_against_axis(x, y, column(a.name, a.unit), k,
-                                          log=("life" in k or "damage" in k))
+                fig = output_against_axis(
+                    x, y, column(a.name, a.unit), k, log=("life" in k or "damage" in k)
+                )
                 fig.savefig(tmp / name)
                 plt.close(fig)
-                figures.append(Figure(f"figures/{name}", f"{k} against {a.name} ({a.file} {a.key})"))
-        paras = [study.description, f"{len(rows)} cases ({study.design}) of the run "
-                 f"{study.run.file.name}; steps: {meta['steps_total']} distinct, "
-                 f"{meta['steps_ran']} ran in this invocation, {meta['steps_reused']} were "
-                 "already done."]
+                figures.append(
+                    Figure(f"figures/{name}", f"{k} against {a.name} ({a.file} {a.key})")
+                )
+        paras = [
+            study.description,
+            f"{len(rows)} cases ({study.design}) of the run "
+            f"{study.run.file.name}; steps: {meta['steps_total']} distinct, "
+            f"{meta['steps_ran']} ran in this invocation, {meta['steps_reused']} were "
+            "already done.",
+        ]
         sections = []
         if study.pareto:
             mk, xk = study.pareto["minimise"], study.pareto["maximise"]
@@ -149,15 +173,31 @@ def write_results(study: Study, rows: list[dict], folder: Path, meta: dict) -> P
             fig.savefig(tmp / "pareto.png")
             plt.close(fig)
             on = [r["case"] for r, f in zip(rows, front) if f]
-            sections.append(Section("pareto", "Pareto front", paragraphs=[
-                f"minimise {mk}, maximise {xk}: on the front: {', '.join(on)}"],
-                figures=[Figure("figures/pareto.png", f"{xk} against {mk}, Pareto front in red")]))
+            sections.append(
+                Section(
+                    "pareto",
+                    "Pareto front",
+                    paragraphs=[f"minimise {mk}, maximise {xk}: on the front: {', '.join(on)}"],
+                    figures=[
+                        Figure("figures/pareto.png", f"{xk} against {mk}, Pareto front in red")
+                    ],
+                )
+            )
             for r, f in zip(rows, front):
                 r["pareto"] = bool(f)
         header = ["case", *(column(a.name, a.unit) for a in study.axes), *study.outputs]
-        table = Table(header, [[r["case"], *(f"{r['values'][a.name]:.6g}" for a in study.axes),
-                                *(f"{r['outputs'][k]:.6g}" for k in study.outputs)]
-                               for r in rows], caption="results.csv (outputs in SI units)")
+        table = Table(
+            header,
+            [
+                [
+                    r["case"],
+                    *(f"{r['values'][a.name]:.6g}" for a in study.axes),
+                    *(f"{r['outputs'][k]:.6g}" for k in study.outputs),
+                ]
+                for r in rows
+            ],
+            caption="results.csv (outputs in SI units)",
+        )
         sections.insert(0, Section("results", "Results", paragraphs=paras, tables=[table]))
         sections.append(Section("plots", "Each output against each axis", figures=figures))
         html = render_page(f"Campaign {study.name}", study.description, sections)

@@ -39,6 +39,7 @@ the run's ``summary.json`` (``fvm.life_km``, ``ratio_qvm_fvm.mission``, ...), ``
 the flexible arm's), or ``sim.<model>.<event>.<channel>.<max|min>`` (a simulation channel's
 extreme, in SI units, for any run).
 """
+
 from __future__ import annotations
 
 import itertools
@@ -68,21 +69,21 @@ SIM_STATS = ("max", "min")
 class Override:
     """One field of one input file set to a value (in ``unit``)."""
 
-    file: str                 # vehicle | mission | materials | arm | events/<name>
-    key: str                  # dotted key of a quantity
+    file: str  # vehicle | mission | materials | arm | events/<name>
+    key: str  # dotted key of a quantity
     value: float
     unit: str
-    scale: bool = False       # value is a factor on the file's value (a number or a table)
+    scale: bool = False  # value is a factor on the file's value (a number or a table)
 
 
 @dataclass(frozen=True)
 class Axis:
     name: str
     file: str
-    keys: tuple[str, ...]                # one quantity, or several scaled together
+    keys: tuple[str, ...]  # one quantity, or several scaled together
     unit: str
-    values: tuple[float, ...] = ()       # grid values (from values, or range and count)
-    bounds: tuple[float, float] | None = None   # range (lhs, optimiser)
+    values: tuple[float, ...] = ()  # grid values (from values, or range and count)
+    bounds: tuple[float, float] | None = None  # range (lhs, optimiser)
     scale: bool = False
 
     @property
@@ -96,7 +97,7 @@ class Axis:
 @dataclass(frozen=True)
 class Case:
     id: str
-    values: dict[str, float]             # axis name -> value in the axis's unit
+    values: dict[str, float]  # axis name -> value in the axis's unit
     overrides: tuple[Override, ...]
 
 
@@ -112,7 +113,7 @@ class Study:
     count: int
     seed: int
     outputs: list[str]
-    pareto: dict[str, str] = field(default_factory=dict)   # minimise / maximise: output keys
+    pareto: dict[str, str] = field(default_factory=dict)  # minimise / maximise: output keys
     optimise: dict[str, Any] = field(default_factory=dict)  # the design loop's settings
 
     def cases(self) -> list[Case]:
@@ -121,12 +122,15 @@ class Study:
             points = list(itertools.product(*(a.values for a in self.axes)))
         else:
             from scipy.stats import qmc
+
             unit = qmc.LatinHypercube(d=len(self.axes), seed=self.seed).random(self.count)
             lo = np.array([a.bounds[0] for a in self.axes])
             hi = np.array([a.bounds[1] for a in self.axes])
             points = [tuple(float(v) for v in row) for row in qmc.scale(unit, lo, hi)]
-        return [self.case(f"case-{i:03d}", dict(zip((a.name for a in self.axes), p)))
-                for i, p in enumerate(points)]
+        return [
+            self.case(f"case-{i:03d}", dict(zip((a.name for a in self.axes), p)))
+            for i, p in enumerate(points)
+        ]
 
     def case(self, case_id: str, values: dict[str, float]) -> Case:
         """A case of the given axis values (the fixed overrides first, then the axes)."""
@@ -145,7 +149,7 @@ def base_file(run: RunConfig, file: str) -> Path | None:
     if file == "arm":
         return getattr(run, "arm_generator", None)
     if file.startswith("events/"):
-        name = file[len("events/"):]
+        name = file[len("events/") :]
         return run.event_file(name) if name in run.events else None
     return None
 
@@ -164,28 +168,46 @@ def check_override(study_file: Path, field: str, run: RunConfig, o: Override) ->
     path = base_file(run, o.file)
     if path is None:
         choices = list(FILE_KINDS) + [f"events/{e}" for e in run.events]
-        raise InputError(study_file, f"{field}.file", "a file the run reads, one of "
-                         + ", ".join(choices) + did_you_mean(o.file, choices), o.file)
+        raise InputError(
+            study_file,
+            f"{field}.file",
+            "a file the run reads, one of " + ", ".join(choices) + did_you_mean(o.file, choices),
+            o.file,
+        )
     data = tomllib.loads(path.read_text())
     node = _quantity_at(data, o.key)
     if not isinstance(node, dict) or "value" not in node or "unit" not in node:
-        raise InputError(study_file, f"{field}.key", f"the dotted key of a quantity in {path}",
-                         o.key)
+        raise InputError(
+            study_file, f"{field}.key", f"the dotted key of a quantity in {path}", o.key
+        )
     if o.unit not in UNITS:
-        raise InputError(study_file, f"{field}.unit", "a known unit" + did_you_mean(o.unit, UNITS),
-                         o.unit)
+        raise InputError(
+            study_file, f"{field}.unit", "a known unit" + did_you_mean(o.unit, UNITS), o.unit
+        )
     want = UNITS[node["unit"]][1]
     if not o.scale and UNITS[o.unit][1] != want:
-        raise InputError(study_file, f"{field}.unit", f"a unit convertible to {want} (the unit "
-                         f"of {o.key} in {path.name})", o.unit)
+        raise InputError(
+            study_file,
+            f"{field}.unit",
+            f"a unit convertible to {want} (the unit of {o.key} in {path.name})",
+            o.unit,
+        )
     if o.scale:
         if UNITS[o.unit][1] != "1":
-            raise InputError(study_file, f"{field}.unit", "a dimensionless factor (\"1\" or "
-                             "\"%\") for a scaled quantity", o.unit)
+            raise InputError(
+                study_file,
+                f"{field}.unit",
+                'a dimensionless factor ("1" or "%") for a scaled quantity',
+                o.unit,
+            )
         return
     if isinstance(node["value"], list):
-        raise InputError(study_file, f"{field}.key", "a quantity holding one number (or "
-                         "scale = true for a factor on a table)", o.key)
+        raise InputError(
+            study_file,
+            f"{field}.key",
+            "a quantity holding one number (or scale = true for a factor on a table)",
+            o.key,
+        )
     if not math.isfinite(o.value):
         raise InputError(study_file, f"{field}.value", "a finite number", o.value)
 
@@ -200,9 +222,12 @@ def _table(raw: dict, key: str, file: Path) -> dict:
 def _unknown(table: dict, allowed: tuple[str, ...], file: Path, prefix: str) -> None:
     for k in table:
         if k not in allowed:
-            raise InputError(file, f"{prefix}.{k}" if prefix else k, "a key of the study file, "
-                             "one of " + ", ".join(allowed) + did_you_mean(k, allowed),
-                             "an unknown key")
+            raise InputError(
+                file,
+                f"{prefix}.{k}" if prefix else k,
+                "a key of the study file, one of " + ", ".join(allowed) + did_you_mean(k, allowed),
+                "an unknown key",
+            )
 
 
 def _number(node: Any, file: Path, field: str) -> float:
@@ -213,8 +238,9 @@ def _number(node: Any, file: Path, field: str) -> float:
 
 def _unit(spec: dict, file: Path, field: str) -> str:
     if "unit" not in spec:
-        raise InputError(file, field, "a unit for the values (unit = \"...\")",
-                         "a value without its unit")
+        raise InputError(
+            file, field, 'a unit for the values (unit = "...")', "a value without its unit"
+        )
     unit = spec["unit"]
     if not isinstance(unit, str) or unit not in UNITS:
         raise InputError(file, f"{field}.unit", "a known unit" + did_you_mean(unit, UNITS), unit)
@@ -230,16 +256,20 @@ def _axis(name: str, spec: Any, file: Path, design: str) -> Axis:
         raise InputError(file, f"{field}.file", "a string", spec.get("file"))
     keys = spec.get("key")
     keys = [keys] if isinstance(keys, str) else keys
-    if (not isinstance(keys, list) or not keys
-            or not all(isinstance(k, str) and k for k in keys)):
-        raise InputError(file, f"{field}.key", "a dotted key (or a list of keys to scale "
-                         "together)", spec.get("key"))
+    if not isinstance(keys, list) or not keys or not all(isinstance(k, str) and k for k in keys):
+        raise InputError(
+            file,
+            f"{field}.key",
+            "a dotted key (or a list of keys to scale together)",
+            spec.get("key"),
+        )
     scale = spec.get("scale", False)
     if not isinstance(scale, bool):
         raise InputError(file, f"{field}.scale", "true or false", scale)
     if len(keys) > 1 and not scale:
-        raise InputError(file, f"{field}.key", "one key (several keys only with scale = true)",
-                         keys)
+        raise InputError(
+            file, f"{field}.key", "one key (several keys only with scale = true)", keys
+        )
     unit = _unit(spec, file, field)
     values: tuple[float, ...] = ()
     bounds = None
@@ -257,20 +287,29 @@ def _axis(name: str, spec: Any, file: Path, design: str) -> Axis:
             raise InputError(file, f"{field}.range", "[low, high]", raw)
         lo, hi = (_number(v, file, f"{field}.range") for v in raw)
         if not hi > lo:
-            raise InputError(file, f"{field}.range", "[low, high] with high > low (an empty "
-                             "axis otherwise)", raw)
+            raise InputError(
+                file, f"{field}.range", "[low, high] with high > low (an empty axis otherwise)", raw
+            )
         bounds = (lo, hi)
         if design == "grid":
             count = spec.get("count")
             if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-                raise InputError(file, f"{field}.count", "a whole number >= 1 (the grid's "
-                                 "points over the range)", count)
+                raise InputError(
+                    file,
+                    f"{field}.count",
+                    "a whole number >= 1 (the grid's points over the range)",
+                    count,
+                )
             values = tuple(float(v) for v in np.linspace(lo, hi, count)) if count > 1 else (lo,)
     else:
         raise InputError(file, field, "values = [...] or range = [low, high]", "neither")
     if design == "lhs" and "values" in spec:
-        raise InputError(file, f"{field}.values", "range = [low, high] (a Latin hypercube "
-                         "samples a range)", spec["values"])
+        raise InputError(
+            file,
+            f"{field}.values",
+            "range = [low, high] (a Latin hypercube samples a range)",
+            spec["values"],
+        )
     return Axis(name, spec["file"], tuple(keys), unit, values, bounds, scale)
 
 
@@ -285,8 +324,7 @@ def _fixed(name: str, spec: Any, file: Path) -> Override:
     unit = _unit(spec, file, field)
     if "value" not in spec:
         raise InputError(file, f"{field}.value", "this field (missing)")
-    return Override(spec["file"], spec["key"], _number(spec["value"], file, f"{field}.value"),
-                    unit)
+    return Override(spec["file"], spec["key"], _number(spec["value"], file, f"{field}.value"), unit)
 
 
 def check_output(file: Path, field: str, key: str, run: RunConfig) -> None:
@@ -296,23 +334,43 @@ def check_output(file: Path, field: str, key: str, run: RunConfig) -> None:
     parts = key.split(".")
     has_part = bool(getattr(run, "part", ""))
     if parts[0] == "sim":
-        if (len(parts) < 5 or parts[1] not in run.models or parts[2] not in run.events
-                or parts[-1] not in SIM_STATS):
-            raise InputError(file, field, "sim.<model>.<event>.<channel>.<max|min> with a model "
-                             f"of {list(run.models)} and an event of {list(run.events)}", key)
+        if (
+            len(parts) < 5
+            or parts[1] not in run.models
+            or parts[2] not in run.events
+            or parts[-1] not in SIM_STATS
+        ):
+            raise InputError(
+                file,
+                field,
+                "sim.<model>.<event>.<channel>.<max|min> with a model "
+                f"of {list(run.models)} and an event of {list(run.events)}",
+                key,
+            )
         return
     if parts[0] == "arm":
         if key != "arm.mass" or not has_part:
             raise InputError(file, field, "arm.mass (on a run with a flexible part)", key)
         return
     if not has_part:
-        raise InputError(file, field, "sim.<model>.<event>.<channel>.<max|min> (a run without "
-                         "a flexible part has no summary.json)", key)
+        raise InputError(
+            file,
+            field,
+            "sim.<model>.<event>.<channel>.<max|min> (a run without "
+            "a flexible part has no summary.json)",
+            key,
+        )
     roots = list(run.models) + ["ratio_qvm_fvm", "mission"]
     if parts[0] not in roots or len(parts) < 2:
-        raise InputError(file, field, "a key of the run's summary.json (" + ", ".join(
-            f"{r}.*" for r in roots) + "), arm.mass or sim.*" + did_you_mean(parts[0], roots),
-            key)
+        raise InputError(
+            file,
+            field,
+            "a key of the run's summary.json ("
+            + ", ".join(f"{r}.*" for r in roots)
+            + "), arm.mass or sim.*"
+            + did_you_mean(parts[0], roots),
+            key,
+        )
 
 
 def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
@@ -326,8 +384,9 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
         raise InputError(path, None, "valid TOML", str(exc)) from None
     _unknown(raw, _STUDY_KEYS, path, "")
     if not isinstance(raw.get("run"), str):
-        raise InputError(path, "run", "the base run file (a path relative to the project root)",
-                         raw.get("run"))
+        raise InputError(
+            path, "run", "the base run file (a path relative to the project root)", raw.get("run")
+        )
     run_file = root / raw["run"]
     if not run_file.is_file():
         raise InputError(path, "run", "an existing run file", str(run_file))
@@ -342,23 +401,32 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
         count, seed = design_t.get("count"), design_t.get("seed")
         for k, v in (("count", count), ("seed", seed)):
             if isinstance(v, bool) or not isinstance(v, int) or v < (1 if k == "count" else 0):
-                raise InputError(path, f"design.{k}", "a whole number" + (" >= 1" if k ==
-                                 "count" else " >= 0"), v)
+                raise InputError(
+                    path,
+                    f"design.{k}",
+                    "a whole number" + (" >= 1" if k == "count" else " >= 0"),
+                    v,
+                )
     axes_t = _table(raw, "axes", path)
     optimise = "optimise" in raw
     if not axes_t:
         raise InputError(path, "axes", "at least one axis ([axes.<name>])")
     axes = [_axis(n, s, path, design) for n, s in axes_t.items()]
     fixed = [_fixed(n, s, path) for n, s in _table(raw, "fixed", path).items()]
-    for o, where in ([(o, f"fixed.{n}") for o, n in zip(fixed, _table(raw, "fixed", path))]
-                     + [(o, f"axes.{a.name}") for a in axes for o in a.overrides(a.bounds[0])]):
+    for o, where in [(o, f"fixed.{n}") for o, n in zip(fixed, _table(raw, "fixed", path))] + [
+        (o, f"axes.{a.name}") for a in axes for o in a.overrides(a.bounds[0])
+    ]:
         check_override(path, where, run, o)
     seen = {}
     for a in axes:
         for k in a.keys:
             if (a.file, k) in seen:
-                raise InputError(path, f"axes.{a.name}.key", "a field no other axis sets",
-                                 f"{a.file} {k}, also axis {seen[(a.file, k)]}")
+                raise InputError(
+                    path,
+                    f"axes.{a.name}.key",
+                    "a field no other axis sets",
+                    f"{a.file} {k}, also axis {seen[(a.file, k)]}",
+                )
             seen[(a.file, k)] = a.name
     out_t = _table(raw, "outputs", path)
     _unknown(out_t, ("keys", "description", "note"), path, "outputs")
@@ -376,7 +444,17 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
     optimise_t = _table(raw, "optimise", path) if optimise else {}
     _unknown(optimise_t, ("tolerance", "description", "note"), path, "optimise")
     name = path.stem
-    return Study(file=path, name=name, description=str(raw.get("description", "")), run=run,
-                 axes=axes, fixed=fixed, design=design, count=count, seed=seed,
-                 outputs=list(outputs), pareto={k: pareto[k] for k in ("minimise", "maximise")
-                                                if k in pareto}, optimise=optimise_t)
+    return Study(
+        file=path,
+        name=name,
+        description=str(raw.get("description", "")),
+        run=run,
+        axes=axes,
+        fixed=fixed,
+        design=design,
+        count=count,
+        seed=seed,
+        outputs=list(outputs),
+        pareto={k: pareto[k] for k in ("minimise", "maximise") if k in pareto},
+        optimise=optimise_t,
+    )

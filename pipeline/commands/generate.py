@@ -6,6 +6,7 @@
 (section sizes, bosses, mesh size) and the hardpoints of a vehicle file: the first step of a
 run file with ``arm_generator`` (a campaign varying the arm's sections).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,12 +25,24 @@ ORDER = 8
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--config", type=Path, required=True,
-                   help="the generator's geometry file (as meshes/lower_arm.toml)")
-    p.add_argument("--hardpoints", type=Path, required=True,
-                   help="vehicle file whose [hardpoints.lower_arm] the arm is built round")
-    p.add_argument("--size", type=float, default=None,
-                   help="mesh size, mm (default: the geometry file's mesh.size)")
+    p.add_argument(
+        "--config",
+        type=Path,
+        required=True,
+        help="the generator's geometry file (as meshes/lower_arm.toml)",
+    )
+    p.add_argument(
+        "--hardpoints",
+        type=Path,
+        required=True,
+        help="vehicle file whose [hardpoints.lower_arm] the arm is built round",
+    )
+    p.add_argument(
+        "--size",
+        type=float,
+        default=None,
+        help="mesh size, mm (default: the geometry file's mesh.size)",
+    )
     p.add_argument("--out", type=Path, required=True, help="mesh to write (.msh, Gmsh 4.1)")
 
 
@@ -38,17 +51,24 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(None, "--out", "a path ending in .msh", str(args.out))
     if args.size is not None and not args.size > 0:
         raise InputError(None, "--size", "a positive mesh size in mm", args.size)
-    Params.load(args.config, LOWER_ARM_GEOMETRY)          # every key, before gmsh starts
+    Params.load(args.config, LOWER_ARM_GEOMETRY)  # every key, before gmsh starts
     # the generator lives beside the shipped meshes, outside the installed packages
     if str(PROJECT_ROOT) not in sys.path:
         sys.path.insert(0, str(PROJECT_ROOT))
     from meshes.generate import generate_arm
 
     with atomic_path(args.out) as tmp:
-        tmp_msh = tmp.with_suffix(".msh")            # gmsh picks the format by the extension
-        props = generate_arm(tmp_msh, None, None if args.size is None else args.size * 1e-3,
-                             vehicle_file=args.hardpoints, arm_file=args.config)
+        tmp_msh = tmp.with_suffix(".msh")  # gmsh picks the format by the extension
+        props = generate_arm(
+            tmp_msh,
+            None,
+            None if args.size is None else args.size * 1e-3,
+            vehicle_file=args.hardpoints,
+            arm_file=args.config,
+        )
         tmp_msh.replace(tmp)
-    say(f"generate: {args.out}: CAD volume {props['volume'] * 1e6:.1f} cm^3, "
-        f"{props['folded_elements']} folded Tet10 straightened")
+    say(
+        f"generate: {args.out}: CAD volume {props['volume'] * 1e6:.1f} cm^3, "
+        f"{props['folded_elements']} folded Tet10 straightened"
+    )
     return 0

@@ -1,6 +1,7 @@
 """``durability rainflow``: ASTM E1049-85 rainflow cycles of every channel of a stress artifact,
 or of one measured channel (``--signal FILE.csv[:COLUMN] --out CYCLES.csv``, columns
 ``range,mean,count`` in the signal's unit; count 0.5 for a half cycle)."""
+
 from __future__ import annotations
 
 import argparse
@@ -12,29 +13,51 @@ from models.csv_table import csv_text
 from models.errors import InputError
 from models.progress import say
 from models.signal_file import read_signal
-from pipeline.checks import check_offsets, finite
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
+from pipeline.checks import check_offsets, finite
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, histogram_edges, range_mean_histogram
 
 HELP = "rainflow cycles (range, mean, count) of every surface node, or of one CSV channel"
 ORDER = 50
 
-STRESS_KEYS = ("turning_points", "offsets", "channel_node", "channel_plane", "max_abs_equivalent",
-               "equivalent", "event", "duration")
+STRESS_KEYS = (
+    "turning_points",
+    "offsets",
+    "channel_node",
+    "channel_plane",
+    "max_abs_equivalent",
+    "equivalent",
+    "event",
+    "duration",
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--stress", type=Path, help="stress artifact (build/stress/<...>.npz)")
-    src.add_argument("--signal", help="one channel: FILE.csv[:COLUMN] (column name or index) "
-                     "or FILE.rsp:CHANNEL (RPC-III: name or 1-based number)")
-    p.add_argument("--out", type=Path, required=True,
-                   help="cycles artifact (.npz) for --stress, CYCLES.csv for --signal")
-    p.add_argument("--residue", choices=RESIDUE_POLICIES, default="half",
-                   help="residue policy: half cycles (ASTM, default) or close it as a repeated "
-                        "history")
-    p.add_argument("--bins", type=int, default=32,
-                   help="bins per axis of the range-mean histogram (default 32)")
+    src.add_argument(
+        "--signal",
+        help="one channel: FILE.csv[:COLUMN] (column name or index) "
+        "or FILE.rsp:CHANNEL (RPC-III: name or 1-based number)",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        help="cycles artifact (.npz) for --stress, CYCLES.csv for --signal",
+    )
+    p.add_argument(
+        "--residue",
+        choices=RESIDUE_POLICIES,
+        default="half",
+        help="residue policy: half cycles (ASTM, default) or close it as a repeated history",
+    )
+    p.add_argument(
+        "--bins",
+        type=int,
+        default=32,
+        help="bins per axis of the range-mean histogram (default 32)",
+    )
 
 
 # A rainflow matrix of more bins per axis than this resolves nothing more (bins^2 cells of 8 B)
@@ -50,12 +73,19 @@ def run(args: argparse.Namespace) -> int:
         if args.out.suffix.lower() != ".csv":
             raise InputError(args.out, "--out", "a .csv path for --signal")
         cyc = count_cycles(x, residue=args.residue)
-        finite(path, sig.name, cyc.range, "cycle ranges overflow: the signal's values are too "
-               "large for binary64 differences")
-        write_bytes(args.out, csv_text({"range": cyc.range, "mean": cyc.mean,
-                                        "count": cyc.count}).encode())
-        say(f"rainflow: {path.name}: {x.size} samples -> {cyc.range.size} cycle entries, "
-            f"{cyc.count.sum():g} cycles -> {args.out}")
+        finite(
+            path,
+            sig.name,
+            cyc.range,
+            "cycle ranges overflow: the signal's values are too large for binary64 differences",
+        )
+        write_bytes(
+            args.out, csv_text({"range": cyc.range, "mean": cyc.mean, "count": cyc.count}).encode()
+        )
+        say(
+            f"rainflow: {path.name}: {x.size} samples -> {cyc.range.size} cycle entries, "
+            f"{cyc.count.sum():g} cycles -> {args.out}"
+        )
         return 0
     stress = read_npz(args.stress, required=STRESS_KEYS)
     finite(args.stress, "turning_points", stress["turning_points"])
@@ -66,24 +96,41 @@ def run(args: argparse.Namespace) -> int:
     owner = np.repeat(np.arange(n_ch), np.diff(cyc.offsets))
     top = int(owner[np.argmax(cyc.range)]) if cyc.range.size else 0
     sl = slice(cyc.offsets[top], cyc.offsets[top + 1])
-    finite(args.stress, "turning_points", cyc.range, "cycle ranges overflow: turning points "
-           "too large for binary64 differences")
+    finite(
+        args.stress,
+        "turning_points",
+        cyc.range,
+        "cycle ranges overflow: turning points too large for binary64 differences",
+    )
     r_edges, m_edges = histogram_edges(cyc.range[sl], cyc.mean[sl], args.bins)
     arrays = {
-        "range": cyc.range, "mean": cyc.mean, "count": cyc.count, "offsets": cyc.offsets,
-        "channel_node": stress["channel_node"], "channel_plane": stress["channel_plane"],
+        "range": cyc.range,
+        "mean": cyc.mean,
+        "count": cyc.count,
+        "offsets": cyc.offsets,
+        "channel_node": stress["channel_node"],
+        "channel_plane": stress["channel_plane"],
         "max_abs_equivalent": stress["max_abs_equivalent"],
-        "equivalent": stress["equivalent"], "event": stress["event"],
+        "equivalent": stress["equivalent"],
+        "event": stress["event"],
         "duration": stress["duration"],
         "residue": np.array(args.residue),
-        "histogram": range_mean_histogram(cyc.range[sl], cyc.mean[sl], cyc.count[sl],
-                                          r_edges, m_edges),
+        "histogram": range_mean_histogram(
+            cyc.range[sl], cyc.mean[sl], cyc.count[sl], r_edges, m_edges
+        ),
         "histogram_channel": np.array(top, dtype=np.int64),
-        "histogram.range_edges": r_edges, "histogram.mean_edges": m_edges,
+        "histogram.range_edges": r_edges,
+        "histogram.mean_edges": m_edges,
     }
-    write_npz(args.out, arrays, provenance("rainflow", {"residue": args.residue,
-                                                        "bins": args.bins},
-                                           {"stress": args.stress}))
-    say(f"rainflow: {n_ch} channels, {cyc.range.size} cycle entries "
-        f"({cyc.count.sum():g} cycles) -> {args.out}")
+    write_npz(
+        args.out,
+        arrays,
+        provenance(
+            "rainflow", {"residue": args.residue, "bins": args.bins}, {"stress": args.stress}
+        ),
+    )
+    say(
+        f"rainflow: {n_ch} channels, {cyc.range.size} cycle entries "
+        f"({cyc.count.sum():g} cycles) -> {args.out}"
+    )
     return 0

@@ -5,6 +5,7 @@ Without ``--material`` the mesh's own material (``material.E|nu|rho``) is used.
 Every interface set of the mesh becomes an RBE2 interface; the first (the mesh's
 ``interface_names`` order, else alphabetical, or ``--frame``) is the floating frame.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -16,8 +17,8 @@ from models.errors import InputError
 from models.materials import load_elastic
 from models.params import PACKAGE_DATA
 from models.progress import say
-from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from pipeline.artifacts import provenance, read_npz, write_npz
+from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from stages.reduce import reduce_body
 from stages.reduce.assembly import Material
 from stages.reduce.factor import SOLVERS
@@ -32,17 +33,34 @@ MESH_REQUIRED = ("nodes", "elements", "element_type", "surface_triangles", "surf
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mesh", required=True, type=Path, help="mesh artifact (durability mesh)")
-    p.add_argument("--material", default=None, help="material name in the materials file "
-                   "(default: the mesh's own material, e.g. a Nastran deck's MAT1)")
-    p.add_argument("--modes", required=True, type=bounded_int(1, MAX_MODES, "fixed-interface modes"),
-                   help=f"number of fixed-interface modes (1 to {MAX_MODES})")
+    p.add_argument(
+        "--material",
+        default=None,
+        help="material name in the materials file "
+        "(default: the mesh's own material, e.g. a Nastran deck's MAT1)",
+    )
+    p.add_argument(
+        "--modes",
+        required=True,
+        type=bounded_int(1, MAX_MODES, "fixed-interface modes"),
+        help=f"number of fixed-interface modes (1 to {MAX_MODES})",
+    )
     p.add_argument("--out", required=True, type=Path, help="flex artifact to write (.npz)")
-    p.add_argument("--materials", type=Path, default=PACKAGE_DATA / "materials.toml",
-                   help="materials file (default: models/materials.toml)")
-    p.add_argument("--frame", default=None,
-                   help="interface to use as the floating frame (default: the first)")
-    p.add_argument("--solver", choices=SOLVERS, default="auto",
-                   help="factorisation of K_ii: pardiso (if installed), superlu; auto picks")
+    p.add_argument(
+        "--materials",
+        type=Path,
+        default=PACKAGE_DATA / "materials.toml",
+        help="materials file (default: models/materials.toml)",
+    )
+    p.add_argument(
+        "--frame", default=None, help="interface to use as the floating frame (default: the first)"
+    )
+    p.add_argument(
+        "--solver",
+        choices=SOLVERS,
+        default="auto",
+        help="factorisation of K_ii: pardiso (if installed), superlu; auto picks",
+    )
 
 
 def load_material(path: Path, name: str) -> Material:
@@ -55,35 +73,55 @@ def load_material(path: Path, name: str) -> Material:
 def mesh_material(mesh, path: Path) -> Material:
     """The mesh artifact's own material (``material.E|nu|rho``, SI), else InputError."""
     if not all(f"material.{k}" in mesh for k in ("E", "nu", "rho")):
-        raise InputError(path, "material.E", "a mesh with its own material (a Nastran deck's "
-                         "MAT1), or --material NAME")
-    return Material(E=float(mesh["material.E"]), nu=float(mesh["material.nu"]),
-                    rho=float(mesh["material.rho"]))
+        raise InputError(
+            path,
+            "material.E",
+            "a mesh with its own material (a Nastran deck's MAT1), or --material NAME",
+        )
+    return Material(
+        E=float(mesh["material.E"]), nu=float(mesh["material.nu"]), rho=float(mesh["material.rho"])
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.modes <= MAX_MODES:
-        raise InputError(None, "--modes", f"an integer from 1 to {MAX_MODES} (fixed-interface "
-                         "modes; the eigen solution's cost grows with modes x DOFs)", args.modes)
+        raise InputError(
+            None,
+            "--modes",
+            f"an integer from 1 to {MAX_MODES} (fixed-interface "
+            "modes; the eigen solution's cost grows with modes x DOFs)",
+            args.modes,
+        )
     mesh = read_npz(args.mesh, required=MESH_REQUIRED)
     check_mesh_arrays(mesh, args.mesh)
-    material = (load_material(args.materials, args.material) if args.material is not None
-                else mesh_material(mesh, args.mesh))
+    material = (
+        load_material(args.materials, args.material)
+        if args.material is not None
+        else mesh_material(mesh, args.mesh)
+    )
     if str(mesh["element_type"]) not in ("tet4", "tet10"):
-        raise InputError(args.mesh, "element_type", "tet4 or tet10 (a volume mesh)",
-                         str(mesh["element_type"]))
+        raise InputError(
+            args.mesh, "element_type", "tet4 or tet10 (a volume mesh)", str(mesh["element_type"])
+        )
     try:
         flex = reduce_body(mesh, material, args.modes, frame=args.frame, solver=args.solver)
-    except InputError as exc:   # name the mesh file in errors about its content
+    except InputError as exc:  # name the mesh file in errors about its content
         raise InputError(exc.file or args.mesh, exc.field, exc.expected, exc.got) from None
-    options = {"material": args.material or "mesh", "modes": args.modes, "frame": args.frame,
-               "solver": args.solver}
+    options = {
+        "material": args.material or "mesh",
+        "modes": args.modes,
+        "frame": args.frame,
+        "solver": args.solver,
+    }
     inputs = {"mesh": args.mesh} | ({"materials": args.materials} if args.material else {})
     for key, values in flex.items():
         finite(args.mesh, key, values, "of the reduced body; a degenerate mesh or material")
     write_npz(args.out, flex, provenance("reduce", options, inputs))
     for warning in size_warnings(flex["nodes"], None, float(flex["mass"])):
         say(f"reduce: warning: {args.mesh.name}: {warning}")
-    say(f"reduce: wrote {args.out} (mass {float(flex['mass']):.4g} kg; fixed-interface "
-        + ", ".join(f"{f:.1f}" for f in np.asarray(flex['fixed_interface_hz'])[:6]) + " Hz)")
+    say(
+        f"reduce: wrote {args.out} (mass {float(flex['mass']):.4g} kg; fixed-interface "
+        + ", ".join(f"{f:.1f}" for f in np.asarray(flex["fixed_interface_hz"])[:6])
+        + " Hz)"
+    )
     return 0

@@ -9,6 +9,7 @@ The page's folder is written whole to a temporary folder and moved into place, s
 report leaves the previous one (or none), never half of one. A missing artifact is refused
 before anything is written, naming every missing file and the command that makes it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -49,40 +50,61 @@ def _check_present(run: RunConfig, build: Path) -> None:
     makers = {o: s for s in steps for o in s.outputs}
     missing = [p for p in report.inputs if not p.exists()]
     if missing:
-        described = "; ".join(f"{p} (from: {makers[p].command_line()})" if p in makers
-                              else str(p) for p in missing[:3])
+        described = "; ".join(
+            f"{p} (from: {makers[p].command_line()})" if p in makers else str(p)
+            for p in missing[:3]
+        )
         if len(missing) > 3:
             described += f"; and {len(missing) - 3} more"
-        raise InputError(None, "artifacts", "the run's artifacts (run `durability run` or "
-                         "`make durability`)", f"missing {described}")
+        raise InputError(
+            None,
+            "artifacts",
+            "the run's artifacts (run `durability run` or `make durability`)",
+            f"missing {described}",
+        )
 
 
 def _fatigue(a: Artifacts, model: str, events: tuple[str, ...]) -> ModelFatigue:
     path = a.damage(model)
-    required = ("surface_nodes", "damage", "critical.histogram",
-                "critical.histogram.range_edges", "critical.histogram.mean_edges",
-                *(f"damage.{e}" for e in events), *(f"passes.{e}" for e in events))
+    required = (
+        "surface_nodes",
+        "damage",
+        "critical.histogram",
+        "critical.histogram.range_edges",
+        "critical.histogram.mean_edges",
+        *(f"damage.{e}" for e in events),
+        *(f"passes.{e}" for e in events),
+    )
     arr = read_npz(path, required=required)
     summary = read_json(a.damage_summary(model))
     for key in ("damage", "life_km", "life_missions", "critical_node", "events"):
         if key not in summary:
             raise InputError(a.damage_summary(model), key, "this key of the fatigue summary")
-    return ModelFatigue(summary=summary, surface_nodes=arr["surface_nodes"],
-                        damage=arr["damage"],
-                        damage_per_pass={e: arr[f"damage.{e}"] for e in events},
-                        passes={e: float(arr[f"passes.{e}"]) for e in events},
-                        histogram=arr["critical.histogram"],
-                        range_edges=arr["critical.histogram.range_edges"],
-                        mean_edges=arr["critical.histogram.mean_edges"])
+    return ModelFatigue(
+        summary=summary,
+        surface_nodes=arr["surface_nodes"],
+        damage=arr["damage"],
+        damage_per_pass={e: arr[f"damage.{e}"] for e in events},
+        passes={e: float(arr[f"passes.{e}"]) for e in events},
+        histogram=arr["critical.histogram"],
+        range_edges=arr["critical.histogram.range_edges"],
+        mean_edges=arr["critical.histogram.mean_edges"],
+    )
 
 
 def _loads(path: Path) -> LoadHistory:
     sim = read_npz(path, required=("time",))
-    forces = {k[len("arm."):-len(".force")]: v for k, v in sim.items()
-              if k.startswith("arm.") and k.endswith(".force")}
+    forces = {
+        k[len("arm.") : -len(".force")]: v
+        for k, v in sim.items()
+        if k.startswith("arm.") and k.endswith(".force")
+    }
     if not forces:
-        raise InputError(path, "arm.<interface>.force", "the arm's interface forces (a run "
-                         "with the flexible arm)")
+        raise InputError(
+            path,
+            "arm.<interface>.force",
+            "the arm's interface forces (a run with the flexible arm)",
+        )
     return LoadHistory(time=sim["time"], forces=dict(sorted(forces.items())))
 
 
@@ -112,11 +134,15 @@ def _convergence(path: Path = CONVERGENCE) -> dict | None:
     if not path.exists():
         return None
     c = read_json(path)
-    if not (isinstance(c, dict) and isinstance(c.get("columns"), list)
-            and isinstance(c.get("rows"), list)
-            and all(isinstance(r, list) and len(r) == len(c["columns"]) for r in c["rows"])):
-        raise InputError(path, "columns, rows", "a table: a list of column names and rows of "
-                         "that many cells")
+    if not (
+        isinstance(c, dict)
+        and isinstance(c.get("columns"), list)
+        and isinstance(c.get("rows"), list)
+        and all(isinstance(r, list) and len(r) == len(c["columns"]) for r in c["rows"])
+    ):
+        raise InputError(
+            path, "columns, rows", "a table: a list of column names and rows of that many cells"
+        )
     return c
 
 
@@ -130,36 +156,66 @@ def gather(run: RunConfig, build: Path) -> ReportData:
     mission.setdefault("distance_km", float("nan"))
     mission.setdefault("description", "")
     loads = {e: {m: _loads(a.sim(m, e)) for m in run.models} for e in run.events}
-    extra = [ExtraFigure("study1", path, study1.FIGURES[path.stem][2])
-             for path in a.study1_figures]
+    extra = [ExtraFigure("study1", path, study1.FIGURES[path.stem][2]) for path in a.study1_figures]
     for e in study2.EVENTS:
         for stem in study2.FIGURES[e]:
             kind = "unsprung" if stem.endswith("a") else "sprung"
-            extra.append(ExtraFigure("study2", a.study2_dir / f"{stem}.png",
-                                     f"Fig. {stem[3:]}: {e}, {kind} displacement, QVM against "
-                                     "the FVM's corners"))
-    extra.append(ExtraFigure("arm", a.flex_render, f"{run.part}: von Mises stress of the first "
-                             "fixed-interface mode (from durability reduce)"))
-    text = {"study1": [(a.study1_dir / "table.md").read_text()],
-            "study2": [(a.study2_dir / "table.md").read_text()]}
-    artifacts = [a.mesh, a.flex] + [f(m, e) for m in run.models for e in run.events
-                                    for f in (a.sim, a.stress, a.cycles)]
+            extra.append(
+                ExtraFigure(
+                    "study2",
+                    a.study2_dir / f"{stem}.png",
+                    f"Fig. {stem[3:]}: {e}, {kind} displacement, QVM against the FVM's corners",
+                )
+            )
+    extra.append(
+        ExtraFigure(
+            "arm",
+            a.flex_render,
+            f"{run.part}: von Mises stress of the first "
+            "fixed-interface mode (from durability reduce)",
+        )
+    )
+    text = {
+        "study1": [(a.study1_dir / "table.md").read_text()],
+        "study2": [(a.study2_dir / "table.md").read_text()],
+    }
+    artifacts = [a.mesh, a.flex] + [
+        f(m, e) for m in run.models for e in run.events for f in (a.sim, a.stress, a.cycles)
+    ]
     artifacts += [a.damage(m) for m in run.models]
-    inputs = [("run file", run.file), ("mesh", run.mesh_file), ("vehicle", run.vehicle_file),
-              ("mission", run.mission), ("materials", run.materials)]
+    inputs = [
+        ("run file", run.file),
+        ("mesh", run.mesh_file),
+        ("vehicle", run.vehicle_file),
+        ("mission", run.mission),
+        ("materials", run.materials),
+    ]
     inputs += [(f"event {e}", run.event_file(e)) for e in run.events]
     return ReportData(
-        title="", description=run.description, vehicle=run.vehicle, part=run.part,
-        events=list(run.events), models=list(run.models), mission=mission,
-        nodes=flex["nodes"], surface_triangles=flex["surface_triangles"], fatigue=fatigue,
-        loads=loads, extra_figures=extra, extra_markdown=text,
+        title="",
+        description=run.description,
+        vehicle=run.vehicle,
+        part=run.part,
+        events=list(run.events),
+        models=list(run.models),
+        mission=mission,
+        nodes=flex["nodes"],
+        surface_triangles=flex["surface_triangles"],
+        fatigue=fatigue,
+        loads=loads,
+        extra_figures=extra,
+        extra_markdown=text,
         yield_strength=_yield_strength(run),
         convergence=_convergence(),
         arm_checks=None if run.placement else arm_checks(a.arm_jounce, _yield_strength(run)),
-        inputs=[(role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
-                for role, p in inputs],
-        provenance=_provenance(artifacts), options=run.options,
-        ratio_range=_ratio_range(build))
+        inputs=[
+            (role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
+            for role, p in inputs
+        ],
+        provenance=_provenance(artifacts),
+        options=run.options,
+        ratio_range=_ratio_range(build),
+    )
 
 
 SENSITIVITY_STUDY = "studies/qvm-fvm-sensitivity.toml"
@@ -170,6 +226,7 @@ def _ratio_range(build: Path) -> RatioRange:
     this build folder (``durability campaign --study studies/qvm-fvm-sensitivity.toml``), or
     an empty range saying it is absent."""
     import csv
+
     path = build / "campaigns" / Path(SENSITIVITY_STUDY).stem / "results.csv"
     if not path.is_file():
         return RatioRange(SENSITIVITY_STUDY, "")
@@ -177,8 +234,9 @@ def _ratio_range(build: Path) -> RatioRange:
         rows = list(csv.DictReader(f))
     if rows and "ratio_qvm_fvm.mission" not in rows[0]:
         raise InputError(path, "ratio_qvm_fvm.mission", "this column of the campaign's results")
-    return RatioRange(SENSITIVITY_STUDY, str(path),
-                      [float(r["ratio_qvm_fvm.mission"]) for r in rows])
+    return RatioRange(
+        SENSITIVITY_STUDY, str(path), [float(r["ratio_qvm_fvm.mission"]) for r in rows]
+    )
 
 
 def _fresh_dir(path: Path) -> Path:
@@ -206,9 +264,11 @@ def arm_checks(path: Path, yield_strength: float) -> dict:
     (Pa, off the interfaces' rigid patches), the material's yield strength (Pa) and the ball
     joint's vertical stiffness with both eyes clamped (N/m), from ``durability static --jounce``."""
     art = read_npz(path, required=("jounce.max_von_mises", "ball_joint_stiffness"))
-    return {"jounce_3g_max_von_mises": float(art["jounce.max_von_mises"]),
-            "yield": float(yield_strength),
-            "ball_joint_stiffness": float(art["ball_joint_stiffness"])}
+    return {
+        "jounce_3g_max_von_mises": float(art["jounce.max_von_mises"]),
+        "yield": float(yield_strength),
+        "ball_joint_stiffness": float(art["ball_joint_stiffness"]),
+    }
 
 
 def run(args: argparse.Namespace) -> int:
@@ -222,7 +282,7 @@ def run(args: argparse.Namespace) -> int:
         html = write_report(data, tmp)
         write_bytes(tmp / out.name, html.encode())
         summary = summary_json(data)
-        if not config.placement:   # the plan checks the shipped arm only
+        if not config.placement:  # the plan checks the shipped arm only
             summary["arm_checks"] = arm_checks(a.arm_jounce, data.yield_strength)
         write_json(a.summary, summary)
         _swap_in(tmp, out.parent)
@@ -230,6 +290,8 @@ def run(args: argparse.Namespace) -> int:
         if tmp.exists():
             shutil.rmtree(tmp)
     r = damage_ratios(data) if {"qvm", "fvm"} <= set(config.models) else {}
-    say(f"report: {out} and {a.summary}"
-        + (f"; damage QVM/FVM over the mission {r['mission']:.3g}" if r else ""))
+    say(
+        f"report: {out} and {a.summary}"
+        + (f"; damage QVM/FVM over the mission {r['mission']:.3g}" if r else "")
+    )
     return 0

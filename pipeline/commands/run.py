@@ -4,6 +4,7 @@ Each step is the same sub-command a user (or Make) would type; ``--dry-run`` lis
 lines of the stale steps, ``--make-rules FILE`` writes the plan as Make rules (what
 ``make durability`` includes) and runs nothing, ``--times FILE`` records each step's wall time.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,7 +14,7 @@ from pathlib import Path
 
 from models.progress import say
 from pipeline.artifacts import write_bytes, write_json
-from pipeline.plan import add_run_arguments, Artifacts, default_plan, load_run
+from pipeline.plan import Artifacts, add_run_arguments, default_plan, load_run
 from pipeline.runner import OPTIONS_DIR, RUN_MARK, execute, is_stale, make_rules, write_options
 
 HELP = "the whole durability chain: mesh, reduce, simulate, stress, rainflow, fatigue, report"
@@ -23,12 +24,25 @@ ORDER = 90
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_run_arguments(p)
     p.add_argument("--force", action="store_true", help="run every step, stale or not")
-    p.add_argument("--dry-run", action="store_true",
-                   help="print the command lines of the steps that would run, run nothing")
-    p.add_argument("--make-rules", type=Path, default=None, metavar="FILE",
-                   help="write the plan as GNU Make rules to FILE and run nothing")
-    p.add_argument("--times", type=Path, default=None, metavar="FILE",
-                   help="write each step's wall time (s) to FILE (JSON)")
+    p.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print the command lines of the steps that would run, run nothing",
+    )
+    p.add_argument(
+        "--make-rules",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="write the plan as GNU Make rules to FILE and run nothing",
+    )
+    p.add_argument(
+        "--times",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="write each step's wall time (s) to FILE (JSON)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,9 +53,12 @@ def run(args: argparse.Namespace) -> int:
     write_options(steps, args.build, config.file)
     if args.make_rules is not None:
         mark = args.build / OPTIONS_DIR / RUN_MARK
-        write_bytes(args.make_rules, make_rules(steps, rules_file=args.make_rules,
-                                                 rules_inputs=(config.file, config.mission, mark)
-                                                 ).encode())
+        write_bytes(
+            args.make_rules,
+            make_rules(
+                steps, rules_file=args.make_rules, rules_inputs=(config.file, config.mission, mark)
+            ).encode(),
+        )
         say(f"run: wrote {len(steps)} rules to {args.make_rules}")
         return 0
     if args.dry_run:
@@ -59,13 +76,22 @@ def run(args: argparse.Namespace) -> int:
         if r.ran:
             per_stage[r.step.stage] += r.seconds
     if args.times is not None:
-        write_json(args.times, {"wall_seconds": wall, "stages": dict(per_stage),
-                                "steps": [{"name": r.step.name, "stage": r.step.stage,
-                                           "ran": r.ran, "seconds": r.seconds}
-                                          for r in results]})
+        write_json(
+            args.times,
+            {
+                "wall_seconds": wall,
+                "stages": dict(per_stage),
+                "steps": [
+                    {"name": r.step.name, "stage": r.step.stage, "ran": r.ran, "seconds": r.seconds}
+                    for r in results
+                ],
+            },
+        )
     ran = sum(r.ran for r in results)
     times = ", ".join(f"{k} {v:.1f} s" for k, v in per_stage.items())
-    say(f"run: {ran} of {len(results)} steps ran in {wall:.1f} s"
+    say(
+        f"run: {ran} of {len(results)} steps ran in {wall:.1f} s"
         + (f" ({times})" if times else " (all up to date)")
-        + f"; report {Artifacts(args.build, config).report}")
+        + f"; report {Artifacts(args.build, config).report}"
+    )
     return 0

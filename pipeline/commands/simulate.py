@@ -3,6 +3,7 @@
 ``durability simulate --vehicle saloon --model qvm|fvm --event NAME [--station rr|all]
 [--duration S] [--step S] --out build/sim/saloon-fvm-kerb.npz``
 """
+
 from __future__ import annotations
 
 import argparse
@@ -12,11 +13,11 @@ from models.corner_layout import RIGID_PARTS
 from models.errors import InputError
 from models.mpv_vehicle import check_vehicle
 from models.params import PACKAGE_DATA, Params
-from models.schemas import VEHICLE
 from models.progress import say
 from models.road import Event
-from pipeline.checks import bounded_int, check_corner_flex, finite, positive_float
+from models.schemas import VEHICLE
 from pipeline.artifacts import provenance, read_npz, write_npz
+from pipeline.checks import bounded_int, check_corner_flex, finite, positive_float
 from stages.simulate import simulate
 
 HELP = "simulate a vehicle model over a road event (static equilibrium, then the event)"
@@ -38,30 +39,58 @@ def vehicle_file(name: str) -> Path:
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vehicle", required=True, help="vehicle name (models/<name>.toml) or file")
     p.add_argument("--model", required=True, help="model of the vehicle, e.g. qvm or fvm")
-    p.add_argument("--event", required=True,
-                   help="road event name (models/events/<name>.toml) or file")
-    p.add_argument("--station", default=None,
-                   help="wheel station the event is applied at (fl, fr, rl, rr), or 'all' for "
-                        "the whole vehicle (rear delayed by wheelbase/speed); default: the "
-                        "vehicle file's event_station")
-    p.add_argument("--duration", type=positive_float("s"), default=None,
-                   help="s (default: the event's)")
-    p.add_argument("--step", type=positive_float("s", 0.1), default=None,
-                   help="solver step and output period, s")
-    p.add_argument("--seed", type=bounded_int(0, 2**63 - 1, "(a seed)"), default=0,
-                   help="seed of random road events (a non-negative integer)")
-    p.add_argument("--force", action="store_true",
-                   help=f"run more than {MAX_STEPS:.0e} solver steps (a long event)")
-    p.add_argument("--arm", choices=("flexible", "rigid"), default=None,
-                   help="detailed corner (mpv): the lower arm as a flexible FFRF body (default) "
-                        "or a rigid body of the same mass and inertia")
-    p.add_argument("--flex", type=Path, default=None,
-                   help="detailed corner (mpv, required): the lower arm's flex artifact "
-                        "(durability reduce)")
-    p.add_argument("--rigid", action="append", default=[], metavar="PART=FILE",
-                   help="detailed corner (mpv, required for each of "
-                        f"{', '.join(RIGID_PARTS)}): a rigid part's mesh artifact "
-                        "(durability mesh --part PART)")
+    p.add_argument(
+        "--event", required=True, help="road event name (models/events/<name>.toml) or file"
+    )
+    p.add_argument(
+        "--station",
+        default=None,
+        help="wheel station the event is applied at (fl, fr, rl, rr), or 'all' for "
+        "the whole vehicle (rear delayed by wheelbase/speed); default: the "
+        "vehicle file's event_station",
+    )
+    p.add_argument(
+        "--duration", type=positive_float("s"), default=None, help="s (default: the event's)"
+    )
+    p.add_argument(
+        "--step",
+        type=positive_float("s", 0.1),
+        default=None,
+        help="solver step and output period, s",
+    )
+    p.add_argument(
+        "--seed",
+        type=bounded_int(0, 2**63 - 1, "(a seed)"),
+        default=0,
+        help="seed of random road events (a non-negative integer)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help=f"run more than {MAX_STEPS:.0e} solver steps (a long event)",
+    )
+    p.add_argument(
+        "--arm",
+        choices=("flexible", "rigid"),
+        default=None,
+        help="detailed corner (mpv): the lower arm as a flexible FFRF body (default) "
+        "or a rigid body of the same mass and inertia",
+    )
+    p.add_argument(
+        "--flex",
+        type=Path,
+        default=None,
+        help="detailed corner (mpv, required): the lower arm's flex artifact (durability reduce)",
+    )
+    p.add_argument(
+        "--rigid",
+        action="append",
+        default=[],
+        metavar="PART=FILE",
+        help="detailed corner (mpv, required for each of "
+        f"{', '.join(RIGID_PARTS)}): a rigid part's mesh artifact "
+        "(durability mesh --part PART)",
+    )
     p.add_argument("--out", required=True, type=Path, help="output .npz")
 
 
@@ -71,29 +100,36 @@ def _rigid_paths(values: list[str]) -> dict[str, Path]:
     for v in values:
         name, sep, file = v.partition("=")
         if not sep or name not in RIGID_PARTS or not file or name in out:
-            raise InputError(None, "--rigid", f"PART=FILE, once for each of {', '.join(RIGID_PARTS)}",
-                             v)
+            raise InputError(
+                None, "--rigid", f"PART=FILE, once for each of {', '.join(RIGID_PARTS)}", v
+            )
         out[name] = Path(file)
     missing = [n for n in RIGID_PARTS if n not in out]
     if missing:
-        raise InputError(None, "--rigid", f"PART=FILE for each of {', '.join(RIGID_PARTS)}",
-                         f"none for {', '.join(missing)}")
+        raise InputError(
+            None,
+            "--rigid",
+            f"PART=FILE for each of {', '.join(RIGID_PARTS)}",
+            f"none for {', '.join(missing)}",
+        )
     return out
 
 
-def corner_inputs(vehicle: Params, arm: str | None, flex: Path | None, rigid: list[str]
-                  ) -> tuple[dict, dict[str, Path]]:
+def corner_inputs(
+    vehicle: Params, arm: str | None, flex: Path | None, rigid: list[str]
+) -> tuple[dict, dict[str, Path]]:
     """A corner vehicle's artifacts (every one named on the command line, none built here):
     the simulator's keyword options and the provenance inputs."""
-    check_vehicle(vehicle)          # every field, before any artifact is read
+    check_vehicle(vehicle)  # every field, before any artifact is read
     if flex is None:
         raise InputError(None, "--flex", "the lower arm's flex artifact (durability reduce)")
     part_paths = _rigid_paths(rigid)
-    arrays = read_npz(flex, required=("nodes", "mode_basis", "mass_matrix.data",
-                                      "interface_names"))
-    check_corner_flex(arrays, flex, vehicle)    # before Exudyn sees it (no solver chatter)
-    parts = {n: read_npz(p, required=("mass", "centre_of_mass", "inertia"))
-             for n, p in part_paths.items()}
+    arrays = read_npz(flex, required=("nodes", "mode_basis", "mass_matrix.data", "interface_names"))
+    check_corner_flex(arrays, flex, vehicle)  # before Exudyn sees it (no solver chatter)
+    parts = {
+        n: read_npz(p, required=("mass", "centre_of_mass", "inertia"))
+        for n, p in part_paths.items()
+    }
     inputs = {"flex": flex} | {f"part.{n}": p for n, p in part_paths.items()}
     return {"arm": arm or "flexible", "flex": arrays, "parts": parts}, inputs
 
@@ -105,14 +141,19 @@ MAX_STEPS = 2_000_000
 
 def check_cost(vehicle: Params, event: Event, args: argparse.Namespace) -> None:
     """Refuse a run of more than MAX_STEPS solver steps unless --force, with its cost."""
-    step = args.step if args.step is not None else vehicle.quantity("solver.step", "s",
-                                                                    positive=True)
+    step = (
+        args.step if args.step is not None else vehicle.quantity("solver.step", "s", positive=True)
+    )
     duration = args.duration if args.duration is not None else event.duration
     steps = duration / step
     if steps > MAX_STEPS and not args.force:
-        raise InputError(None, "--duration", f"at most {MAX_STEPS:.0e} solver steps, or --force "
-                         f"(about {steps * 3e-3 / 3600:.3g} h at 3 ms a step)",
-                         f"{duration:g} s at {step:g} s = {steps:.3g} steps")
+        raise InputError(
+            None,
+            "--duration",
+            f"at most {MAX_STEPS:.0e} solver steps, or --force "
+            f"(about {steps * 3e-3 / 3600:.3g} h at 3 ms a step)",
+            f"{duration:g} s at {step:g} s = {steps:.3g} steps",
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -126,18 +167,38 @@ def run(args: argparse.Namespace) -> int:
     extra, inputs = {}, {}
     if vehicle.has("kind") and vehicle.text("kind") == "corner":
         extra, inputs = corner_inputs(vehicle, args.arm, args.flex, args.rigid)
-    channels = simulate(vehicle, args.model, event, station=args.station,
-                        duration=args.duration, step=args.step, info=info, **extra)
-    for key, values in channels.items():   # a diverged solve is not a result
-        finite(vpath, key, values, f"of the simulated channel: the solve of {event.name} "
-               "diverged (try a smaller --step)")
-    options = {"vehicle": args.vehicle, "model": args.model, "event": args.event,
-               "station": info["station"], "duration": info["duration"], "step": info["step"],
-               "seed": args.seed} | ({"arm": extra["arm"]} if extra else {})
+    channels = simulate(
+        vehicle,
+        args.model,
+        event,
+        station=args.station,
+        duration=args.duration,
+        step=args.step,
+        info=info,
+        **extra,
+    )
+    for key, values in channels.items():  # a diverged solve is not a result
+        finite(
+            vpath,
+            key,
+            values,
+            f"of the simulated channel: the solve of {event.name} diverged (try a smaller --step)",
+        )
+    options = {
+        "vehicle": args.vehicle,
+        "model": args.model,
+        "event": args.event,
+        "station": info["station"],
+        "duration": info["duration"],
+        "step": info["step"],
+        "seed": args.seed,
+    } | ({"arm": extra["arm"]} if extra else {})
     prov = provenance("simulate", options, {"vehicle": vpath, "event": event.file, **inputs})
     prov["solve_seconds"] = {"static": info["static_seconds"], "dynamic": info["dynamic_seconds"]}
     write_npz(args.out, channels, prov)
-    say(f"simulate: {vpath.stem} {args.model} {event.name} at {info['station']}: "
+    say(
+        f"simulate: {vpath.stem} {args.model} {event.name} at {info['station']}: "
         f"{info['steps']} steps of {info['step'] * 1e3:g} ms, static {info['static_seconds']:.3f} s, "
-        f"dynamic {info['dynamic_seconds']:.3f} s -> {args.out}")
+        f"dynamic {info['dynamic_seconds']:.3f} s -> {args.out}"
+    )
     return 0

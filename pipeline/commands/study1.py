@@ -5,6 +5,7 @@ Reads ``<sim-dir>/saloon-{qvm,fvm}-{kerb,pothole,pothole-60mm}.npz`` (``durabili
 or ``make simulate``) and writes ``<out-dir>/fig4a.png ... fig5b.png`` (and the 60 mm pothole's
 ``fig5a-60mm.png``, ``fig5b-60mm.png``), ``table.md``, ``table.json``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,8 +14,8 @@ from pathlib import Path
 from models.params import Params
 from models.progress import say
 from models.road import Event
-from pipeline.checks import build_folder
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
+from pipeline.checks import build_folder
 from stages import study1
 
 HELP = "study 1 of the paper: QVM against FVM of the saloon, kerb and pothole (figures, table)"
@@ -23,10 +24,18 @@ MODELS = ("qvm", "fvm")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--sim-dir", type=Path, default=Path("build/sim"),
-                   help="folder of the saloon runs (default build/sim)")
-    p.add_argument("--out-dir", type=build_folder, default=Path("build/study1"),
-                   help="folder for the figures and the table (default build/study1)")
+    p.add_argument(
+        "--sim-dir",
+        type=Path,
+        default=Path("build/sim"),
+        help="folder of the saloon runs (default build/sim)",
+    )
+    p.add_argument(
+        "--out-dir",
+        type=build_folder,
+        default=Path("build/study1"),
+        help="folder for the figures and the table (default build/study1)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,11 +43,14 @@ def run(args: argparse.Namespace) -> int:
     for model in MODELS:
         for event in study1.EVENTS:
             path = args.sim_dir / f"saloon-{model}-{event}.npz"
-            runs[(model, event)] = read_npz(path, required=("time", "rr.road_z", "rr.wheel_z",
-                                                             "rr.body_z", "rr.tyre_force"))
+            runs[(model, event)] = read_npz(
+                path, required=("time", "rr.road_z", "rr.wheel_z", "rr.body_z", "rr.tyre_force")
+            )
             prov = read_json(path.with_suffix(".json"))
             seconds = prov.get("solve_seconds", {})
-            solve[f"{model} {event}"] = float(seconds.get("static", 0.0) + seconds.get("dynamic", 0.0))
+            solve[f"{model} {event}"] = float(
+                seconds.get("static", 0.0) + seconds.get("dynamic", 0.0)
+            )
             inputs[f"{model}-{event}"] = path
     measures, descriptions = {}, {}
     for event in study1.EVENTS:
@@ -52,11 +64,15 @@ def run(args: argparse.Namespace) -> int:
         with atomic_path(args.out_dir / f"{stem}.png") as tmp:
             fig.savefig(tmp, format="png", metadata={"Software": None})
         fig.clf()
-    write_bytes(args.out_dir / "table.md", study1.markdown_table(measures, descriptions, solve).encode())
+    write_bytes(
+        args.out_dir / "table.md", study1.markdown_table(measures, descriptions, solve).encode()
+    )
     result = provenance("study1", {"sim_dir": args.sim_dir}, inputs)
     result.update(measures=measures, solve_seconds=solve)
     write_json(args.out_dir / "table.json", result)
     q, f = measures["kerb"]["qvm"], measures["kerb"]["fvm"]["rr"]
-    say(f"study1: kerb sprung peak QVM {1e3 * q['sprung_peak_m']:.2f} mm, FVM rr "
-        f"{1e3 * f['sprung_peak_m']:.2f} mm -> {args.out_dir}")
+    say(
+        f"study1: kerb sprung peak QVM {1e3 * q['sprung_peak_m']:.2f} mm, FVM rr "
+        f"{1e3 * f['sprung_peak_m']:.2f} mm -> {args.out_dir}"
+    )
     return 0

@@ -6,6 +6,7 @@ Reads ``<sim-dir>/mpv-{qvm,fvm}-{kerb,kerb-3mm}.npz`` (flexible arm) and
 ``<rigid-dir>/mpv-{qvm,fvm}-{kerb,kerb-3mm}.npz`` (``--arm rigid``) and writes
 ``<out-dir>/fig7a.png ... fig8b.png``, ``table.md``, ``table.json``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -15,31 +16,55 @@ from models.errors import InputError
 from models.params import Params
 from models.progress import say
 from models.road import Event
-from pipeline.checks import build_folder
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
+from pipeline.checks import build_folder
 from stages import study2
 
-HELP = "study 2 of the paper: the MPV's detailed corner, QVM against FVM, flexible against rigid arm"
+HELP = (
+    "study 2 of the paper: the MPV's detailed corner, QVM against FVM, flexible against rigid arm"
+)
 ORDER = 75
-REQUIRED = ("time", "fr.road_z", "fr.wheel_z", "fr.body_z", "fr.tyre_force", "fr.bumpstop_force",
-            "fr.damper_force")
+REQUIRED = (
+    "time",
+    "fr.road_z",
+    "fr.wheel_z",
+    "fr.body_z",
+    "fr.tyre_force",
+    "fr.bumpstop_force",
+    "fr.damper_force",
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--sim-dir", type=Path, default=Path("build/sim"),
-                   help="folder of the flexible-arm MPV runs (default build/sim)")
-    p.add_argument("--rigid-dir", type=Path, default=Path("build/sim-rigid"),
-                   help="folder of the rigid-arm MPV runs (default build/sim-rigid)")
-    p.add_argument("--out-dir", type=build_folder, default=Path("build/study2"),
-                   help="folder for the figures and the table (default build/study2)")
+    p.add_argument(
+        "--sim-dir",
+        type=Path,
+        default=Path("build/sim"),
+        help="folder of the flexible-arm MPV runs (default build/sim)",
+    )
+    p.add_argument(
+        "--rigid-dir",
+        type=Path,
+        default=Path("build/sim-rigid"),
+        help="folder of the rigid-arm MPV runs (default build/sim-rigid)",
+    )
+    p.add_argument(
+        "--out-dir",
+        type=build_folder,
+        default=Path("build/study2"),
+        help="folder for the figures and the table (default build/study2)",
+    )
 
 
 def run_label(path: Path, prov: object) -> tuple[str, str, str]:
     """(arm, model, event) of a simulation artifact, from its own provenance."""
     opts = prov.get("options", {}) if isinstance(prov, dict) else {}
     if not isinstance(opts, dict) or not all(k in opts for k in ("model", "event")):
-        raise InputError(path.with_suffix(".json"), "options", "a simulation's provenance "
-                         "(options model, event, arm)")
+        raise InputError(
+            path.with_suffix(".json"),
+            "options",
+            "a simulation's provenance (options model, event, arm)",
+        )
     return (str(opts.get("arm", "none")), str(opts["model"]), Path(str(opts["event"])).stem)
 
 
@@ -51,16 +76,20 @@ def run(args: argparse.Namespace) -> int:
                 path = folder / f"mpv-{model}-{event}.npz"
                 arrays = read_npz(path, required=REQUIRED)
                 prov = read_json(path.with_suffix(".json"))
-                label = run_label(path, prov)      # what the artifact itself says it is
+                label = run_label(path, prov)  # what the artifact itself says it is
                 if label != (arm, model, event):
                     swapped = " (--sim-dir and --rigid-dir swapped?)" if label[0] != arm else ""
-                    raise InputError(path, "options", f"a run of the {arm} arm, {model}, {event}"
-                                     f" (its place in {folder})", f"the provenance of arm "
-                                     f"{label[0]}, {label[1]}, {label[2]}{swapped}")
+                    raise InputError(
+                        path,
+                        "options",
+                        f"a run of the {arm} arm, {model}, {event} (its place in {folder})",
+                        f"the provenance of arm {label[0]}, {label[1]}, {label[2]}{swapped}",
+                    )
                 runs[label] = arrays
                 seconds = prov.get("solve_seconds", {})
-                solve[f"{arm} {model} {event}"] = float(seconds.get("static", 0.0)
-                                                        + seconds.get("dynamic", 0.0))
+                solve[f"{arm} {model} {event}"] = float(
+                    seconds.get("static", 0.0) + seconds.get("dynamic", 0.0)
+                )
                 inputs[f"{arm}-{model}-{event}"] = path
     titles = {e: Params.load(Event.load(e).file).text("description") for e in study2.EVENTS}
     m = study2.measures(runs)
@@ -74,7 +103,9 @@ def run(args: argparse.Namespace) -> int:
     result.update(measures=m, solve_seconds=solve)
     write_json(args.out_dir / "table.json", result)
     k = m["kerb"]["flexible"]
-    say(f"study2: kerb sprung peak QVM {1e3 * k['qvm']['sprung_peak_m']:.2f} mm, FVM "
+    say(
+        f"study2: kerb sprung peak QVM {1e3 * k['qvm']['sprung_peak_m']:.2f} mm, FVM "
         f"{1e3 * k['fvm']['sprung_peak_m']:.2f} mm; bump-stop impacts QVM "
-        f"{k['qvm']['bumpstop_impacts']}, FVM {k['fvm']['bumpstop_impacts']} -> {args.out_dir}")
+        f"{k['qvm']['bumpstop_impacts']}, FVM {k['fvm']['bumpstop_impacts']} -> {args.out_dir}"
+    )
     return 0

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import norm
 
+import stages.fatigue.p_raj as p_raj
 from models.params import PACKAGE_DATA, Params
-from stages.fatigue import p_raj
 from stages.fatigue.damage_parameter import N_MATERIAL, P_RAJ, P_RAM
 from stages.fatigue.hcm import run_sequence
 from stages.fatigue.notch import ro_strain, rule_code

@@ -7,6 +7,7 @@ gmsh as a flexible part (:mod:`.tetralise`). :func:`.volume_part.prepare` valida
 normalises a volume mesh (units, orientation, mid-edge node order, one body, closed surface,
 interfaces) and returns the artifact's arrays.
 """
+
 from __future__ import annotations
 
 from stages.mesh_import.raw import VolumeMesh

@@ -1,4 +1,5 @@
 """meshio behind one call that turns any of its failures into an InputError naming the file."""
+
 from __future__ import annotations
 
 import contextlib

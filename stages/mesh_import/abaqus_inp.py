@@ -3,6 +3,7 @@
 Export from gmsh with ``Mesh.SaveGroupsOfNodes = -1100`` and ``Mesh.SaveGroupsOfElements =
 -1000`` (node sets, no surface elements: meshio cannot read CPS6).
 """
+
 from __future__ import annotations
 
 from pathlib import Path

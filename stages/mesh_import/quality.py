@@ -3,6 +3,7 @@
 Node order, shape functions, Jacobians and volumes: :mod:`models.tet10` (one module for every
 floor); here the mesh stage's judgements on them.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +13,6 @@ from models.tet10 import EDGES, FLIP, corner_volumes, tet10_volumes  # noqa: F40
 from models.tet10 import jacobian_determinants as _det_j
 from models.tet10 import rule_degree2 as _rule_degree2
 from models.tet10 import tet10_node_points as _tet10_node_points
-
 
 # Below this corner-tet shape quality an element is a sliver: its quadratic stress field, averaged
 # per node, makes false hot spots (1887 MPa against 400-1200 MPa at the neighbours, measured on a
@@ -33,8 +33,7 @@ def tet10_jacobians_at_nodes(nodes: np.ndarray, elements: np.ndarray) -> np.ndar
     return _det_j(nodes, elements, _tet10_node_points())
 
 
-def tet10_jacobians_at_integration_points(nodes: np.ndarray, elements: np.ndarray
-                                          ) -> np.ndarray:
+def tet10_jacobians_at_integration_points(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     """det(dx/dxi) of each Tet10 at the 4 points of the stiffness rule: (ne, 4)."""
     return _det_j(nodes, elements, _rule_degree2()[0])
 
@@ -54,7 +53,7 @@ def midnode_order_ok(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     """Per Tet10: is every mid-edge node at (or, curved, near) its own edge's midpoint?"""
     x = nodes[elements]
     a, b = x[:, EDGES[:, 0]], x[:, EDGES[:, 1]]
-    mids = 0.5 * (a + b)                                                 # (ne, 6, 3)
+    mids = 0.5 * (a + b)  # (ne, 6, 3)
     chord = np.linalg.norm(b - a, axis=2)
     d = np.linalg.norm(x[:, 4:, None, :] - mids[:, None, :, :], axis=3)  # (ne, mid, edge)
     own = d[:, np.arange(6), np.arange(6)]

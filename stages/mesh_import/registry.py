@@ -1,39 +1,44 @@
 """Volume-mesh readers by file extension (meshio's pattern: one module per format, one table)."""
+
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Callable
 
-from models.errors import InputError
 import stages.mesh_import.abaqus_inp as abaqus_inp
 import stages.mesh_import.gmsh_msh as gmsh_msh
 import stages.mesh_import.nastran_bdf as nastran_bdf
 import stages.mesh_import.vtk_xml as vtk_xml
+from models.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 
 READERS: dict[str, Callable[[Path], VolumeMesh]] = {
-    ".msh": gmsh_msh.read,       # Gmsh 2.2 and 4.1, ASCII or binary
-    ".inp": abaqus_inp.read,     # Abaqus input deck
-    ".bdf": nastran_bdf.read,    # Nastran bulk data
+    ".msh": gmsh_msh.read,  # Gmsh 2.2 and 4.1, ASCII or binary
+    ".inp": abaqus_inp.read,  # Abaqus input deck
+    ".bdf": nastran_bdf.read,  # Nastran bulk data
     ".nas": nastran_bdf.read,
     ".dat": nastran_bdf.read,
-    ".vtu": vtk_xml.read,        # VTK XML unstructured grid
+    ".vtu": vtk_xml.read,  # VTK XML unstructured grid
     ".vtk": vtk_xml.read_legacy,  # VTK legacy
 }
 
-NASTRAN = (".bdf", ".nas", ".dat")   # read compressed too (gzip), by the Nastran reader
+NASTRAN = (".bdf", ".nas", ".dat")  # read compressed too (gzip), by the Nastran reader
 
 
 def read_volume(path: str | Path) -> VolumeMesh:
     """Read a volume mesh with the reader its extension names (unknown extension: InputError)."""
     path = Path(path)
     suffix = path.suffix.lower()
-    if suffix == ".gz" and Path(path.stem).suffix.lower() in NASTRAN:   # lca.nas.gz
+    if suffix == ".gz" and Path(path.stem).suffix.lower() in NASTRAN:  # lca.nas.gz
         suffix = Path(path.stem).suffix.lower()
     reader = READERS.get(suffix)
     if reader is None:
-        raise InputError(path, "format", "a mesh file ending in " + ", ".join(sorted(READERS))
-                         + " (or .stl for a surface)", path.suffix or "no extension")
+        raise InputError(
+            path,
+            "format",
+            "a mesh file ending in " + ", ".join(sorted(READERS)) + " (or .stl for a surface)",
+            path.suffix or "no extension",
+        )
     if not path.is_file():
         raise InputError(path, None, "an existing, readable mesh file")
     return reader(path)

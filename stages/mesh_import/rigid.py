@@ -4,6 +4,7 @@ trimesh integrates over the closed surface by the divergence theorem (exact for 
 Eberly, "Polyhedral Mass Properties", 2002). The inertia is about the centre of mass, in the
 mesh axes.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,8 +16,9 @@ from stages.mesh_import.stl_surface import read_surface
 from stages.mesh_import.units import length_scale
 
 
-def rigid_part(path: str | Path, density: float, units: str | None = None
-               ) -> tuple[dict[str, np.ndarray], dict]:
+def rigid_part(
+    path: str | Path, density: float, units: str | None = None
+) -> tuple[dict[str, np.ndarray], dict]:
     """The rigid-part artifact's arrays (SI) and a summary for the log."""
     path = Path(path)
     if not np.isfinite(density) or density <= 0:

@@ -6,6 +6,7 @@ radius): the surface nodes within the tolerance of the cylinder's wall (a bore);
 ``shape = "sphere"``: ``centre``, ``radius``: the surface nodes inside the ball (a spider's
 reach). Lengths in m or mm, converted by the unit-checked loader.
 """
+
 from __future__ import annotations
 
 from typing import Iterator
@@ -33,8 +34,9 @@ def select(sel: Params, points: np.ndarray, surface_nodes: np.ndarray) -> np.nda
         if np.shape(axis) != (3,) or np.linalg.norm(axis) == 0:
             raise InputError(sel.file, f"{sel.prefix}.axis", "a non-zero 3-vector", axis)
         axis = axis / np.linalg.norm(axis)
-        tol = sel.quantity("tolerance", "m", positive=True) if sel.has("tolerance") \
-            else 0.02 * radius
+        tol = (
+            sel.quantity("tolerance", "m", positive=True) if sel.has("tolerance") else 0.02 * radius
+        )
         along = rel @ axis
         radial = np.linalg.norm(rel - np.outer(along, axis), axis=1)
         keep = np.abs(radial - radius) <= tol

@@ -1,4 +1,5 @@
 """A surface STL read with trimesh and checked: closed, consistently wound, one body, outward."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -22,16 +23,23 @@ def read_surface(path: str | Path):
     if len(mesh.faces) == 0:
         raise InputError(path, "facets", "a closed surface of triangles", "no facets")
     if not mesh.is_watertight:
-        n_open = int(np.count_nonzero(np.bincount(mesh.edges_unique_inverse,
-                                                  minlength=len(mesh.edges_unique)) != 2))
-        raise InputError(path, "surface", "a watertight surface (every edge on two facets)",
-                         f"{n_open} open or non-manifold edges")
+        n_open = int(
+            np.count_nonzero(
+                np.bincount(mesh.edges_unique_inverse, minlength=len(mesh.edges_unique)) != 2
+            )
+        )
+        raise InputError(
+            path,
+            "surface",
+            "a watertight surface (every edge on two facets)",
+            f"{n_open} open or non-manifold edges",
+        )
     if not mesh.is_winding_consistent:
         raise InputError(path, "surface", "consistently wound facets", "mixed winding")
     n_bodies = int(mesh.body_count)
     if n_bodies != 1:
         raise InputError(path, "surface", "one connected body", f"{n_bodies} separate bodies")
-    if mesh.volume < 0:        # wound inside out: flipping is lossless
+    if mesh.volume < 0:  # wound inside out: flipping is lossless
         mesh.invert()
     if mesh.volume <= 0:
         raise InputError(path, "surface", "a surface enclosing a volume", "zero volume")

@@ -5,6 +5,7 @@ edges into patches it can reparametrise, ``createGeometry`` makes them CAD-like 
 meshes the enclosed volume afresh: the STL's own triangles, often slivers, are not kept. One
 thread makes the result deterministic (docs/meshing-notes.md).
 """
+
 from __future__ import annotations
 
 import math
@@ -18,7 +19,7 @@ from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.stl_surface import read_surface
 
 # gmsh's Tet10 numbers the last two mid-edge nodes 23, 13; VTK (contract) 13, 23
-FEATURE_ANGLE_DEG = 40.0   # surface patches split where facets meet at more than this
+FEATURE_ANGLE_DEG = 40.0  # surface patches split where facets meet at more than this
 
 
 def tetralise_stl(path: str | Path, size: float, order: int = 2) -> VolumeMesh:
@@ -26,7 +27,7 @@ def tetralise_stl(path: str | Path, size: float, order: int = 2) -> VolumeMesh:
     import gmsh
 
     path = Path(path)
-    read_surface(path)         # refuse an open, multi-body or inside-out surface first
+    read_surface(path)  # refuse an open, multi-body or inside-out surface first
     if order not in (1, 2):
         raise InputError(path, "--order", "1 (Tet4) or 2 (Tet10)", order)
     if not size > 0:
@@ -50,8 +51,9 @@ def tetralise_stl(path: str | Path, size: float, order: int = 2) -> VolumeMesh:
                 gmsh.option.setNumber("Mesh.HighOrderOptimize", 2)
                 gmsh.model.mesh.setOrder(2)
         except Exception as exc:
-            raise InputError(path, "surface", "a surface gmsh can fill with tetrahedra",
-                             str(exc).splitlines()[0]) from None
+            raise InputError(
+                path, "surface", "a surface gmsh can fill with tetrahedra", str(exc).splitlines()[0]
+            ) from None
         tags, coords, _ = gmsh.model.mesh.getNodes()
         etype = 11 if order == 2 else 4
         _, node_tags = gmsh.model.mesh.getElementsByType(etype)

@@ -1,4 +1,5 @@
 """Mesh topology, vectorised: boundary faces (used once), closed-surface check, connected bodies."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -20,7 +21,7 @@ def boundary_faces(elements: np.ndarray) -> tuple[np.ndarray, int, int]:
     (inverted) element that flipping its node order cannot mend.
     """
     ne = len(elements)
-    corners = elements[:, FACES].reshape(-1, 3)                       # (4 ne, 3)
+    corners = elements[:, FACES].reshape(-1, 3)  # (4 ne, 3)
     key = np.sort(corners, axis=1)
     _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
     inverse = inverse.ravel()

@@ -4,6 +4,7 @@ A suspension part spans well under 20 m, and the same part in millimetres spans 
 units, so a bounding box over 20 units without ``--units`` is taken as a sign of millimetres
 and refused rather than guessed (docs/design.md: "a mesh in mm is converted on import, and says so").
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,6 +25,10 @@ def length_scale(points: np.ndarray, units: str | None, path: Path) -> float:
         return SCALE[units]
     span = float(np.max(np.ptp(points, axis=0))) if len(points) else 0.0
     if span > MAX_SPAN_M:
-        raise InputError(path, "--units", f"--units mm or --units m (the bounding box spans "
-                         f"{span:.6g} units, more than {MAX_SPAN_M:g} m: looks like millimetres)")
+        raise InputError(
+            path,
+            "--units",
+            f"--units mm or --units m (the bounding box spans "
+            f"{span:.6g} units, more than {MAX_SPAN_M:g} m: looks like millimetres)",
+        )
     return 1.0

@@ -1,4 +1,5 @@
 """VTK unstructured grids (.vtu XML, .vtk legacy): no named sets; interfaces come from selectors."""
+
 from __future__ import annotations
 
 from pathlib import Path

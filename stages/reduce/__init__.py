@@ -6,6 +6,7 @@ artifact's arrays (keys documented in :mod:`models.flexible_body`): FE mass and 
 area weights (first = floating frame), the Craig-Bampton basis (:mod:`.craig_bampton`), the
 fixed-interface frequencies, and the nodal stress modes (:mod:`.stress_modes`).
 """
+
 from __future__ import annotations
 
 from typing import Mapping
@@ -16,8 +17,13 @@ from models.errors import InputError
 from models.flexible_body import csr_to_arrays
 from models.progress import say
 from models.rigid_motion import rigid_properties
-from stages.reduce.assembly import (Material, NodePattern, mass_matrix, stiffness_matrix,
-                                    straighten_inverted)
+from stages.reduce.assembly import (
+    Material,
+    NodePattern,
+    mass_matrix,
+    stiffness_matrix,
+    straighten_inverted,
+)
 from stages.reduce.craig_bampton import HCBResult, hcb_modes, make_interface
 from stages.reduce.stress_modes import TRACTION_WARNING, hot_spot_residuals, stress_modes
 
@@ -31,7 +37,7 @@ def interface_order(mesh: Mapping[str, np.ndarray], frame: str | None = None) ->
     The mesh artifact's ``interface_names`` (if it has one) gives the order; otherwise the sets
     are taken alphabetically. ``frame`` moves the named interface to the front.
     """
-    present = sorted(k[len("interface."):] for k in mesh if k.startswith("interface."))
+    present = sorted(k[len("interface.") :] for k in mesh if k.startswith("interface."))
     if "interface_names" in mesh:
         names = [str(n) for n in np.atleast_1d(mesh["interface_names"])]
         names += [n for n in present if n not in names]
@@ -51,18 +57,30 @@ def warn_unconverged_hot_spots(nodes, mesh, interfaces, S) -> None:
     if "surface_nodes" not in mesh:
         return
     on_interface = np.concatenate([i.nodes for i in interfaces])
-    node, mode, res = hot_spot_residuals(nodes, np.asarray(mesh["surface_triangles"]),
-                                         np.asarray(mesh["surface_nodes"]), S, on_interface)
+    node, mode, res = hot_spot_residuals(
+        nodes,
+        np.asarray(mesh["surface_triangles"]),
+        np.asarray(mesh["surface_nodes"]),
+        S,
+        on_interface,
+    )
     bad = res > TRACTION_WARNING
     if bad.any():
         worst = int(np.argmax(res))
-        say(f"reduce: warning: {len(np.unique(node[bad]))} hot-spot nodes leave over "
+        say(
+            f"reduce: warning: {len(np.unique(node[bad]))} hot-spot nodes leave over "
             f"{TRACTION_WARNING:.0%} traction on their free surface (worst: node {node[worst]}, "
-            f"mode {mode[worst]}, {res[worst]:.0%}); refine the mesh there")
+            f"mode {mode[worst]}, {res[worst]:.0%}); refine the mesh there"
+        )
 
 
-def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int,
-                frame: str | None = None, solver: str = "auto") -> dict[str, np.ndarray]:
+def reduce_body(
+    mesh: Mapping[str, np.ndarray],
+    material: Material,
+    n_modes: int,
+    frame: str | None = None,
+    solver: str = "auto",
+) -> dict[str, np.ndarray]:
     """The flex artifact's arrays for a mesh artifact (see module doc)."""
     nodes = np.asarray(mesh["nodes"], float)
     elements = np.asarray(mesh["elements"], np.int64)
@@ -76,14 +94,15 @@ def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int
 
     nodes, n_straight, moved = straighten_inverted(nodes, elements, etype)
     if n_straight:
-        say(f"reduce: straightened {n_straight} inverted curved Tet10 elements (their mid-edge "
-            f"nodes moved to the chord, at most {moved * 1e3:.2f} mm)")
+        say(
+            f"reduce: straightened {n_straight} inverted curved Tet10 elements (their mid-edge "
+            f"nodes moved to the chord, at most {moved * 1e3:.2f} mm)"
+        )
     pattern = NodePattern(elements, len(nodes))
     K = stiffness_matrix(nodes, elements, etype, material, pattern)
     M = mass_matrix(nodes, elements, etype, material, pattern)
     tris = np.asarray(mesh["surface_triangles"], np.int64)
-    interfaces = [make_interface(n, nodes, tris, np.asarray(mesh[f"interface.{n}"]))
-                  for n in names]
+    interfaces = [make_interface(n, nodes, tris, np.asarray(mesh[f"interface.{n}"])) for n in names]
     n_interior = K.shape[0] - 3 * sum(len(i.nodes) for i in interfaces)
     if not 1 <= n_modes < n_interior:
         raise InputError(None, "--modes", f"1 to {n_interior - 1} modes for this mesh", n_modes)
@@ -93,7 +112,7 @@ def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int
 
     mass, com, _ = rigid_properties(M, nodes)
     out: dict[str, np.ndarray] = {k: np.asarray(mesh[k]) for k in MESH_KEYS if k in mesh}
-    out["nodes"] = nodes                      # as used (straightened mid nodes, if any)
+    out["nodes"] = nodes  # as used (straightened mid nodes, if any)
     out["straightened_elements"] = np.array(n_straight)
     for i in interfaces:
         out[f"interface.{i.name}"] = i.nodes
@@ -101,20 +120,25 @@ def reduce_body(mesh: Mapping[str, np.ndarray], material: Material, n_modes: int
         out[f"interface_centre.{i.name}"] = i.centre
     out.update(csr_to_arrays(M, "mass_matrix"))
     out.update(csr_to_arrays(K, "stiffness_matrix"))
-    out.update({
-        "interface_names": np.array(names),
-        "mass": np.array(mass),
-        "centre_of_mass": com,
-        "fixed_interface_hz": hcb.frequencies_hz,
-        "eigenvalues": hcb.eigenvalues,
-        "mode_basis": hcb.basis,
-        "n_static_modes": np.array(hcb.n_static),
-        "stress_modes": S,
-        "material.E": np.array(material.E),
-        "material.nu": np.array(material.nu),
-        "material.rho": np.array(material.rho),
-    })
-    say(f"reduce: {len(nodes)} nodes, {etype}, mass {mass:.4g} kg, {hcb.n_static} static + "
+    out.update(
+        {
+            "interface_names": np.array(names),
+            "mass": np.array(mass),
+            "centre_of_mass": com,
+            "fixed_interface_hz": hcb.frequencies_hz,
+            "eigenvalues": hcb.eigenvalues,
+            "mode_basis": hcb.basis,
+            "n_static_modes": np.array(hcb.n_static),
+            "stress_modes": S,
+            "material.E": np.array(material.E),
+            "material.nu": np.array(material.nu),
+            "material.rho": np.array(material.rho),
+        }
+    )
+    say(
+        f"reduce: {len(nodes)} nodes, {etype}, mass {mass:.4g} kg, {hcb.n_static} static + "
         f"{n_modes} fixed-interface modes ({hcb.solver}), first "
-        + ", ".join(f"{f:.1f}" for f in hcb.frequencies_hz[:4]) + " Hz")
+        + ", ".join(f"{f:.1f}" for f in hcb.frequencies_hz[:4])
+        + " Hz"
+    )
     return out

@@ -11,6 +11,7 @@ The element stiffness in index form (Hughes, The Finite Element Method, eq. 2.7.
                      + mu delta_ij grad N_a . grad N_b ) dV,
 and the consistent mass M[a i, b j] = delta_ij int(rho N_a N_b) dV.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -19,9 +20,9 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 
+import models.tet10 as el
 from models.errors import InputError
 from models.progress import bar
-import models.tet10 as el
 
 _CHUNK_ENTRIES = 8_000_000  # element-matrix entries per chunk (a few 100 MB of work arrays)
 
@@ -49,34 +50,41 @@ def _shape(element_type: str) -> Callable[[np.ndarray], tuple[np.ndarray, np.nda
     raise InputError(None, "element_type", "tet4 or tet10", element_type)
 
 
-def physical_gradients(nodes: np.ndarray, elements: np.ndarray, element_type: str,
-                       points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def physical_gradients(
+    nodes: np.ndarray, elements: np.ndarray, element_type: str, points: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Shape values N (q, k), global gradients G (ne, q, k, 3) and det J (ne, q) at points."""
     N, dN = _shape(element_type)(points)
-    X = nodes[elements]                                       # (ne, k, 3)
-    J = np.matmul(X.transpose(0, 2, 1)[:, None], dN[None])    # J[e, q, i, j] = dx_i / dxi_j
+    X = nodes[elements]  # (ne, k, 3)
+    J = np.matmul(X.transpose(0, 2, 1)[:, None], dN[None])  # J[e, q, i, j] = dx_i / dxi_j
     # inverse by cofactors (adj(J)^T / det), several times faster than batched LAPACK on 3x3
-    cof = np.cross(J[..., [1, 2, 0], :], J[..., [2, 0, 1], :])   # rows: J_1 x J_2, J_2 x J_0, ..
+    cof = np.cross(J[..., [1, 2, 0], :], J[..., [2, 0, 1], :])  # rows: J_1 x J_2, J_2 x J_0, ..
     det = np.einsum("...j,...j->...", J[..., 0, :], cof[..., 0, :])
     if np.any(det <= 0.0):
         bad = np.flatnonzero((det <= 0.0).any(axis=1))
-        raise InputError(None, "elements", "valid elements (det J > 0 at every integration "
-                         "point and node)", f"{len(bad)} inverted elements, the first "
-                         f"(chunk index {bad[0]}) with det J = {det[bad[0]].min():.3g}")
-    inv = cof.swapaxes(-1, -2) / det[..., None, None]         # J^-1
-    G = np.matmul(dN[None], inv)                              # dN_a/dx_k = dN_a/dxi_j J^-1_jk
+        raise InputError(
+            None,
+            "elements",
+            "valid elements (det J > 0 at every integration point and node)",
+            f"{len(bad)} inverted elements, the first "
+            f"(chunk index {bad[0]}) with det J = {det[bad[0]].min():.3g}",
+        )
+    inv = cof.swapaxes(-1, -2) / det[..., None, None]  # J^-1
+    G = np.matmul(dN[None], inv)  # dN_a/dx_k = dN_a/dxi_j J^-1_jk
     return N, G, det
 
 
-def jacobian_determinants(nodes: np.ndarray, elements: np.ndarray, element_type: str,
-                          points: np.ndarray) -> np.ndarray:
+def jacobian_determinants(
+    nodes: np.ndarray, elements: np.ndarray, element_type: str, points: np.ndarray
+) -> np.ndarray:
     """det J (ne, q) of each element at reference points (q, 3)."""
-    _shape(element_type)             # an unknown element type is bad input here
+    _shape(element_type)  # an unknown element type is bad input here
     return el.jacobian_determinants(nodes, elements, points, element_type)
 
 
-def straighten_inverted(nodes: np.ndarray, elements: np.ndarray, element_type: str
-                        ) -> tuple[np.ndarray, int, float]:
+def straighten_inverted(
+    nodes: np.ndarray, elements: np.ndarray, element_type: str
+) -> tuple[np.ndarray, int, float]:
     """Curved Tet10 inverted at an integration point or a node made valid by moving their
     mid-edge nodes onto the chords (:func:`models.tet10.straighten_folded`, at most 5 rounds).
     Returns (nodes, number of elements straightened, largest node move in m); a Tet4 mesh is
@@ -124,8 +132,9 @@ class NodePattern:
     def block_matrix(self, blocks: np.ndarray) -> sp.csr_matrix:
         """CSR (3n x 3n, node-interleaved) from one 3x3 block per node pair (pairs, 9)."""
         n = self.n_nodes
-        bsr = sp.bsr_matrix((blocks.reshape(-1, 3, 3), self.indices, self.indptr),
-                            shape=(3 * n, 3 * n))
+        bsr = sp.bsr_matrix(
+            (blocks.reshape(-1, 3, 3), self.indices, self.indptr), shape=(3 * n, 3 * n)
+        )
         return bsr.tocsr()
 
     def scalar_matrix(self, values: np.ndarray) -> sp.csr_matrix:
@@ -139,8 +148,13 @@ def _pattern(elements: np.ndarray, n_nodes: int, pattern: NodePattern | None) ->
     return pattern if pattern is not None else NodePattern(elements, n_nodes)
 
 
-def stiffness_matrix(nodes: np.ndarray, elements: np.ndarray, element_type: str,
-                     material: Material, pattern: NodePattern | None = None) -> sp.csr_matrix:
+def stiffness_matrix(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    element_type: str,
+    material: Material,
+    pattern: NodePattern | None = None,
+) -> sp.csr_matrix:
     """Global stiffness K (N/m), CSR 3n x 3n, node-interleaved.
 
     With g_q the node-interleaved gradient row (dN_a/dx_i) at quadrature point q and
@@ -148,27 +162,35 @@ def stiffness_matrix(nodes: np.ndarray, elements: np.ndarray, element_type: str,
     + mu delta_ij sum_q w_q det J_q grad N_a . grad N_b.
     """
     lam, mu = material.lame
-    points, weights = (el.rule_degree2() if element_type == "tet10"
-                       else (np.array([[0.25, 0.25, 0.25]]), np.array([1.0 / 6.0])))
+    points, weights = (
+        el.rule_degree2()
+        if element_type == "tet10"
+        else (np.array([[0.25, 0.25, 0.25]]), np.array([1.0 / 6.0]))
+    )
     k = elements.shape[1]
     pattern = _pattern(elements, len(nodes), pattern)
     blocks = np.zeros((pattern.n_pairs, 9))
     for s in bar(_chunks(len(elements), (3 * k) ** 2), desc="stiffness", unit="chunk"):
         _, G, det = physical_gradients(nodes, elements[s], element_type, points)
         ne = len(G)
-        g = G.reshape(ne, len(points), 3 * k)                        # (ne, q, (a, i))
+        g = G.reshape(ne, len(points), 3 * k)  # (ne, q, (a, i))
         wg = g * (weights[None, :] * det)[:, :, None]
         T = np.matmul(wg.transpose(0, 2, 1), g).reshape(ne, k, 3, k, 3)
-        T = T.transpose(0, 1, 3, 2, 4)                                # (ne, a, b, i, j)
-        S = np.einsum("eabii->eab", T)                                # grad N_a . grad N_b
+        T = T.transpose(0, 1, 3, 2, 4)  # (ne, a, b, i, j)
+        S = np.einsum("eabii->eab", T)  # grad N_a . grad N_b
         Kb = lam * T + mu * T.swapaxes(3, 4)
         Kb[..., [0, 1, 2], [0, 1, 2]] += mu * S[..., None]
         pattern.sum_into(Kb.reshape(ne, k * k, 9), s, blocks)
     return pattern.block_matrix(blocks)
 
 
-def mass_matrix(nodes: np.ndarray, elements: np.ndarray, element_type: str,
-                material: Material, pattern: NodePattern | None = None) -> sp.csr_matrix:
+def mass_matrix(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    element_type: str,
+    material: Material,
+    pattern: NodePattern | None = None,
+) -> sp.csr_matrix:
     """Global consistent mass M (kg), CSR 3n x 3n, node-interleaved (zero off-direction
     entries are not stored)."""
     points, weights = el.rule_degree5() if element_type == "tet10" else el.rule_degree2()
@@ -177,8 +199,9 @@ def mass_matrix(nodes: np.ndarray, elements: np.ndarray, element_type: str,
     scalar = np.zeros((pattern.n_pairs, 1))
     for s in bar(_chunks(len(elements), (3 * k) ** 2), desc="mass", unit="chunk"):
         N, _, det = physical_gradients(nodes, elements[s], element_type, points)
-        Me = material.rho * np.matmul((N[None] * (det * weights[None, :])[:, :, None])
-                                      .transpose(0, 2, 1), N[None])     # (ne, a, b)
+        Me = material.rho * np.matmul(
+            (N[None] * (det * weights[None, :])[:, :, None]).transpose(0, 2, 1), N[None]
+        )  # (ne, a, b)
         pattern.sum_into(Me.reshape(len(Me), k * k, 1), s, scalar)
     return pattern.scalar_matrix(scalar)
 

@@ -16,6 +16,7 @@ with a fixed ARPACK start vector and a sign convention (largest entry of each no
 positive) so that reruns give identical artifacts. :func:`hcb_modes_exudyn` calls Exudyn itself;
 tests and the benchmark compare the two.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -46,8 +47,9 @@ def _triangle_area_weights(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarr
     return np.bincount(triangles.ravel(), weights=np.repeat(area / 3.0, 3), minlength=len(nodes))
 
 
-def interface_weights(nodes: np.ndarray, surface_triangles: np.ndarray,
-                      node_set: np.ndarray) -> np.ndarray:
+def interface_weights(
+    nodes: np.ndarray, surface_triangles: np.ndarray, node_set: np.ndarray
+) -> np.ndarray:
     """Weights (sum 1) of an interface's nodes, proportional to their share of its surface area.
 
     The surface triangles whose nodes all lie in the set form the interface's surface. A 6-node
@@ -66,8 +68,9 @@ def interface_weights(nodes: np.ndarray, surface_triangles: np.ndarray,
     return share / share.sum()
 
 
-def make_interface(name: str, nodes: np.ndarray, surface_triangles: np.ndarray,
-                   node_set: np.ndarray) -> Interface:
+def make_interface(
+    name: str, nodes: np.ndarray, surface_triangles: np.ndarray, node_set: np.ndarray
+) -> Interface:
     w = interface_weights(nodes, surface_triangles, node_set)
     return Interface(name, np.asarray(node_set, dtype=np.int64), w, w @ nodes[node_set])
 
@@ -105,8 +108,8 @@ def normalise_signs(vectors: np.ndarray) -> np.ndarray:
 
 @dataclass
 class HCBResult:
-    basis: np.ndarray          # (3n, 6 (n_interfaces - 1) + n_modes)
-    eigenvalues: np.ndarray    # (n_modes,) omega^2 (rad^2/s^2), ascending
+    basis: np.ndarray  # (3n, 6 (n_interfaces - 1) + n_modes)
+    eigenvalues: np.ndarray  # (n_modes,) omega^2 (rad^2/s^2), ascending
     n_static: int
     solver: str
 
@@ -115,8 +118,14 @@ class HCBResult:
         return np.sqrt(np.abs(self.eigenvalues)) / (2.0 * np.pi)
 
 
-def hcb_modes(K: sp.csr_matrix, M: sp.csr_matrix, nodes: np.ndarray,
-              interfaces: list[Interface], n_modes: int, solver: str = "auto") -> HCBResult:
+def hcb_modes(
+    K: sp.csr_matrix,
+    M: sp.csr_matrix,
+    nodes: np.ndarray,
+    interfaces: list[Interface],
+    n_modes: int,
+    solver: str = "auto",
+) -> HCBResult:
     """Exudyn's RBE2 Craig-Bampton basis with one factorisation of K_ii (see module doc)."""
     _check_disjoint(interfaces)
     n = K.shape[0]
@@ -141,8 +150,9 @@ def hcb_modes(K: sp.csr_matrix, M: sp.csr_matrix, nodes: np.ndarray,
     # ARPACK shift-invert at sigma = 0 through the same factor (Exudyn: eigsh(Kii, M=Mii,
     # sigma=0), which factorises Kii itself); seeded start vector: reproducible
     v0 = np.random.default_rng(0).standard_normal(len(dof_i))
-    vals, vecs = sla.eigsh(Kii, k=n_modes, M=Mii, sigma=0.0, which="LM", mode="normal",
-                           OPinv=factor.operator(), v0=v0)
+    vals, vecs = sla.eigsh(
+        Kii, k=n_modes, M=Mii, sigma=0.0, which="LM", mode="normal", OPinv=factor.operator(), v0=v0
+    )
     factor.release()
     order = np.argsort(vals)
     vals, vecs = vals[order], vecs[:, order]
@@ -166,10 +176,14 @@ def hcb_modes_exudyn(fem, interfaces: list[Interface], n_modes: int) -> HCBResul
 
     _check_disjoint(interfaces)
     fem.ComputeHurtyCraigBamptonModes(
-        boundaryNodesList=[i.nodes for i in interfaces], nEigenModes=n_modes,
-        useSparseSolver=True, computationMode=HCBstaticModeSelection.RBE2,
-        boundaryNodesWeights=[i.weights for i in interfaces], excludeRigidBodyMotion=True,
-        timerTreshold=10**12)
+        boundaryNodesList=[i.nodes for i in interfaces],
+        nEigenModes=n_modes,
+        useSparseSolver=True,
+        computationMode=HCBstaticModeSelection.RBE2,
+        boundaryNodesWeights=[i.weights for i in interfaces],
+        excludeRigidBodyMotion=True,
+        timerTreshold=10**12,
+    )
     basis = np.array(fem.modeBasis["matrix"])
     vals = np.asarray(fem.eigenValues, float)
     n_static = basis.shape[1] - n_modes

@@ -11,6 +11,7 @@ scipy's SuperLU (COLAMD ordering, unsymmetric pivoting), which is the wall on la
 * ``superlu``: scipy's SuperLU, the same factorisation Exudyn uses; the fallback where pypardiso
   (a dependency on x86_64 only) is not installed.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -43,7 +44,7 @@ def _reproducible_mkl(libmkl) -> None:
     if _cbwr_done or "MKL_CBWR" in os.environ:
         return
     status = libmkl.MKL_CBWR_Set(ctypes.c_int(_MKL_CBWR_AUTO_STRICT))
-    if status != 0:   # MKL_CBWR_SUCCESS; anything else means the results may differ per run
+    if status != 0:  # MKL_CBWR_SUCCESS; anything else means the results may differ per run
         raise RuntimeError(f"MKL refused its reproducible mode (MKL_CBWR_Set returned {status})")
     _cbwr_done = True
 
@@ -79,7 +80,7 @@ class SPDFactor:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         b = np.asarray(b, dtype=float)
-        if b.ndim == 2 and b.shape[1] == 0:   # no right-hand side: PARDISO would fail (-1)
+        if b.ndim == 2 and b.shape[1] == 0:  # no right-hand side: PARDISO would fail (-1)
             return np.zeros_like(b)
         if self.solver == "pardiso":
             return self._pardiso_solve(b)
@@ -97,23 +98,34 @@ class SPDFactor:
         i32 = ctypes.POINTER(ctypes.c_int32)
         f64 = ctypes.POINTER(ctypes.c_double)
         one = ctypes.c_int32(1)
-        p.set_iparm(12, 0)     # CSR (not transposed)
-        p._mkl_pardiso(p.pt.ctypes.data_as(ctypes.POINTER(p._pt_type[0])), ctypes.byref(one),
-                       ctypes.byref(one), ctypes.byref(ctypes.c_int32(p.mtype)),
-                       ctypes.byref(ctypes.c_int32(33)), ctypes.byref(ctypes.c_int32(self.n)),
-                       self._upper.data.ctypes.data_as(f64), self._ia.ctypes.data_as(i32),
-                       self._ja.ctypes.data_as(i32), p.perm.ctypes.data_as(i32),
-                       ctypes.byref(ctypes.c_int32(1 if bf.ndim == 1 else bf.shape[1])),
-                       p.iparm.ctypes.data_as(i32), ctypes.byref(ctypes.c_int32(0)),
-                       bf.ctypes.data_as(f64), x.ctypes.data_as(f64), ctypes.byref(err))
+        p.set_iparm(12, 0)  # CSR (not transposed)
+        p._mkl_pardiso(
+            p.pt.ctypes.data_as(ctypes.POINTER(p._pt_type[0])),
+            ctypes.byref(one),
+            ctypes.byref(one),
+            ctypes.byref(ctypes.c_int32(p.mtype)),
+            ctypes.byref(ctypes.c_int32(33)),
+            ctypes.byref(ctypes.c_int32(self.n)),
+            self._upper.data.ctypes.data_as(f64),
+            self._ia.ctypes.data_as(i32),
+            self._ja.ctypes.data_as(i32),
+            p.perm.ctypes.data_as(i32),
+            ctypes.byref(ctypes.c_int32(1 if bf.ndim == 1 else bf.shape[1])),
+            p.iparm.ctypes.data_as(i32),
+            ctypes.byref(ctypes.c_int32(0)),
+            bf.ctypes.data_as(f64),
+            x.ctypes.data_as(f64),
+            ctypes.byref(err),
+        )
         if err.value != 0:
             raise RuntimeError(f"PARDISO solve failed with error {err.value}")
         return np.ascontiguousarray(x)
 
     def operator(self) -> sla.LinearOperator:
         """A^-1 as a LinearOperator (for eigsh's OPinv)."""
-        return sla.LinearOperator((self.n, self.n), matvec=self.solve, matmat=self.solve,
-                                  dtype=float)
+        return sla.LinearOperator(
+            (self.n, self.n), matvec=self.solve, matmat=self.solve, dtype=float
+        )
 
     def release(self) -> None:
         """Free the factor's memory now (PARDISO keeps it outside Python's heap)."""

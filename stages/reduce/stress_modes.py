@@ -12,14 +12,15 @@ displacement field, then averaged over the elements that share the node (unweigh
 Order of the six components (Exudyn's): xx, yy, zz, yz, xz, xy. Units: Pa per unit modal
 coordinate (the modes' own scaling).
 """
+
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
 
+import models.tet10 as el
 from models.progress import bar
 from models.stress_tensor import von_mises  # noqa: F401  (the stage's callers read it here)
-import models.tet10 as el
 from stages.reduce.assembly import Material, physical_gradients
 
 _CHUNK_VALUES = 20_000_000  # floats of gradient data per element chunk (about 160 MB)
@@ -44,13 +45,21 @@ def hooke_gradient_map(material: Material) -> np.ndarray:
     return C
 
 
-def stress_modes(nodes: np.ndarray, elements: np.ndarray, element_type: str, material: Material,
-                 basis: np.ndarray) -> np.ndarray:
+def stress_modes(
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    element_type: str,
+    material: Material,
+    basis: np.ndarray,
+) -> np.ndarray:
     """Nodal stress modes (n_nodes, 6, n_modes) of the mode basis (3 n_nodes, n_modes)."""
     n_nodes, k = len(nodes), elements.shape[1]
     m = basis.shape[1]
-    U_all = basis.reshape(n_nodes, 3 * m) if basis.flags.c_contiguous else \
-        np.ascontiguousarray(basis).reshape(n_nodes, 3 * m)
+    U_all = (
+        basis.reshape(n_nodes, 3 * m)
+        if basis.flags.c_contiguous
+        else np.ascontiguousarray(basis).reshape(n_nodes, 3 * m)
+    )
     points = _evaluation_points(element_type)
     q = len(points)
     C = hooke_gradient_map(material)
@@ -58,13 +67,13 @@ def stress_modes(nodes: np.ndarray, elements: np.ndarray, element_type: str, mat
     count = np.bincount(elements.ravel(), minlength=n_nodes).astype(float)
     size = max(1, _CHUNK_VALUES // (q * 6 * k * 3 + k * 3 * m + 2 * q * 6 * m))
     for s0 in bar(range(0, len(elements), size), desc="stress modes", unit="chunk"):
-        e = elements[s0:s0 + size]
+        e = elements[s0 : s0 + size]
         ne = len(e)
-        _, G, _ = physical_gradients(nodes, e, element_type, points)   # (ne, q, k, 3)
+        _, G, _ = physical_gradients(nodes, e, element_type, points)  # (ne, q, k, 3)
         # B[e, (q, c), (a, i)] = sum_k C[c, k, i] dN_a/dx_k: stress at point q from u_(a, i)
         B = np.tensordot(G, C, axes=([3], [1])).transpose(0, 1, 3, 2, 4).reshape(ne, q * 6, k * 3)
-        U = U_all[e].reshape(ne, k * 3, m)                               # rows (a, i)
-        S = np.matmul(B, U).reshape(ne * q, 6 * m)                        # rows (e, q)
+        U = U_all[e].reshape(ne, k * 3, m)  # rows (a, i)
+        S = np.matmul(B, U).reshape(ne * q, 6 * m)  # rows (e, q)
         # each evaluation point's value goes to its node (Tet4: the one value to all four)
         rows = e.ravel()
         cols = np.arange(ne * k) if q == k else np.repeat(np.arange(ne), k)
@@ -74,17 +83,19 @@ def stress_modes(nodes: np.ndarray, elements: np.ndarray, element_type: str, mat
     return out.reshape(n_nodes, 6, m)  # column c m + j: component c of mode j
 
 
-
-
 # A hot-spot node whose recovered stress leaves more than this traction on its free surface is
 # not converged (chosen: 10 %, twice the 5 % aim of the shipped arm's convergence study, README).
 TRACTION_WARNING = 0.10
-HOT_SPOT_SHARE = 0.9   # a mode's hot-spot nodes: surface von Mises within 10 % of its peak
+HOT_SPOT_SHARE = 0.9  # a mode's hot-spot nodes: surface von Mises within 10 % of its peak
 
 
-def hot_spot_residuals(nodes: np.ndarray, surface_triangles: np.ndarray, surface_nodes: np.ndarray,
-                       modes: np.ndarray, exclude: np.ndarray | None = None
-                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def hot_spot_residuals(
+    nodes: np.ndarray,
+    surface_triangles: np.ndarray,
+    surface_nodes: np.ndarray,
+    modes: np.ndarray,
+    exclude: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Traction residual |sigma n| / max |sigma_i| at each mode's hot-spot nodes.
 
     modes: stress modes (n_nodes, 6, m). A mode's hot-spot nodes are its surface nodes (minus
@@ -92,7 +103,8 @@ def hot_spot_residuals(nodes: np.ndarray, surface_triangles: np.ndarray, surface
     is within ``HOT_SPOT_SHARE`` of its largest. Returns (node, mode, residual) arrays, one row
     per hot-spot node and mode.
     """
-    from models.stress_tensor import traction_residual, von_mises as vm
+    from models.stress_tensor import traction_residual
+    from models.stress_tensor import von_mises as vm
     from models.tet10 import vertex_normals
 
     surf = np.setdiff1d(surface_nodes, exclude if exclude is not None else [])

@@ -5,6 +5,7 @@ the figures into a folder and returns the page's HTML. It answers the paper's qu
 vehicle model change the component's durability?) by the ratio of the Miner damage the two
 models give at the arm's critical location, per event and over the mission.
 """
+
 from __future__ import annotations
 
 import json
@@ -29,14 +30,14 @@ from stages.report.render import render_surface_field
 class ModelFatigue:
     """One vehicle model's fatigue result (the fatigue stage's artifact and summary)."""
 
-    summary: dict                          # damage, life_missions, life_km, critical_node, ...
-    surface_nodes: np.ndarray              # (ns,) node indices of the assessed channels
-    damage: np.ndarray                     # (ns,) damage per mission
+    summary: dict  # damage, life_missions, life_km, critical_node, ...
+    surface_nodes: np.ndarray  # (ns,) node indices of the assessed channels
+    damage: np.ndarray  # (ns,) damage per mission
     damage_per_pass: dict[str, np.ndarray]  # event -> (ns,)
-    passes: dict[str, float]               # event -> passes per mission
-    histogram: np.ndarray                  # critical node's rainflow matrix per mission
-    range_edges: np.ndarray                # Pa
-    mean_edges: np.ndarray                 # Pa
+    passes: dict[str, float]  # event -> passes per mission
+    histogram: np.ndarray  # critical node's rainflow matrix per mission
+    range_edges: np.ndarray  # Pa
+    mean_edges: np.ndarray  # Pa
 
 
 @dataclass
@@ -51,7 +52,7 @@ class LoadHistory:
 class ExtraFigure:
     """A figure another stage made (study 1, study 2, the arm's mode), copied into the report."""
 
-    section: str                            # "study1", "study2" or "arm"
+    section: str  # "study1", "study2" or "arm"
     path: Path
     caption: str
 
@@ -60,9 +61,9 @@ class ExtraFigure:
 class RatioRange:
     """The headline ratio over the cases of a campaign (studies/qvm-fvm-sensitivity.toml)."""
 
-    study: str                    # the study file
-    results: str                  # its results.csv ("" when the campaign has not been run)
-    values: list[float] = field(default_factory=list)    # ratio_qvm_fvm.mission per case
+    study: str  # the study file
+    results: str  # its results.csv ("" when the campaign has not been run)
+    values: list[float] = field(default_factory=list)  # ratio_qvm_fvm.mission per case
 
 
 @dataclass
@@ -73,19 +74,19 @@ class ReportData:
     part: str
     events: list[str]
     models: list[str]
-    mission: dict                           # name, description, distance_km
-    nodes: np.ndarray                       # (n, 3) m
-    surface_triangles: np.ndarray           # (nt, 3|6)
+    mission: dict  # name, description, distance_km
+    nodes: np.ndarray  # (n, 3) m
+    surface_triangles: np.ndarray  # (nt, 3|6)
     fatigue: dict[str, ModelFatigue]
-    loads: dict[str, dict[str, LoadHistory]]   # event -> model -> history
+    loads: dict[str, dict[str, LoadHistory]]  # event -> model -> history
     extra_figures: list[ExtraFigure] = field(default_factory=list)
-    extra_markdown: dict[str, list[str]] = field(default_factory=dict)   # section -> Markdown
-    yield_strength: float | None = None                                  # Pa, of the arm's material
-    inputs: list[tuple[str, str, str]] = field(default_factory=list)     # (role, path, sha256)
-    provenance: list[tuple[str, dict]] = field(default_factory=list)     # (artifact, prov JSON)
-    options: dict = field(default_factory=dict)                          # the run's options
-    convergence: dict | None = None       # hot-spot convergence study (columns, rows, caption)
-    arm_checks: dict | None = None        # summary.json arm_checks (Pa, Pa, N/m)
+    extra_markdown: dict[str, list[str]] = field(default_factory=dict)  # section -> Markdown
+    yield_strength: float | None = None  # Pa, of the arm's material
+    inputs: list[tuple[str, str, str]] = field(default_factory=list)  # (role, path, sha256)
+    provenance: list[tuple[str, dict]] = field(default_factory=list)  # (artifact, prov JSON)
+    options: dict = field(default_factory=dict)  # the run's options
+    convergence: dict | None = None  # hot-spot convergence study (columns, rows, caption)
+    arm_checks: dict | None = None  # summary.json arm_checks (Pa, Pa, N/m)
     ratio_range: RatioRange | None = None  # the headline ratio over the sensitivity campaign
 
 
@@ -106,7 +107,7 @@ def _count(x: float | None) -> str:
     return f"{x:,.0f}" if abs(x) >= 100 else f"{x:.3g}"
 
 
-_DECADES = 1e-10      # the damage map's colour scale starts this far below its maximum
+_DECADES = 1e-10  # the damage map's colour scale starts this far below its maximum
 
 
 def _mm(position_m) -> str:
@@ -124,8 +125,10 @@ def damage_ratios(data: ReportData, num: str = "qvm", den: str = "fvm") -> dict[
     """Ratio of the damage at each model's own critical node: per pass of each event (the
     largest damage over the surface nodes) and per mission (the critical node's)."""
     fn, fd = data.fatigue[num], data.fatigue[den]
-    out = {e: ratio(float(fn.damage_per_pass[e].max()), float(fd.damage_per_pass[e].max()))
-           for e in data.events}
+    out = {
+        e: ratio(float(fn.damage_per_pass[e].max()), float(fd.damage_per_pass[e].max()))
+        for e in data.events
+    }
     out["mission"] = ratio(float(fn.summary["damage"]), float(fd.summary["damage"]))
     return out
 
@@ -152,8 +155,10 @@ def _damage_table(data: ReportData) -> Table:
         row += [_sci(v) for v in per_pass]
         if pair:
             row.append(_sci(ratio(per_pass[models.index("qvm")], per_pass[models.index("fvm")])))
-        share = [float(data.fatigue[m].summary["events"][e]["damage_per_mission_at_critical_node"])
-                 for m in models]
+        share = [
+            float(data.fatigue[m].summary["events"][e]["damage_per_mission_at_critical_node"])
+            for m in models
+        ]
         row += [_sci(v) for v in share]
         if pair:
             row.append(_sci(ratio(share[models.index("qvm")], share[models.index("fvm")])))
@@ -165,19 +170,38 @@ def _damage_table(data: ReportData) -> Table:
     if pair:
         total.append(_sci(ratio(mission_d[models.index("qvm")], mission_d[models.index("fvm")])))
     rows.append(total)
-    return Table(header, rows, total_rows=1,
-                 caption="Miner damage; a pass is one simulated traverse of the event")
+    return Table(
+        header,
+        rows,
+        total_rows=1,
+        caption="Miner damage; a pass is one simulated traverse of the event",
+    )
 
 
 def _life_table(data: ReportData) -> Table:
-    header = ["model", "critical node", "position (mm)", "max equivalent stress (MPa)",
-              "damage per mission", "life (missions)", "life (km)"]
+    header = [
+        "model",
+        "critical node",
+        "position (mm)",
+        "max equivalent stress (MPa)",
+        "damage per mission",
+        "life (missions)",
+        "life (km)",
+    ]
     rows = []
     for m in data.models:
         s = data.fatigue[m].summary
-        rows.append([m.upper(), str(s["critical_node"]), _mm(s.get("critical_position_m", [])),
-                     _count(s.get("critical_max_equivalent_stress_Pa", math.nan) / 1e6),
-                     _sci(s["damage"]), _sci(s["life_missions"]), _count(s["life_km"])])
+        rows.append(
+            [
+                m.upper(),
+                str(s["critical_node"]),
+                _mm(s.get("critical_position_m", [])),
+                _count(s.get("critical_max_equivalent_stress_Pa", math.nan) / 1e6),
+                _sci(s["damage"]),
+                _sci(s["life_missions"]),
+                _count(s["life_km"]),
+            ]
+        )
     return Table(header, rows, caption="life = 1 / damage per mission (Palmgren-Miner)")
 
 
@@ -188,17 +212,19 @@ def _answer(data: ReportData) -> str:
     r = damage_ratios(data)
     q, f = data.fatigue["qvm"].summary, data.fatigue["fvm"].summary
     per_event = "; ".join(f"{e} {_sci(r[e])}" for e in data.events)
-    return (f"Over the mission ({data.mission['distance_km']:g} km) the quarter-vehicle model "
-            f"gives {_sci(r['mission'])} times the damage of the full-vehicle model at the "
-            f"arm's critical location: life {_count(q['life_km'])} km (QVM) against "
-            f"{_count(f['life_km'])} km (FVM). Ratio QVM / FVM of the damage per pass: "
-            f"{per_event}. These loads come from the run's vehicle file (for the shipped MPV, "
-            "the realistic corner of models/mpv.toml: asymmetric damper at about 0.3 of "
-            "critical on the QVM body, rebound stop, polyurethane bump stop from about 33 mm of "
-            "wheel travel, rubber lower-arm bushings, a radial-spring tyre with fore-aft force, "
-            "no value calibrated to the paper) and the mission's events at road speed. Study 2 "
-            "below is the paper's corner as printed, a calibrated reproduction; these lives do "
-            "not rest on it." + _ratio_range_text(data))
+    return (
+        f"Over the mission ({data.mission['distance_km']:g} km) the quarter-vehicle model "
+        f"gives {_sci(r['mission'])} times the damage of the full-vehicle model at the "
+        f"arm's critical location: life {_count(q['life_km'])} km (QVM) against "
+        f"{_count(f['life_km'])} km (FVM). Ratio QVM / FVM of the damage per pass: "
+        f"{per_event}. These loads come from the run's vehicle file (for the shipped MPV, "
+        "the realistic corner of models/mpv.toml: asymmetric damper at about 0.3 of "
+        "critical on the QVM body, rebound stop, polyurethane bump stop from about 33 mm of "
+        "wheel travel, rubber lower-arm bushings, a radial-spring tyre with fore-aft force, "
+        "no value calibrated to the paper) and the mission's events at road speed. Study 2 "
+        "below is the paper's corner as printed, a calibrated reproduction; these lives do "
+        "not rest on it." + _ratio_range_text(data)
+    )
 
 
 def _ratio_range_text(data: ReportData) -> str:
@@ -207,14 +233,18 @@ def _ratio_range_text(data: ReportData) -> str:
     if rr is None:
         return ""
     if not rr.results:
-        return (f" (The ratio's sensitivity to the pothole's speed, the damper and the bump "
-                f"stop's gap is not shown: run `durability campaign --study {rr.study}`.)")
+        return (
+            f" (The ratio's sensitivity to the pothole's speed, the damper and the bump "
+            f"stop's gap is not shown: run `durability campaign --study {rr.study}`.)"
+        )
     finite = [v for v in rr.values if math.isfinite(v)]
     if not finite:
         return f" (The sensitivity campaign {rr.results} has no finite ratio.)"
-    return (f" Over the {len(rr.values)} cases of the sensitivity campaign ({rr.study}: pothole "
-            f"speed, damper level, bump-stop gap about this corner) the mission ratio ranges "
-            f"from {_sci(min(finite))} to {_sci(max(finite))} ({rr.results}).")
+    return (
+        f" Over the {len(rr.values)} cases of the sensitivity campaign ({rr.study}: pothole "
+        f"speed, damper level, bump-stop gap about this corner) the mission ratio ranges "
+        f"from {_sci(min(finite))} to {_sci(max(finite))} ({rr.results})."
+    )
 
 
 def _validity(data: ReportData) -> str:
@@ -222,24 +252,30 @@ def _validity(data: ReportData) -> str:
     the S-N (stress-life) model and Miner's rule are then outside their range."""
     if data.yield_strength is None:
         return ""
-    over = [(m, float(data.fatigue[m].summary.get("critical_max_equivalent_stress_Pa", 0.0)))
-            for m in data.models]
+    over = [
+        (m, float(data.fatigue[m].summary.get("critical_max_equivalent_stress_Pa", 0.0)))
+        for m in data.models
+    ]
     over = [(m, v) for m, v in over if v > data.yield_strength]
     if not over:
         return ""
     peaks = ", ".join(f"{m.upper()} {v / 1e6:.0f} MPa" for m, v in over)
     method = _method_of(data)
     if method == "strain-life":
-        return (f"The largest linear-elastic equivalent stress at the critical node ({peaks}) "
-                f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa): "
-                "the notch yields there, which the strain-life route takes into account (notch "
-                "rule, cyclic stress-strain curve, Masing hystereses); the stress-life lives "
-                "beside it are outside the S-N curve's range.")
-    return (f"Caution: the largest linear-elastic equivalent stress at the critical node ({peaks}) "
-            f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa). The arm "
-            "would yield there; stress-life damage and Miner's rule are outside their range, so "
-            "read the lives as an indication of the loads' severity, and the QVM/FVM ratio as "
-            "the comparison it is.")
+        return (
+            f"The largest linear-elastic equivalent stress at the critical node ({peaks}) "
+            f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa): "
+            "the notch yields there, which the strain-life route takes into account (notch "
+            "rule, cyclic stress-strain curve, Masing hystereses); the stress-life lives "
+            "beside it are outside the S-N curve's range."
+        )
+    return (
+        f"Caution: the largest linear-elastic equivalent stress at the critical node ({peaks}) "
+        f"exceeds the material's yield strength ({data.yield_strength / 1e6:.0f} MPa). The arm "
+        "would yield there; stress-life damage and Miner's rule are outside their range, so "
+        "read the lives as an indication of the loads' severity, and the QVM/FVM ratio as "
+        "the comparison it is."
+    )
 
 
 def _method_of(data: ReportData) -> str:
@@ -254,15 +290,19 @@ def _method_text(data: ReportData) -> str:
         return ""
     dm = m.get("allowable_damage_sum")
     if m.get("name") == "strain-life":
-        return (f"Method: strain-life (local elastic-plastic): {m.get('notch_rule')} notch rule"
-                + (f" with K_p = {m.get('k_p'):g}" if m.get("k_p") else "")
-                + f", HCM counting with Masing memory over the mission's sequence of passes, "
-                f"damage parameter {m.get('parameter')}; cyclic data: {m.get('cyclic_data')}; "
-                f"allowable damage sum D_M = {dm:g}; support factor from each node's related "
-                "stress gradient. Damage = Miner sum / D_M, life = 1 / damage.")
-    return (f"Method: stress-life (S-N curve in amplitude, mean stress {m.get('mean_stress')}, "
-            f"Miner {m.get('miner')}), allowable damage sum D_M = {dm:g}, support factor from "
-            "each node's related stress gradient. Damage = Miner sum / D_M, life = 1 / damage.")
+        return (
+            f"Method: strain-life (local elastic-plastic): {m.get('notch_rule')} notch rule"
+            + (f" with K_p = {m.get('k_p'):g}" if m.get("k_p") else "")
+            + f", HCM counting with Masing memory over the mission's sequence of passes, "
+            f"damage parameter {m.get('parameter')}; cyclic data: {m.get('cyclic_data')}; "
+            f"allowable damage sum D_M = {dm:g}; support factor from each node's related "
+            "stress gradient. Damage = Miner sum / D_M, life = 1 / damage."
+        )
+    return (
+        f"Method: stress-life (S-N curve in amplitude, mean stress {m.get('mean_stress')}, "
+        f"Miner {m.get('miner')}), allowable damage sum D_M = {dm:g}, support factor from "
+        "each node's related stress gradient. Damage = Miner sum / D_M, life = 1 / damage."
+    )
 
 
 def _routes_table(data: ReportData) -> Table | None:
@@ -274,20 +314,35 @@ def _routes_table(data: ReportData) -> Table | None:
         if not isinstance(alt, dict) or not isinstance(s.get("method"), dict):
             continue
         this, other = s["method"]["name"], (alt.get("method") or {}).get("name", "other")
-        km = lambda v: _count(v) if v is not None else "infinite"   # noqa: E731
-        rows.append([m.upper(), str(s["critical_node"]), f"{this} (its critical node)",
-                     km(s.get("life_km")), km(alt["at_critical_node"]["life_km"])])
-        rows.append([m.upper(), str(alt["critical_node"]), f"{other} (its critical node)",
-                     km(alt["this_method_at_its_critical_node"]["life_km"]),
-                     km(alt["at_its_critical_node"]["life_km"])])
+        km = lambda v: _count(v) if v is not None else "infinite"  # noqa: E731
+        rows.append(
+            [
+                m.upper(),
+                str(s["critical_node"]),
+                f"{this} (its critical node)",
+                km(s.get("life_km")),
+                km(alt["at_critical_node"]["life_km"]),
+            ]
+        )
+        rows.append(
+            [
+                m.upper(),
+                str(alt["critical_node"]),
+                f"{other} (its critical node)",
+                km(alt["this_method_at_its_critical_node"]["life_km"]),
+                km(alt["at_its_critical_node"]["life_km"]),
+            ]
+        )
     if not rows:
         return None
     this = _method_of(data)
     other = "stress-life" if this == "strain-life" else "strain-life"
-    return Table(["model", "node", "critical node of", f"life {this} (km)",
-                  f"life {other} (km)"], rows,
-                 caption="both routes at the critical node of each: the method used for the "
-                         f"answer is {this}")
+    return Table(
+        ["model", "node", "critical node of", f"life {this} (km)", f"life {other} (km)"],
+        rows,
+        caption="both routes at the critical node of each: the method used for the "
+        f"answer is {this}",
+    )
 
 
 def _static_table(data: ReportData) -> Table | None:
@@ -298,42 +353,76 @@ def _static_table(data: ReportData) -> Table | None:
             continue
         chk = s.get("static_check", {})
         v = s["min_static_safety"]
-        rows.append([m.upper(), _sci(v) if v is not None else "-",
-                     str(chk.get("failing_nodes", "-")),
-                     ", ".join(map(str, chk.get("worst_nodes", [])[:5])) or "none"])
+        rows.append(
+            [
+                m.upper(),
+                _sci(v) if v is not None else "-",
+                str(chk.get("failing_nodes", "-")),
+                ", ".join(map(str, chk.get("worst_nodes", [])[:5])) or "none",
+            ]
+        )
     if not rows:
         return None
-    return Table(["model", "min static safety R_e / max |sigma_eq|", "nodes below 1",
-                  "worst nodes"], rows,
-                 caption="static strength check at every surface node (local elastic stress, "
-                         "no plastic support): it fails where the safety is below 1")
+    return Table(
+        ["model", "min static safety R_e / max |sigma_eq|", "nodes below 1", "worst nodes"],
+        rows,
+        caption="static strength check at every surface node (local elastic stress, "
+        "no plastic support): it fails where the safety is below 1",
+    )
 
 
 def _arm_checks_section(c: dict) -> Section:
     """The arm's strength under the 3 g jounce and its ball joint's stiffness (durability static)."""
     vm, re, k = c["jounce_3g_max_von_mises"], c["yield"], c["ball_joint_stiffness"]
-    rows = [["largest von Mises, 3 g jounce (MPa)", f"{vm / 1e6:.0f}",
-             f"below the yield strength {re / 1e6:.0f} MPa", "yes" if vm < re else "NO"],
-            ["ball joint vertical stiffness, both eyes clamped (kN/mm)", f"{k / 1e6:.2f}",
-             "at least 3 kN/mm", "yes" if k >= 3e6 else "NO"]]
-    return Section("arm-checks", "The arm's static checks", paragraphs=[
-        "durability static --jounce 3 on the flex body's full FE model: the tyre at three times "
-        "its static load, the torsion bar at its static torque and the bump stop's pad taking the "
-        "rest, both bushing eyes clamped (largest von Mises off the interfaces' rigid patches)."],
-        tables=[Table(["check", "value", "requirement", "met"], rows)])
+    rows = [
+        [
+            "largest von Mises, 3 g jounce (MPa)",
+            f"{vm / 1e6:.0f}",
+            f"below the yield strength {re / 1e6:.0f} MPa",
+            "yes" if vm < re else "NO",
+        ],
+        [
+            "ball joint vertical stiffness, both eyes clamped (kN/mm)",
+            f"{k / 1e6:.2f}",
+            "at least 3 kN/mm",
+            "yes" if k >= 3e6 else "NO",
+        ],
+    ]
+    return Section(
+        "arm-checks",
+        "The arm's static checks",
+        paragraphs=[
+            "durability static --jounce 3 on the flex body's full FE model: the tyre at three times "
+            "its static load, the torsion bar at its static torque and the bump stop's pad taking the "
+            "rest, both bushing eyes clamped (largest von Mises off the interfaces' rigid patches)."
+        ],
+        tables=[Table(["check", "value", "requirement", "met"], rows)],
+    )
 
 
 def _convergence_section(data: ReportData) -> Section:
     c = data.convergence
     if not c:
-        return Section("convergence", "Hot-spot mesh convergence", paragraphs=[
-            "The hot-spot convergence study's data (meshes/convergence.json) is not present "
-            "in this build: the peak stress has not been shown to be mesh-converged."])
-    return Section("convergence", "Hot-spot mesh convergence",
-                   paragraphs=[str(c.get("description", ""))] if c.get("description") else [],
-                   tables=[Table([str(h) for h in c["columns"]],
-                                 [[str(x) for x in r] for r in c["rows"]],
-                                 caption=str(c.get("caption", "")))])
+        return Section(
+            "convergence",
+            "Hot-spot mesh convergence",
+            paragraphs=[
+                "The hot-spot convergence study's data (meshes/convergence.json) is not present "
+                "in this build: the peak stress has not been shown to be mesh-converged."
+            ],
+        )
+    return Section(
+        "convergence",
+        "Hot-spot mesh convergence",
+        paragraphs=[str(c.get("description", ""))] if c.get("description") else [],
+        tables=[
+            Table(
+                [str(h) for h in c["columns"]],
+                [[str(x) for x in r] for r in c["rows"]],
+                caption=str(c.get("caption", "")),
+            )
+        ],
+    )
 
 
 def view_towards(nodes: np.ndarray, triangles: np.ndarray, node: int) -> tuple[float, float]:
@@ -341,7 +430,7 @@ def view_towards(nodes: np.ndarray, triangles: np.ndarray, node: int) -> tuple[f
     outside: along the mean outward normal of its surface triangles, tilted to at least 20 deg
     so the part's shape still reads."""
     tri = np.asarray(triangles)
-    touching = tri[np.any(tri == node, axis=1)][:, :3]      # a mid-edge node counts too
+    touching = tri[np.any(tri == node, axis=1)][:, :3]  # a mid-edge node counts too
     if touching.size == 0:
         return 35.0, -60.0
     p = nodes[touching]
@@ -367,41 +456,84 @@ def write_report(data: ReportData, out_dir: Path) -> str:
     # -- the answer: damage and life, QVM against FVM -----------------------------------------
     damage_png = "damage-per-event.png"
     damage_per_event_figure(
-        data.events, {m: [float(data.fatigue[m].damage_per_pass[e].max()) for e in data.events]
-                      for m in data.models},
-        out_dir / damage_png, "largest damage per pass over the arm's surface")
+        data.events,
+        {
+            m: [float(data.fatigue[m].damage_per_pass[e].max()) for e in data.events]
+            for m in data.models
+        },
+        out_dir / damage_png,
+        "largest damage per pass over the arm's surface",
+    )
     progress.update()
     maps = []
     top = max(float(np.max(data.fatigue[m].damage)) for m in data.models)
     for m in data.models:
         fat = data.fatigue[m]
-        field_all = np.zeros(data.nodes.shape[0])     # interior nodes are not drawn
+        field_all = np.zeros(data.nodes.shape[0])  # interior nodes are not drawn
         field_all[fat.surface_nodes] = fat.damage
         png = f"damage-map-{m}.png"
         crit = fat.summary["critical_node"]
         elev, azim = view_towards(data.nodes, data.surface_triangles, crit)
-        render_surface_field(data.nodes, data.surface_triangles,
-                             field_all, out_dir / png,
-                             f"{data.part}: damage per mission, {m.upper()} "
-                             f"(critical node {crit})", "damage per mission (log scale)",
-                             log=True, vmin=top * _DECADES if top > 0 else None,
-                             vmax=top if top > 0 else None, elev=elev, azim=azim)
+        render_surface_field(
+            data.nodes,
+            data.surface_triangles,
+            field_all,
+            out_dir / png,
+            f"{data.part}: damage per mission, {m.upper()} (critical node {crit})",
+            "damage per mission (log scale)",
+            log=True,
+            vmin=top * _DECADES if top > 0 else None,
+            vmax=top if top > 0 else None,
+            elev=elev,
+            azim=azim,
+        )
         progress.update()
-        maps.append(Figure(png, f"{m.upper()}: Miner damage per mission on the arm's surface, "
-                                f"common log colour scale (ten decades below the larger "
-                                f"maximum; Miner sums of an S-N slope of 5 to 9 span tens of "
-                                f"decades), seen from outside the critical node {crit} at "
-                                f"{_mm(fat.summary.get('critical_position_m', []))} mm.",
-                           width=560))
-    sections.append(Section(
-        "damage", "Damage and life: QVM against FVM", answer=_answer(data),
-        paragraphs=[p for p in (f"Mission: {data.mission['description']} (one mission = "
-                                f"{data.mission['distance_km']:g} km).", _method_text(data),
-                                _validity(data)) if p],
-        tables=[t for t in (_damage_table(data), _life_table(data), _routes_table(data),
-                            _static_table(data)) if t is not None],
-        figures=[Figure(damage_png, "Largest damage per pass of each event over the arm's "
-                                    "surface nodes, QVM and FVM (log scale).")] + maps))
+        maps.append(
+            Figure(
+                png,
+                f"{m.upper()}: Miner damage per mission on the arm's surface, "
+                f"common log colour scale (ten decades below the larger "
+                f"maximum; Miner sums of an S-N slope of 5 to 9 span tens of "
+                f"decades), seen from outside the critical node {crit} at "
+                f"{_mm(fat.summary.get('critical_position_m', []))} mm.",
+                width=560,
+            )
+        )
+    sections.append(
+        Section(
+            "damage",
+            "Damage and life: QVM against FVM",
+            answer=_answer(data),
+            paragraphs=[
+                p
+                for p in (
+                    f"Mission: {data.mission['description']} (one mission = "
+                    f"{data.mission['distance_km']:g} km).",
+                    _method_text(data),
+                    _validity(data),
+                )
+                if p
+            ],
+            tables=[
+                t
+                for t in (
+                    _damage_table(data),
+                    _life_table(data),
+                    _routes_table(data),
+                    _static_table(data),
+                )
+                if t is not None
+            ],
+            figures=[
+                Figure(
+                    damage_png,
+                    "Largest damage per pass of each event over the arm's "
+                    "surface nodes, QVM and FVM (log scale).",
+                )
+            ]
+            + maps,
+        )
+    )
 
     if data.arm_checks:
         sections.append(_arm_checks_section(data.arm_checks))
@@ -412,51 +544,80 @@ def write_report(data: ReportData, out_dir: Path) -> str:
     for m in data.models:
         fat = data.fatigue[m]
         png = f"rainflow-{m}.png"
-        rainflow_matrix_figure(fat.histogram, fat.range_edges, fat.mean_edges, out_dir / png,
-                               f"{m.upper()}: rainflow matrix of the critical node "
-                               f"{fat.summary['critical_node']} over the mission "
-                               f"({fat.summary.get('equivalent', '')})")
+        rainflow_matrix_figure(
+            fat.histogram,
+            fat.range_edges,
+            fat.mean_edges,
+            out_dir / png,
+            f"{m.upper()}: rainflow matrix of the critical node "
+            f"{fat.summary['critical_node']} over the mission "
+            f"({fat.summary.get('equivalent', '')})",
+        )
         progress.update()
-        rf.append(Figure(png, f"{m.upper()}: cycles per mission of the critical node's "
-                              "equivalent stress (all events, weighted by their passes), by "
-                              "range and mean.", width=480))
+        rf.append(
+            Figure(
+                png,
+                f"{m.upper()}: cycles per mission of the critical node's "
+                "equivalent stress (all events, weighted by their passes), by "
+                "range and mean.",
+                width=480,
+            )
+        )
     sections.append(Section("rainflow", "Rainflow matrix of the critical node", figures=rf))
 
     # -- load histories ----------------------------------------------------------------------
     lf = []
     for e in data.events:
         png = f"loads-{e}.png"
-        interface_forces_figure({m: (h.time, h.forces) for m, h in data.loads[e].items()},
-                                out_dir / png, f"{data.vehicle}, {e}: forces on the arm at "
-                                f"its interfaces (arm frame)")
+        interface_forces_figure(
+            {m: (h.time, h.forces) for m, h in data.loads[e].items()},
+            out_dir / png,
+            f"{data.vehicle}, {e}: forces on the arm at its interfaces (arm frame)",
+        )
         progress.update()
-        lf.append(Figure(png, f"{e}: joint reaction forces at the arm's interfaces, "
-                              "QVM (dashed) and FVM (solid).", width=900))
+        lf.append(
+            Figure(
+                png,
+                f"{e}: joint reaction forces at the arm's interfaces, "
+                "QVM (dashed) and FVM (solid).",
+                width=900,
+            )
+        )
     sections.append(Section("loads", "Load histories at the arm's interfaces", figures=lf))
 
     # -- the studies and the arm -------------------------------------------------------------
     for key, title, text in (
-            ("study1", "Study 1: saloon, QVM against FVM (paper Figs 4-5)",
-             "The paper's first study reproduced in Exudyn: 12 mm kerb and 50 mm pothole at the "
-             "rear-right wheel."),
-            ("study2", "Study 2, a calibrated reproduction: the paper's MPV corner as printed "
-                       "(models/mpv-paper.toml, its 2.5 mm bump-stop gap calibrated to the "
-                       "paper's impact counts), flexible and rigid arm (paper Figs 7-8)",
-             "The detailed double-wishbone corner, QVM against the four corners of the FVM, "
-             "12 mm and 3 mm steps at the front-right wheel."),
-            ("arm", "The lower arm", "The flexible body's first fixed-interface mode.")):
-        figs = [Figure(_copy(f.path, out_dir, f"{key}-{f.path.name}"), f.caption, width=560)
-                for f in data.extra_figures if f.section == key]
+        (
+            "study1",
+            "Study 1: saloon, QVM against FVM (paper Figs 4-5)",
+            "The paper's first study reproduced in Exudyn: 12 mm kerb and 50 mm pothole at the "
+            "rear-right wheel.",
+        ),
+        (
+            "study2",
+            "Study 2, a calibrated reproduction: the paper's MPV corner as printed "
+            "(models/mpv-paper.toml, its 2.5 mm bump-stop gap calibrated to the "
+            "paper's impact counts), flexible and rigid arm (paper Figs 7-8)",
+            "The detailed double-wishbone corner, QVM against the four corners of the FVM, "
+            "12 mm and 3 mm steps at the front-right wheel.",
+        ),
+        ("arm", "The lower arm", "The flexible body's first fixed-interface mode."),
+    ):
+        figs = [
+            Figure(_copy(f.path, out_dir, f"{key}-{f.path.name}"), f.caption, width=560)
+            for f in data.extra_figures
+            if f.section == key
+        ]
         blocks = data.extra_markdown.get(key, [])
         if figs or blocks:
-            sections.append(Section(key, title, paragraphs=[text], markdown=blocks,
-                                    figures=figs))
+            sections.append(Section(key, title, paragraphs=[text], markdown=blocks, figures=figs))
 
     progress.close()
     # -- provenance --------------------------------------------------------------------------
     sections.append(_provenance(data))
-    return render_page(f"Durability report: {data.part} on the {data.vehicle}",
-                       data.description, sections)
+    return render_page(
+        f"Durability report: {data.part} on the {data.vehicle}", data.description, sections
+    )
 
 
 def _provenance(data: ReportData) -> Section:
@@ -464,23 +625,36 @@ def _provenance(data: ReportData) -> Section:
     for _, prov in data.provenance:
         for lib, v in prov.get("versions", {}).items():
             versions.setdefault(lib, set()).add(str(v))
-    vt = Table(["package", "version"], [[k, ", ".join(sorted(v))]
-                                        for k, v in sorted(versions.items())],
-               caption="versions recorded in the artifacts (several = artifacts disagree)")
-    it = Table(["input", "file", "SHA-256"], [[r, p, h] for r, p, h in data.inputs],
-               mono_columns=(1, 2), caption="the run's inputs")
+    vt = Table(
+        ["package", "version"],
+        [[k, ", ".join(sorted(v))] for k, v in sorted(versions.items())],
+        caption="versions recorded in the artifacts (several = artifacts disagree)",
+    )
+    it = Table(
+        ["input", "file", "SHA-256"],
+        [[r, p, h] for r, p, h in data.inputs],
+        mono_columns=(1, 2),
+        caption="the run's inputs",
+    )
     rows = []
     for path, prov in data.provenance:
         opts = json.dumps(prov.get("options", {}), sort_keys=True)
-        ins = "; ".join(f"{k} {v.get('sha256', '')[:12]}" for k, v in
-                        sorted(prov.get("inputs", {}).items()))
+        ins = "; ".join(
+            f"{k} {v.get('sha256', '')[:12]}" for k, v in sorted(prov.get("inputs", {}).items())
+        )
         rows.append([path, prov.get("stage", ""), opts, ins])
-    at = Table(["artifact", "stage", "options", "inputs (SHA-256, first 12)"], rows,
-               mono_columns=(0, 2, 3), caption="every artifact the report read, as recorded "
-                                               "beside it")
-    ot = Table(["stage", "options"], [[k, json.dumps(v, sort_keys=True)]
-                                      for k, v in data.options.items()], mono_columns=(1,),
-               caption="the run file's options per stage")
+    at = Table(
+        ["artifact", "stage", "options", "inputs (SHA-256, first 12)"],
+        rows,
+        mono_columns=(0, 2, 3),
+        caption="every artifact the report read, as recorded beside it",
+    )
+    ot = Table(
+        ["stage", "options"],
+        [[k, json.dumps(v, sort_keys=True)] for k, v in data.options.items()],
+        mono_columns=(1,),
+        caption="the run file's options per stage",
+    )
     return Section("provenance", "Provenance", tables=[it, ot, vt, at])
 
 
@@ -490,14 +664,19 @@ def summary_json(data: ReportData) -> dict:
     out: dict = {}
     for m in data.models:
         s = data.fatigue[m].summary
-        out[m] = {"damage": float(s["damage"]), "life_km": s["life_km"],
-                  "critical_node": int(s["critical_node"]),
-                  "life_missions": s["life_missions"],
-                  "min_static_safety": s.get("min_static_safety"),
-                  "method": (s.get("method") or {}).get("name")
-                  if isinstance(s.get("method"), dict) else None,
-                  "damage_per_pass": {e: float(data.fatigue[m].damage_per_pass[e].max())
-                                      for e in data.events}}
+        out[m] = {
+            "damage": float(s["damage"]),
+            "life_km": s["life_km"],
+            "critical_node": int(s["critical_node"]),
+            "life_missions": s["life_missions"],
+            "min_static_safety": s.get("min_static_safety"),
+            "method": (s.get("method") or {}).get("name")
+            if isinstance(s.get("method"), dict)
+            else None,
+            "damage_per_pass": {
+                e: float(data.fatigue[m].damage_per_pass[e].max()) for e in data.events
+            },
+        }
     if _pair(data):
         out["ratio_qvm_fvm"] = damage_ratios(data)
     out["mission"] = data.mission

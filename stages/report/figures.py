@@ -5,6 +5,7 @@ Each function takes plain arrays in SI units, plots in the units an engineer rea
 ms) and writes one PNG at a fixed size and resolution, so that the same inputs give the same
 picture.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -18,8 +19,10 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 COMPONENTS = ("x", "y", "z")
-MODEL_STYLE = {"qvm": dict(color="tab:red", lw=1.0, ls="--"),
-               "fvm": dict(color="tab:blue", lw=1.2, ls="-")}
+MODEL_STYLE = {
+    "qvm": dict(color="tab:red", lw=1.0, ls="--"),
+    "fvm": dict(color="tab:blue", lw=1.2, ls="-"),
+}
 _DPI = 110
 
 
@@ -27,8 +30,11 @@ def _style(model: str) -> dict:
     return MODEL_STYLE.get(model, dict(lw=1.0))
 
 
-def interface_forces_figure(histories: Mapping[str, tuple[np.ndarray, Mapping[str, np.ndarray]]],
-                            out_png: str | Path, title: str) -> None:
+def interface_forces_figure(
+    histories: Mapping[str, tuple[np.ndarray, Mapping[str, np.ndarray]]],
+    out_png: str | Path,
+    title: str,
+) -> None:
     """Joint forces at the arm's interfaces against time, one row per interface, one column per
     component (arm frame), one line per model.
 
@@ -37,8 +43,9 @@ def interface_forces_figure(histories: Mapping[str, tuple[np.ndarray, Mapping[st
     """
     models = list(histories)
     interfaces = list(histories[models[0]][1])
-    fig, axes = plt.subplots(len(interfaces), 3, figsize=(11, 2.3 * len(interfaces) + 0.6),
-                             sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        len(interfaces), 3, figsize=(11, 2.3 * len(interfaces) + 0.6), sharex=True, squeeze=False
+    )
     for r, iface in enumerate(interfaces):
         for c, comp in enumerate(COMPONENTS):
             ax = axes[r, c]
@@ -55,14 +62,20 @@ def interface_forces_figure(histories: Mapping[str, tuple[np.ndarray, Mapping[st
     fig.suptitle(title, fontsize=11)
     # Fixed margins: tight_layout costs seconds on a grid of 15 axes.
     height = fig.get_figheight()
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.5 / height, top=1 - 0.55 / height,
-                        wspace=0.25, hspace=0.45)
+    fig.subplots_adjust(
+        left=0.07, right=0.98, bottom=0.5 / height, top=1 - 0.55 / height, wspace=0.25, hspace=0.45
+    )
     fig.savefig(out_png, dpi=_DPI)
     plt.close(fig)
 
 
-def rainflow_matrix_figure(histogram: np.ndarray, range_edges: np.ndarray,
-                           mean_edges: np.ndarray, out_png: str | Path, title: str) -> None:
+def rainflow_matrix_figure(
+    histogram: np.ndarray,
+    range_edges: np.ndarray,
+    mean_edges: np.ndarray,
+    out_png: str | Path,
+    title: str,
+) -> None:
     """A rainflow matrix (cycles binned by stress range in rows and mean in columns, edges in
     Pa, as ``stages.rainflow.range_mean_histogram`` makes it) as a log-coloured map in MPa;
     empty bins are left blank."""
@@ -72,9 +85,13 @@ def rainflow_matrix_figure(histogram: np.ndarray, range_edges: np.ndarray,
     if np.any(hist > 0):
         top = float(np.nanmax(shown))
         low = float(np.nanmin(shown))
-        mesh = ax.pcolormesh(np.asarray(range_edges) / 1e6, np.asarray(mean_edges) / 1e6,
-                             shown.T, cmap="viridis",
-                             norm=LogNorm(vmin=min(low, top / 10), vmax=top))
+        mesh = ax.pcolormesh(
+            np.asarray(range_edges) / 1e6,
+            np.asarray(mean_edges) / 1e6,
+            shown.T,
+            cmap="viridis",
+            norm=LogNorm(vmin=min(low, top / 10), vmax=top),
+        )
         fig.colorbar(mesh, ax=ax, label="cycles per mission")
     ax.set_xlabel("stress range (MPa)")
     ax.set_ylabel("stress mean (MPa)")
@@ -85,8 +102,9 @@ def rainflow_matrix_figure(histogram: np.ndarray, range_edges: np.ndarray,
     plt.close(fig)
 
 
-def damage_per_event_figure(events: Sequence[str], damage: Mapping[str, Sequence[float]],
-                            out_png: str | Path, title: str) -> None:
+def damage_per_event_figure(
+    events: Sequence[str], damage: Mapping[str, Sequence[float]], out_png: str | Path, title: str
+) -> None:
     """Bars of the damage per event, one bar per model, log scale (Miner sums are compared by
     ratio, so decades are what matter). ``damage``: model -> one value per event."""
     fig, ax = plt.subplots(figsize=(7.0, 4.0))
@@ -96,8 +114,13 @@ def damage_per_event_figure(events: Sequence[str], damage: Mapping[str, Sequence
     for k, model in enumerate(models):
         vals = np.asarray(damage[model], dtype=float)
         colour = _style(model).get("color")
-        ax.bar(x + (k - (len(models) - 1) / 2) * width, np.where(vals > 0, vals, np.nan), width,
-               label=model.upper(), color=colour)
+        ax.bar(
+            x + (k - (len(models) - 1) / 2) * width,
+            np.where(vals > 0, vals, np.nan),
+            width,
+            label=model.upper(),
+            color=colour,
+        )
     ax.set_xticks(x, events)
     positive = [v for vals in damage.values() for v in vals if v > 0]
     if positive:

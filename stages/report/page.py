@@ -4,6 +4,7 @@ PNG files beside it), so it opens from disk in any browser without a server.
 Plain strings in, one string out; every text is escaped, so names from data files cannot break
 the page.
 """
+
 from __future__ import annotations
 
 import html
@@ -33,16 +34,16 @@ nav a { margin-right: 1em; }
 class Table:
     header: Sequence[str]
     rows: Sequence[Sequence[str]]
-    total_rows: int = 0           # the last ``total_rows`` rows are highlighted as totals
+    total_rows: int = 0  # the last ``total_rows`` rows are highlighted as totals
     caption: str = ""
     mono_columns: Sequence[int] = ()
 
 
 @dataclass
 class Figure:
-    src: str                      # path relative to the page
+    src: str  # path relative to the page
     caption: str
-    width: int | None = None      # display width in px
+    width: int | None = None  # display width in px
 
 
 @dataclass
@@ -50,10 +51,10 @@ class Section:
     anchor: str
     title: str
     paragraphs: Sequence[str] = ()
-    answer: str = ""              # a highlighted one-paragraph statement
+    answer: str = ""  # a highlighted one-paragraph statement
     tables: Sequence[Table] = ()
     figures: Sequence[Figure] = ()
-    markdown: Sequence[str] = ()       # another stage's Markdown (headings, paragraphs, tables)
+    markdown: Sequence[str] = ()  # another stage's Markdown (headings, paragraphs, tables)
     subsections: Sequence["Section"] = field(default_factory=list)
 
 
@@ -66,8 +67,10 @@ def _table(t: Table) -> str:
     first_total = len(t.rows) - t.total_rows
     for i, row in enumerate(t.rows):
         cls = ' class="total"' if i >= first_total else ""
-        cells = "".join(f'<td class="mono">{e(c)}</td>' if j in t.mono_columns
-                        else f"<td>{e(c)}</td>" for j, c in enumerate(row))
+        cells = "".join(
+            f'<td class="mono">{e(c)}</td>' if j in t.mono_columns else f"<td>{e(c)}</td>"
+            for j, c in enumerate(row)
+        )
         out.append(f"<tr{cls}>{cells}</tr>")
     out.append("</table>")
     return "\n".join(out)
@@ -84,8 +87,7 @@ def _markdown(text: str) -> str:
 
     def flush() -> None:
         if rows:
-            header, body = rows[0], [r for r in rows[1:]
-                                     if not all(set(c) <= set(":-") for c in r)]
+            header, body = rows[0], [r for r in rows[1:] if not all(set(c) <= set(":-") for c in r)]
             out.append(_table(Table(header, body)))
             rows.clear()
 
@@ -106,8 +108,10 @@ def _markdown(text: str) -> str:
 def _figure(f: Figure) -> str:
     e = html.escape
     width = f' width="{f.width}"' if f.width else ""
-    return (f'<figure><a href="{e(f.src)}"><img src="{e(f.src)}" alt="{e(f.caption)}"{width}>'
-            f"</a><figcaption>{e(f.caption)}</figcaption></figure>")
+    return (
+        f'<figure><a href="{e(f.src)}"><img src="{e(f.src)}" alt="{e(f.caption)}"{width}>'
+        f"</a><figcaption>{e(f.caption)}</figcaption></figure>"
+    )
 
 
 def _section(s: Section, level: int) -> str:
@@ -129,7 +133,9 @@ def render_page(title: str, subtitle: str, sections: Sequence[Section]) -> str:
     e = html.escape
     nav = " ".join(f'<a href="#{e(s.anchor)}">{e(s.title)}</a>' for s in sections)
     body = "\n".join(_section(s, 2) for s in sections)
-    return (f"<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-            f"<title>{e(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
-            f"<h1>{e(title)}</h1>\n<p>{e(subtitle)}</p>\n<nav>{nav}</nav>\n{body}\n"
-            f"</body>\n</html>\n")
+    return (
+        f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f"<title>{e(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
+        f"<h1>{e(title)}</h1>\n<p>{e(subtitle)}</p>\n<nav>{nav}</nav>\n{body}\n"
+        f"</body>\n</html>\n"
+    )

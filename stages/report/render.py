@@ -6,6 +6,7 @@ show through; faces are shaded by a fixed light so that the shape reads (the col
 unshaded colours). 6-node triangles are split into their four linear sub-triangles so that the
 quadratic mesh's mid-edge values are drawn too.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,10 +25,21 @@ from models.tet10 import linear_subtriangles  # noqa: E402
 _LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
 
 
-def render_surface_field(nodes: np.ndarray, triangles: np.ndarray, field: np.ndarray,
-                         out_png: str | Path, title: str, label: str, *, cmap: str = "turbo",
-                         elev: float = 35.0, azim: float = -60.0, log: bool = False,
-                         vmin: float | None = None, vmax: float | None = None) -> Path:
+def render_surface_field(
+    nodes: np.ndarray,
+    triangles: np.ndarray,
+    field: np.ndarray,
+    out_png: str | Path,
+    title: str,
+    label: str,
+    *,
+    cmap: str = "turbo",
+    elev: float = 35.0,
+    azim: float = -60.0,
+    log: bool = False,
+    vmin: float | None = None,
+    vmax: float | None = None,
+) -> Path:
     """Write a PNG of the surface ``triangles`` (nt, 3|6) of ``nodes`` (n, 3) coloured by the
     nodal ``field`` (n,); ``label`` names the colour bar (quantity and unit). Returns the path.
 
@@ -35,7 +47,7 @@ def render_surface_field(nodes: np.ndarray, triangles: np.ndarray, field: np.nda
     nodes = np.asarray(nodes, float)
     field = np.asarray(field, float)
     tris = linear_subtriangles(np.asarray(triangles))
-    xyz = nodes[tris]                                        # (nt, 3, 3)
+    xyz = nodes[tris]  # (nt, 3, 3)
     face_value = field[tris].mean(axis=1)
     lo = np.nanmin(face_value) if vmin is None else vmin
     hi = np.nanmax(face_value) if vmax is None else vmax
@@ -53,8 +65,7 @@ def render_surface_field(nodes: np.ndarray, triangles: np.ndarray, field: np.nda
 
     fig = plt.figure(figsize=(8.0, 6.0), dpi=120)
     ax = fig.add_subplot(projection="3d")
-    ax.add_collection3d(Poly3DCollection(xyz, facecolors=rgba, edgecolors="none",
-                                         linewidths=0.0))
+    ax.add_collection3d(Poly3DCollection(xyz, facecolors=rgba, edgecolors="none", linewidths=0.0))
     # true scale: each axis spans the body's own extent, the box has the same proportions
     lo_xyz, hi_xyz = nodes.min(axis=0), nodes.max(axis=0)
     extent = np.maximum(hi_xyz - lo_xyz, 0.05 * (hi_xyz - lo_xyz).max())

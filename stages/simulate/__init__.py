@@ -5,6 +5,7 @@ registers its simulator with :func:`stages.simulate.registry.simulator` (never i
 package) and is imported at the end of this file (one line per kind): ``simple`` is the saloon's
 QVM/FVM (study 1).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,5 +26,7 @@ def simulate(vehicle: Params, model: str, event: Event, **options: object) -> di
     return SIMULATORS[kind](vehicle, model, event, **options)
 
 
-from stages.simulate import simple  # noqa: E402,F401  (kind "simple")
-from stages.simulate import corner  # noqa: E402,F401  (kind "corner")
+from stages.simulate import (  # noqa: E402  (registration imports, after the registry)
+    corner,  # noqa: F401  (kind "corner")
+    simple,  # noqa: F401  (kind "simple")
+)

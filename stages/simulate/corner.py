@@ -6,6 +6,7 @@ Inputs beyond the vehicle file come as arrays (the pipeline loads the artifacts)
 flex artifact of the lower arm, and ``parts``, the rigid-part artifacts of hub, upper arm and tie
 rod (mass, centre of mass, inertia from their STLs).
 """
+
 from __future__ import annotations
 
 from typing import Mapping
@@ -27,8 +28,9 @@ from stages.simulate.simple import load_case_settings
 ARMS = ("flexible", "rigid")
 
 
-def rigid_parts(vehicle: Params, parts: Mapping[str, Mapping[str, np.ndarray]]
-                ) -> dict[str, RigidPart]:
+def rigid_parts(
+    vehicle: Params, parts: Mapping[str, Mapping[str, np.ndarray]]
+) -> dict[str, RigidPart]:
     """Mass properties of the rigid parts, each checked against paper Table 2 ([parts])."""
     tol = vehicle.quantity("parts.check_tolerance", "1", positive=True)
     out = {}
@@ -39,11 +41,15 @@ def rigid_parts(vehicle: Params, parts: Mapping[str, Mapping[str, np.ndarray]]
         mass = float(a["mass"])
         table = vehicle.quantity(f"parts.{name}", "kg", positive=True)
         if abs(mass / table - 1.0) > tol:
-            raise InputError(vehicle.file, f"parts.{name}",
-                             f"an STL mass within {tol:.0%} of paper Table 2 ({table:g} kg)",
-                             f"{mass:.3f} kg")
-        out[name] = RigidPart(mass, np.asarray(a["centre_of_mass"], float),
-                              np.asarray(a["inertia"], float))
+            raise InputError(
+                vehicle.file,
+                f"parts.{name}",
+                f"an STL mass within {tol:.0%} of paper Table 2 ({table:g} kg)",
+                f"{mass:.3f} kg",
+            )
+        out[name] = RigidPart(
+            mass, np.asarray(a["centre_of_mass"], float), np.asarray(a["inertia"], float)
+        )
     return out
 
 
@@ -71,12 +77,19 @@ def profile_road(event: Event, station: str, gate: RoadGate) -> TyreOnProfile:
 
 
 @simulator("corner")
-def simulate_corner(vehicle: Params, model: str, event: Event, *, station: str | None = None,
-                    duration: float | None = None, step: float | None = None,
-                    info: dict | None = None, arm: str = "flexible",
-                    flex: Mapping[str, np.ndarray] | None = None,
-                    parts: Mapping[str, Mapping[str, np.ndarray]] | None = None
-                    ) -> dict[str, np.ndarray]:
+def simulate_corner(
+    vehicle: Params,
+    model: str,
+    event: Event,
+    *,
+    station: str | None = None,
+    duration: float | None = None,
+    step: float | None = None,
+    info: dict | None = None,
+    arm: str = "flexible",
+    flex: Mapping[str, np.ndarray] | None = None,
+    parts: Mapping[str, Mapping[str, np.ndarray]] | None = None,
+) -> dict[str, np.ndarray]:
     if model not in MODELS:
         raise InputError(vehicle.file, "--model", f"one of {', '.join(MODELS)}", model)
     station, duration, step = load_case_settings(vehicle, event, station, duration, step)
@@ -85,20 +98,33 @@ def simulate_corner(vehicle: Params, model: str, event: Event, *, station: str |
         raise InputError(None, "--station", f"{corner_station} (the detailed corner)", station)
     if flex is None:
         raise InputError(None, "--flex", "the lower arm's flex artifact")
-    corner = DoubleWishboneCorner.from_params(vehicle, rigid_parts(vehicle, parts or {}),
-                                              arm_model(vehicle, arm, flex))
+    corner = DoubleWishboneCorner.from_params(
+        vehicle, rigid_parts(vehicle, parts or {}), arm_model(vehicle, arm, flex)
+    )
     stations = (station,) if model == "qvm" else STATIONS
     gate = RoadGate()
     radius = float(corner.hp.wheel_centre[2] - corner.hp.contact_patch[2])
-    roads = station_roads(event, stations, station, radius,
-                          vehicle.quantity("body.fvm.wheelbase", "m", positive=True), gate)
+    roads = station_roads(
+        event,
+        stations,
+        station,
+        radius,
+        vehicle.quantity("body.fvm.wheelbase", "m", positive=True),
+        gate,
+    )
     tyre_road = None
     if corner.rates.tyre.model == "radial-spring":
         tyre_road = profile_road(event, station, gate)
     built = build(vehicle, model, corner, roads, gate, tyre_road)
     channels, solution = solve(built, step, duration, label=f"{model} {arm} {event.name}")
     if info is not None:
-        info.update(station=station, step=step, duration=duration, arm=arm,
-                    steps=len(solution.time) - 1, static_seconds=solution.static_seconds,
-                    dynamic_seconds=solution.dynamic_seconds)
+        info.update(
+            station=station,
+            step=step,
+            duration=duration,
+            arm=arm,
+            steps=len(solution.time) - 1,
+            static_seconds=solution.static_seconds,
+            dynamic_seconds=solution.dynamic_seconds,
+        )
     return channels
