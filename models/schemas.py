@@ -92,10 +92,33 @@ MATERIALS = {
         "E": "Q:Pa",
         "nu": "Q:1",
         "rho": "Q:kg/m^3",
-        # the fatigue data's loader (stages/fatigue/material.py) owns this table's keys; the
-        # strain-life tables are being added there
-        "fatigue": "open",
-        "strain_life": "open",
+        # stress-life data (models/materials.py load_fatigue; support constants: FKM n_sigma(G))
+        "fatigue": {
+            "grade": "str",
+            "ultimate_strength": "Q:Pa",
+            "yield_strength": "Q:Pa",
+            "fatigue_strength": "Q:Pa",
+            "knee_cycles": "Q:cycles",
+            "basquin_slope": "Q:1",
+            "mean_stress_sensitivity": "Q:1",
+            "surface_factor": "Q:1",
+            "size_factor": "Q:1",
+            "allowable_damage_sum": "Q:1",
+            "support_a_G": "Q:1",
+            "support_b_G": "Q:Pa",
+        },
+        # cyclic data of the strain-life route (models/materials.py load_strain_life)
+        "strain_life": {
+            "E": "Q:Pa",
+            "K_prime": "Q:Pa",
+            "n_prime": "Q:1",
+            "sigma_f_prime": "Q:Pa",
+            "epsilon_f_prime": "Q:1",
+            "b": "Q:1",
+            "c": "Q:1",
+            "surface_factor": "Q:1",
+            "allowable_damage_sum": "Q:1",
+        },
     },
 }
 

@@ -181,7 +181,12 @@ def world(tmp_path_factory) -> Path:
     (w / "nan.csv").write_text("stress\n1\n2\nnan\n3\n")
     (w / "ragged.csv").write_text("a,b\n1,2\n3\n4,5\n")
     (w / "text-cell.csv").write_text("range,mean,count\n1e8,0,1\n2e8,zero,1\n")
+    (w / "ok-cycles.csv").write_text("range,mean,count\n1e8,0,1\n")
     (w / "ok.csv").write_text("stress\n0\n1e8\n-1e8\n2e8\n0\n")
+    materials = (ROOT / "models" / "materials.toml").read_text()
+    (w / "materials-misspelt.toml").write_text(
+        materials.replace("\nbasquin_slope =", "\nbasquin_slop =", 1)
+    )
     # study 2: the rigid-arm runs in the flexible runs' folder and back
     for arm_kind, folder in (("flexible", "rigid-runs"), ("rigid", "flex-runs")):
         for model in ("qvm", "fvm"):
@@ -994,6 +999,23 @@ ROWS = [
         ["damage", "--cycles", "{w}/text-cell.csv", "--material", "steel", "--out", "{o}/d.json"],
         2,
         ["row 3, column mean", "'zero'"],
+    ),
+    (
+        "damage-materials-misspelt-key",
+        {},
+        [
+            "damage",
+            "--cycles",
+            "{w}/ok-cycles.csv",
+            "--materials",
+            "{w}/materials-misspelt.toml",
+            "--method",
+            "stress-life",
+            "--out",
+            "{o}/d.json",
+        ],
+        2,
+        ["steel.fatigue.basquin_slop", "did you mean 'basquin_slope'"],
     ),
     (
         "fatigue-bins-negative",

@@ -190,10 +190,11 @@ def test_stage_options_are_prerequisites_of_their_step(project):
     assert "simulate mpv-fvm-kerb.npz" in rerun and "stress mpv-qvm-pave.npz" in rerun
     assert "fatigue mpv-fvm.npz" in rerun and "report report" in rerun
     assert not any(c.startswith("mesh") or "saloon" in c for c in rerun), rerun
-    # an edit that leaves the command lines as they were (a comment) reruns nothing
+    # an edit that leaves the command lines as they were (a comment) reruns no computing step:
+    # only the report, which reads the run file itself (its description and options)
     make(tmp, run, "-t")
     _edit(run)
-    assert commands(make(tmp, run, "-n").stdout) == []
+    assert commands(make(tmp, run, "-n").stdout) == ["report report"]
 
 
 def test_each_run_file_has_its_own_rules(project):
