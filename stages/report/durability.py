@@ -219,7 +219,7 @@ def _answer(data: ReportData) -> str:
         f"{_count(f['life_km'])} km (FVM). Ratio QVM / FVM of the damage per pass: "
         f"{per_event}. These loads come from the run's vehicle file (for the shipped MPV, "
         "the realistic corner of models/mpv.toml: asymmetric damper at about 0.3 of "
-        "critical on the QVM body, rebound stop, polyurethane bump stop from about 33 mm of "
+        "critical on the QVM body, rebound stop, polyurethane bump stop from about 28 mm of "
         "wheel travel, rubber lower-arm bushings, a radial-spring tyre with fore-aft force, "
         "no value calibrated to the paper) and the mission's events at road speed. Study 2 "
         "below is the paper's corner as printed, a calibrated reproduction; these lives do "
