@@ -34,6 +34,7 @@ from exudyn.itemInterface import (
 
 from models.corner_layout import ARM_INTERFACES
 from models.rigid_motion import rigid_properties  # noqa: F401  (the corner's rigid arm)
+from models.sensors import stored_sensor
 
 INTERFACES = ARM_INTERFACES
 _OUT = exu.OutputVariableType
@@ -92,14 +93,7 @@ class RigidArm:
         front = mbs.AddMarker(
             MarkerBodyRigid(bodyNumber=body, localPosition=list(self.points["front_bushing"] - c))
         )
-        rot = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=node,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.RotationMatrix,
-            )
-        )
+        rot = stored_sensor(mbs, SensorNode, _OUT.RotationMatrix, nodeNumber=node)
         return ArmHandles(markers, rear, rot, front_frame=front)
 
 
@@ -218,22 +212,8 @@ class FlexibleArm:
                 useAlternativeApproach=True,
             )
         )
-        rot = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=node,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.RotationMatrix,
-            )
-        )
-        q = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=modal,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Coordinates,
-            )
-        )
+        rot = stored_sensor(mbs, SensorNode, _OUT.RotationMatrix, nodeNumber=node)
+        q = stored_sensor(mbs, SensorNode, _OUT.Coordinates, nodeNumber=modal)
         return ArmHandles(
             markers, rear, rot, q, extra={"object": obj, "node": node}, front_frame=frame
         )

@@ -48,6 +48,7 @@ from models.corner_layout import RIGID_PARTS
 from models.corner_rates import BushingRates, CornerRates, tyre_force
 from models.errors import InputError
 from models.params import Params
+from models.sensors import stored_sensor
 from models.tyre import RadialSpringTyre, TyreOnProfile
 
 _OUT = exu.OutputVariableType
@@ -265,22 +266,15 @@ class DoubleWishboneCorner:
         self._tie_rod_rubber(mbs, chassis, tie)
         static_load = (body_share + self.corner_mass) * gravity
         tyre = self._tyre(mbs, ground_point, hub, road, static_load, sensors)
-        sensors["wheel"] = mbs.AddSensor(
-            SensorBody(
-                bodyNumber=hub.body,
-                localPosition=list(self.hp.wheel_centre - hub.reference),
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Position,
-            )
+        sensors["wheel"] = stored_sensor(
+            mbs,
+            SensorBody,
+            _OUT.Position,
+            bodyNumber=hub.body,
+            localPosition=list(self.hp.wheel_centre - hub.reference),
         )
-        sensors["hub_rotation"] = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=mbs.GetObject(hub.body)["nodeNumber"],
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.RotationMatrix,
-            )
+        sensors["hub_rotation"] = stored_sensor(
+            mbs, SensorNode, _OUT.RotationMatrix, nodeNumber=mbs.GetObject(hub.body)["nodeNumber"]
         )
         return CornerHandles(
             hub,
@@ -516,11 +510,7 @@ class DoubleWishboneCorner:
 
 def _sensor(mbs: exu.MainSystem, obj: int, output) -> int:
     """An object sensor stored internally at every step."""
-    return mbs.AddSensor(
-        SensorObject(
-            objectNumber=obj, storeInternal=True, writeToFile=False, outputVariableType=output
-        )
-    )
+    return stored_sensor(mbs, SensorObject, output, objectNumber=obj)
 
 
 def _bushing(

@@ -31,6 +31,7 @@ from exudyn.itemInterface import (
 )
 
 from models.road import StationRoad
+from models.sensors import stored_sensor
 
 # Mass1D moves along its local x axis; this rotation maps local x onto global z (up).
 _X_TO_Z = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
@@ -157,51 +158,14 @@ def station_sensors(
     """Sensors (stored internally, every solver step) of one station; ``body_local`` is the body
     point above the wheel in ``body``'s frame (m)."""
 
-    def add(sensor) -> int:
-        return mbs.AddSensor(sensor)
-
     return StationSensors(
-        wheel=add(
-            SensorNode(
-                nodeNumber=wheel.node,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Coordinates,
-            )
+        wheel=stored_sensor(mbs, SensorNode, _OUT.Coordinates, nodeNumber=wheel.node),
+        body=stored_sensor(
+            mbs, SensorBody, _OUT.Position, bodyNumber=body, localPosition=body_local
         ),
-        body=add(
-            SensorBody(
-                bodyNumber=body,
-                localPosition=body_local,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Position,
-            )
-        ),
-        spring=add(
-            SensorObject(
-                objectNumber=spring,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.ForceLocal,
-            )
-        ),
-        spring_length=add(
-            SensorObject(
-                objectNumber=spring,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Distance,
-            )
-        ),
-        tyre=add(
-            SensorObject(
-                objectNumber=tyre_object,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=_OUT.Force,
-            )
-        ),
+        spring=stored_sensor(mbs, SensorObject, _OUT.ForceLocal, objectNumber=spring),
+        spring_length=stored_sensor(mbs, SensorObject, _OUT.Distance, objectNumber=spring),
+        tyre=stored_sensor(mbs, SensorObject, _OUT.Force, objectNumber=tyre_object),
         suspension_stiffness=stiffness,
         suspension_length=length,
         suspension_preload=preload,

@@ -36,6 +36,7 @@ from models.elements import (
 )
 from models.params import Params
 from models.road import STATIONS, RoadGate, StationRoad
+from models.sensors import stored_sensor
 from models.solve import Solution, equilibrium_then_event
 
 _OUT = exu.OutputVariableType
@@ -184,23 +185,14 @@ def build(
     ground_point = mbs.AddMarker(MarkerNodePosition(nodeNumber=ground))
     fr_road = roads["fr"] if tyre_road is None else tyre_road
     handles = corner.build(mbs, chassis, ground_point, fr_road, share_fr, G)
-    body_sensor = mbs.AddSensor(
-        exu.itemInterface.SensorBody(
-            bodyNumber=chassis.body,
-            localPosition=list(point_fr - chassis.reference),
-            storeInternal=True,
-            writeToFile=False,
-            outputVariableType=_OUT.Position,
-        )
+    body_sensor = stored_sensor(
+        mbs,
+        exu.itemInterface.SensorBody,
+        _OUT.Position,
+        bodyNumber=chassis.body,
+        localPosition=list(point_fr - chassis.reference),
     )
-    rot = mbs.AddSensor(
-        SensorNode(
-            nodeNumber=chassis_node,
-            storeInternal=True,
-            writeToFile=False,
-            outputVariableType=_OUT.RotationMatrix,
-        )
-    )
+    rot = stored_sensor(mbs, SensorNode, _OUT.RotationMatrix, nodeNumber=chassis_node)
     simple, tyres = {}, {}
     if model == "fvm":
         s = p.section("simple_corner")
