@@ -1,7 +1,7 @@
 """Rainflow counting speed: one signal of 1e6 samples against pyLife's four-point counter and
 the `rainflow` package, on one core; then many channels on one thread against all threads.
 
-Prints samples per second and the ratios measured in this run (issue 5 aims at >= 2x pyLife on
+Prints samples per second and the ratios measured in this run (the aim: at least 2x pyLife on
 one core). pyLife is a benchmark-only peer (the ``bench`` extra); without it the numpy bound
 (one vectorised pass: the sign of the slope) is the reference.
 """

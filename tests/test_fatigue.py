@@ -141,7 +141,7 @@ def test_shipped_steel_has_its_fatigue_data_and_sources():
         "size_factor",
     ):
         assert fat.source(field)
-    # elastic constants of issue 3 are still there
+    # the elastic constants the reduce stage reads are still there
     assert params.quantity("steel.E", "Pa") == 210e9
     with pytest.raises(InputError, match="unobtainium"):
         load_material(params, "unobtainium")
