@@ -24,23 +24,14 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
-from models.road_profile import SampledProfile, profile_kind
+from models.road_profile import SampledProfile, profile_file, profile_kind
 
 CRG_DIR = PACKAGE_DATA / "data" / "opencrg"
 
 
 def crg_path(p: Params) -> Path:
     """The profile's ``file``: absolute, beside the event file, or in models/data/opencrg/."""
-    name = Path(p.text("file"))
-    for path in (name, Path(p.file).parent / name, CRG_DIR / name):
-        if path.is_file():
-            return path
-    raise InputError(
-        p.file,
-        f"{p.prefix}.file",
-        f"an OpenCRG file (absolute, beside the event file or in {CRG_DIR})",
-        str(name),
-    )
+    return profile_file(p, CRG_DIR, "an OpenCRG file")
 
 
 @lru_cache(maxsize=8)

@@ -45,6 +45,22 @@ def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
     return register
 
 
+def profile_file(p: Params, data_dir: Path, what: str) -> Path:
+    """The profile's ``file`` key resolved: an absolute path, a path beside the event file, or a
+    file shipped in ``data_dir``, in that order; else an InputError naming the field and ``what``
+    (e.g. "an OpenCRG file")."""
+    name = Path(p.text("file"))
+    for path in (name, Path(p.file).parent / name, data_dir / name):
+        if path.is_file():
+            return path
+    raise InputError(
+        p.file,
+        f"{p.prefix}.file",
+        f"{what} (absolute, beside the event file or in {data_dir})",
+        str(name),
+    )
+
+
 def check_profile(profile: SampledProfile, file: str | Path, prefix: str) -> SampledProfile:
     """Refuse a profile whose shapes or abscissae are unusable (InputError naming the field)."""
     x, z = profile.x, profile.z

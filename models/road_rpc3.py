@@ -21,7 +21,7 @@ import numpy as np
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
-from models.road_profile import SampledProfile, profile_kind
+from models.road_profile import SampledProfile, profile_file, profile_kind
 from models.rpc3_file import channel as pick
 from models.rpc3_file import read_rpc3
 from models.units import UNITS
@@ -31,16 +31,7 @@ RPC3_DIR = PACKAGE_DATA / "data" / "rpc3"
 
 def rpc3_path(p: Params) -> Path:
     """The profile's ``file``: absolute, beside the event file, or in models/data/rpc3/."""
-    name = Path(p.text("file"))
-    for path in (name, Path(p.file).parent / name, RPC3_DIR / name):
-        if path.is_file():
-            return path
-    raise InputError(
-        p.file,
-        f"{p.prefix}.file",
-        f"an RPC-III file (absolute, beside the event file or in {RPC3_DIR})",
-        str(name),
-    )
+    return profile_file(p, RPC3_DIR, "an RPC-III file")
 
 
 def displacement(path: Path, spec: str, p: Params, field: str) -> tuple[np.ndarray, float]:
