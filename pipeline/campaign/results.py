@@ -29,14 +29,14 @@ from pipeline.plan import Artifacts
 def case_summary(plan: CasePlan) -> dict | None:
     """The case's ``summary.json`` (written into its folder), or None for a run without the
     fatigue chain."""
-    from pipeline.commands.report import _fatigue  # the report's reader of the artifacts
+    from pipeline.fatigue_artifacts import read_fatigue
     from stages.report.durability import ReportData, summary_json
 
     run = plan.run
     if not getattr(run, "part", ""):
         return None
     a = Artifacts(plan.folder, run)
-    fatigue = {m: _fatigue(a, m, run.events) for m in run.models}
+    fatigue = {m: read_fatigue(a, m, run.events) for m in run.models}
     for f in fatigue.values():  # JSON's null is a non-finite value: a life of no damage
         for k in ("life_km", "life_missions"):
             if f.summary.get(k) is None:

@@ -21,13 +21,13 @@ from models.errors import InputError
 from models.params import Params, file_sha256
 from models.progress import say
 from pipeline.artifacts import portable_path, read_json, read_npz, write_bytes, write_json
+from pipeline.fatigue_artifacts import read_fatigue
 from pipeline.plan import Artifacts, RunConfig, add_run_arguments, default_plan, load_run
 from stages import study1, study2
 from stages.fatigue import load_material
 from stages.report.durability import (
     ExtraFigure,
     LoadHistory,
-    ModelFatigue,
     RatioRange,
     ReportData,
     damage_ratios,
@@ -62,34 +62,6 @@ def _check_present(run: RunConfig, build: Path) -> None:
             "the run's artifacts (run `durability run` or `make durability`)",
             f"missing {described}",
         )
-
-
-def _fatigue(a: Artifacts, model: str, events: tuple[str, ...]) -> ModelFatigue:
-    path = a.damage(model)
-    required = (
-        "surface_nodes",
-        "damage",
-        "critical.histogram",
-        "critical.histogram.range_edges",
-        "critical.histogram.mean_edges",
-        *(f"damage.{e}" for e in events),
-        *(f"passes.{e}" for e in events),
-    )
-    arr = read_npz(path, required=required)
-    summary = read_json(a.damage_summary(model))
-    for key in ("damage", "life_km", "life_missions", "critical_node", "events"):
-        if key not in summary:
-            raise InputError(a.damage_summary(model), key, "this key of the fatigue summary")
-    return ModelFatigue(
-        summary=summary,
-        surface_nodes=arr["surface_nodes"],
-        damage=arr["damage"],
-        damage_per_pass={e: arr[f"damage.{e}"] for e in events},
-        passes={e: float(arr[f"passes.{e}"]) for e in events},
-        histogram=arr["critical.histogram"],
-        range_edges=arr["critical.histogram.range_edges"],
-        mean_edges=arr["critical.histogram.mean_edges"],
-    )
 
 
 def _loads(path: Path) -> LoadHistory:
@@ -151,7 +123,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
     _check_present(run, build)
     a = Artifacts(build, run)
     flex = read_npz(a.flex, required=("nodes", "surface_triangles"))
-    fatigue = {m: _fatigue(a, m, run.events) for m in run.models}
+    fatigue = {m: read_fatigue(a, m, run.events) for m in run.models}
     mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
     mission.setdefault("distance_km", float("nan"))
     mission.setdefault("description", "")
