@@ -10,7 +10,6 @@ cores. The machine may be shared: the load average before and after is printed w
 
 from __future__ import annotations
 
-import logging
 import os
 import sys
 import tempfile
@@ -20,8 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from pipeline.campaign.driver import prepare, run_graph  # noqa: E402
-from pipeline.campaign.execute import check_workers  # noqa: E402
+from pipeline.campaign.driver import executor, prepare, run_graph  # noqa: E402
 from pipeline.campaign.study import load_study  # noqa: E402
 
 STUDY = """
@@ -60,24 +58,12 @@ def _warm() -> int:
 
 
 def campaign_seconds(workers: int, folder: Path, study_file: Path) -> tuple[float, dict]:
-    from distributed import Client, LocalCluster
-
+    """Wall time (s) of the study's steps on a LocalCluster of ``workers`` (the campaign's own
+    executor), the workers warmed first so that their imports are not timed."""
     study = load_study(study_file)
     build = folder / f"build-{workers}"
     graph = prepare(study, build)
-    with (
-        LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            memory_limit=0,
-            silence_logs=logging.ERROR,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
-        check_workers(client, graph.store_root)
+    with executor(None, workers, graph.store_root) as client:
         client.run(_warm)
         t0 = time.perf_counter()
         meta = run_graph(graph, client, study.name)
