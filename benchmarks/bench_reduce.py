@@ -68,10 +68,10 @@ def _peak_mb() -> float:
 
 
 def child_ours(mesh_path: str) -> dict:
+    from models.fe_assembly import Material
     from models.progress import set_quiet
     from pipeline.artifacts import read_npz
     from stages.reduce import reduce_body
-    from stages.reduce.assembly import Material
 
     set_quiet(True)
     mesh = read_npz(mesh_path)
@@ -86,16 +86,16 @@ def child_ours(mesh_path: str) -> dict:
 
 
 def _prepared(mesh_path: str):
-    from pipeline.artifacts import read_npz
-    from stages.reduce import interface_order
-    from stages.reduce.assembly import (
+    from models.fe_assembly import (
         Material,
         NodePattern,
         mass_matrix,
         stiffness_matrix,
         straighten_inverted,
     )
-    from stages.reduce.craig_bampton import make_interface
+    from models.rbe2 import make_interface
+    from pipeline.artifacts import read_npz
+    from stages.reduce import interface_order
 
     mesh = read_npz(mesh_path)
     mat = Material(210e9, 0.3, 7850.0)

@@ -316,8 +316,8 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
     """Unreduced FE displacement with every interface rigid (RBE2 master-slave), the frame
     interface held, forces ``loads`` (N, arm axes) at the other interfaces' weighted centres and
     the body force density ``body_force`` (m/s^2, gravity in arm axes)."""
-    from stages.reduce.craig_bampton import make_interface, rigid_mapping
-    from stages.reduce.factor import SPDFactor
+    from models.rbe2 import make_interface, rigid_mapping
+    from models.spd_factor import SPDFactor
 
     nodes = flex["nodes"]
     n = 3 * len(nodes)
@@ -352,8 +352,9 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
 
 def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, shipped_flex):
     # the paper's corner: its joints put only forces on the arm, which the full FE solve takes
-    from stages.reduce.assembly import Material
-    from stages.reduce.stress_modes import stress_modes, von_mises
+    from models.fe_assembly import Material
+    from models.fe_stress import stress_modes
+    from models.stress_tensor import von_mises
 
     vehicle, hp = paper, Hardpoints.from_params(paper)
     flex = shipped_flex
@@ -453,7 +454,7 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
 
 
 def von_mises_of(sigma: np.ndarray) -> np.ndarray:
-    from stages.reduce.stress_modes import von_mises
+    from models.stress_tensor import von_mises
 
     return von_mises(sigma, axis=1)
 

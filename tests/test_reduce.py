@@ -15,19 +15,14 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from fe_meshes import beam_mesh_artifact
+from models.fe_assembly import Material
+from models.fe_stress import stress_modes
 from models.flexible_body import fem_from_arrays, interface_centres
+from models.rbe2 import interface_weights, make_interface, rigid_mapping
+from models.spd_factor import pardiso_available
 from pipeline.artifacts import read_npz
 from stages.reduce import reduce_body
-from stages.reduce.assembly import Material
-from stages.reduce.craig_bampton import (
-    hcb_modes,
-    hcb_modes_exudyn,
-    interface_weights,
-    make_interface,
-    rigid_mapping,
-)
-from stages.reduce.factor import pardiso_available
-from stages.reduce.stress_modes import stress_modes
+from stages.reduce.craig_bampton import hcb_modes, hcb_modes_exudyn
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
 LENGTH, WIDTH, HEIGHT = 0.4, 0.04, 0.03
@@ -380,9 +375,9 @@ def test_traction_residual_flags_stress_that_loads_a_free_surface(capsys, monkey
     """|sigma n| / max |sigma_i|: 0 for a stress along the surface (sigma_xx on the top face
     z = H of the beam), 1 for the same stress acting across it (on the end face's normal x);
     the reduce stage's warning names a hot-spot node whose residual exceeds 10 %."""
+    from models.rbe2 import make_interface
     from models.stress_tensor import traction_residual
     from stages.reduce import warn_unconverged_hot_spots
-    from stages.reduce.craig_bampton import make_interface
 
     monkeypatch.setattr("models.progress._quiet", False)  # an earlier --quiet CLI call
     along = traction_residual(np.array([[100e6, 0, 0, 0, 0, 0]]), np.array([[0, 0, 1.0]]))

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from fe_meshes import beam_mesh_artifact
+from models.fe_assembly import Material
 from pipeline.artifacts import read_npz, write_npz
 from pipeline.cli import main
 from stages.reduce import reduce_body
-from stages.reduce.assembly import Material
 from stages.static import interface_stiffness, solve_static
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)

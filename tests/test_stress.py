@@ -668,6 +668,7 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
         ObjectJointGeneric,
     )
 
+    from models.fe_assembly import Material
     from models.flexible_body import (
         add_interface_markers,
         csr_from_arrays,
@@ -675,7 +676,6 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
         interface_centres,
     )
     from stages.reduce import reduce_body
-    from stages.reduce.assembly import Material
 
     length, width, height = 0.4, 0.04, 0.03
     E, nu = 210e9, 0.3

@@ -43,10 +43,10 @@ TOP_NODES = 5  # surface nodes per hot spot at which the traction residual is re
 def flex_body(msh: Path, material) -> dict:
     """The arrays ``durability static`` needs (nodes, elements, K, RBE2 interfaces) of a mesh,
     through the mesh stage's import (as ``durability mesh``) and the reduce stage's assembly."""
+    from models.fe_assembly import NodePattern, stiffness_matrix, straighten_inverted
     from models.flexible_body import csr_to_arrays
+    from models.rbe2 import make_interface
     from stages.mesh_import import prepare, read_volume
-    from stages.reduce.assembly import NodePattern, stiffness_matrix, straighten_inverted
-    from stages.reduce.craig_bampton import make_interface
 
     part = Params.load(HERE / "parts.toml").section("lower_arm")
     mesh, _ = prepare(read_volume(msh), msh, None, None)
@@ -102,7 +102,7 @@ def hot_spot_table(
 
 
 def study(out: Path = OUT) -> dict:
-    from stages.reduce.assembly import Material
+    from models.fe_assembly import Material
     from stages.static import interface_stiffness, solve_static
     from stages.static.jounce import jounce_case
 

@@ -14,14 +14,14 @@ from pathlib import Path
 import numpy as np
 
 from models.errors import InputError
+from models.fe_assembly import Material
 from models.materials import load_elastic
 from models.params import PACKAGE_DATA
 from models.progress import say
+from models.spd_factor import SOLVERS
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from stages.reduce import reduce_body
-from stages.reduce.assembly import Material
-from stages.reduce.factor import SOLVERS
 
 HELP = "Craig-Bampton reduction of a Tet4/Tet10 mesh with RBE2 interfaces and stress modes"
 ORDER = 20

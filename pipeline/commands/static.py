@@ -19,8 +19,8 @@ import numpy as np
 from models.errors import InputError
 from models.params import Params
 from models.progress import say
+from models.spd_factor import SOLVERS
 from pipeline.artifacts import provenance, read_npz, write_npz
-from stages.reduce.factor import SOLVERS
 from stages.static import parse_load, solve_static
 from stages.static.jounce import jounce_case
 

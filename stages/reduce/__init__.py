@@ -2,9 +2,10 @@
 
 ``reduce_body(mesh, material, n_modes)`` takes the mesh artifact's arrays and returns the flex
 artifact's arrays (keys documented in :mod:`models.flexible_body`): FE mass and stiffness
-(vectorised Tet4/Tet10 assembly, :mod:`.assembly`), one RBE2 interface per node set with
-area weights (first = floating frame), the Craig-Bampton basis (:mod:`.craig_bampton`), the
-fixed-interface frequencies, and the nodal stress modes (:mod:`.stress_modes`).
+(vectorised Tet4/Tet10 assembly, :mod:`models.fe_assembly`), one RBE2 interface per node set
+with area weights (first = floating frame, :mod:`models.rbe2`), the Craig-Bampton basis
+(:mod:`.craig_bampton`), the fixed-interface frequencies, and the nodal stress modes
+(:mod:`models.fe_stress`; their unconverged hot spots, :mod:`.hot_spots`).
 """
 
 from __future__ import annotations
@@ -14,18 +15,20 @@ from typing import Mapping
 import numpy as np
 
 from models.errors import InputError
-from models.flexible_body import csr_to_arrays
-from models.progress import say
-from models.rigid_motion import rigid_properties
-from stages.reduce.assembly import (
+from models.fe_assembly import (
     Material,
     NodePattern,
     mass_matrix,
     stiffness_matrix,
     straighten_inverted,
 )
-from stages.reduce.craig_bampton import HCBResult, hcb_modes, make_interface
-from stages.reduce.stress_modes import TRACTION_WARNING, hot_spot_residuals, stress_modes
+from models.fe_stress import stress_modes
+from models.flexible_body import csr_to_arrays
+from models.progress import say
+from models.rbe2 import make_interface
+from models.rigid_motion import rigid_properties
+from stages.reduce.craig_bampton import HCBResult, hcb_modes
+from stages.reduce.hot_spots import TRACTION_WARNING, hot_spot_residuals
 
 # Keys of the mesh artifact carried into the flex artifact unchanged.
 MESH_KEYS = ("nodes", "elements", "element_type", "surface_triangles", "surface_nodes", "volume")
