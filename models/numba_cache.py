@@ -11,12 +11,18 @@ sources that use numba instead: an edit of any compiled module recompiles once. 
 (``__pycache__`` beside the source, ignored by git), the key holds no path, so a copy of the
 tree in another folder reuses a cache only when every source is the same.
 
-Installed when :mod:`models` or :mod:`stages` is imported (before any kernel is decorated).
+Installed when :mod:`models` or :mod:`stages` is imported (before any kernel is decorated), and
+without importing numba itself: importing numba takes about 0.5 s (measured, ``python -X
+importtime``), which every CLI step would pay before doing anything, also the many that compile
+nothing (mesh, reduce, report, ``--help``). If numba is not loaded yet, a finder on
+``sys.meta_path`` waits for its first import and installs the locator right after numba's own
+module has run, i.e. still before the first ``@njit(cache=True)`` of the project is decorated.
 """
 
 from __future__ import annotations
 
 import hashlib
+import sys
 from functools import lru_cache
 from pathlib import Path
 
@@ -79,4 +85,38 @@ def install() -> None:
     locators.insert(0, ProjectSourcesLocator)
 
 
-install()
+class _InstallAfterNumba:
+    """A ``sys.meta_path`` finder that lets the other finders find ``numba``, then makes its
+    loader call :func:`install` once numba's top-level module has run (one shot: it removes
+    itself on the first lookup of ``numba``)."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "numba":
+            return None
+        if self in sys.meta_path:
+            sys.meta_path.remove(self)
+        from importlib.machinery import PathFinder
+
+        spec = PathFinder.find_spec(name, path)
+        loader = getattr(spec, "loader", None)
+        if loader is None or not hasattr(loader, "exec_module"):
+            return spec
+        run_module = loader.exec_module  # this spec's own loader instance: nothing shared
+
+        def exec_module(module):
+            run_module(module)
+            install()
+
+        loader.exec_module = exec_module
+        return spec
+
+
+def install_when_imported() -> None:
+    """:func:`install` now if numba is loaded, else at its first import (idempotent)."""
+    if "numba" in sys.modules:
+        install()
+    elif not any(isinstance(f, _InstallAfterNumba) for f in sys.meta_path):
+        sys.meta_path.insert(0, _InstallAfterNumba())
+
+
+install_when_imported()

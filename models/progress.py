@@ -7,9 +7,10 @@ switches every bar off through :func:`set_quiet`.
 from __future__ import annotations
 
 import sys
-from typing import Iterable, TypeVar
+from typing import TYPE_CHECKING, Iterable, TypeVar
 
-from tqdm import tqdm
+if TYPE_CHECKING:  # tqdm is imported by the first bar: 0.1 s of start-up that --help skips
+    from tqdm import tqdm
 
 T = TypeVar("T")
 _quiet = False
@@ -32,6 +33,8 @@ def bar(
     unit: str = "it",
 ) -> tqdm:
     """A tqdm bar on stderr, shown after 1 s, disabled by ``--quiet``."""
+    from tqdm import tqdm
+
     return tqdm(
         iterable,
         total=total,

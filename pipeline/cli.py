@@ -8,10 +8,11 @@ from __future__ import annotations
 import argparse
 import sys
 import traceback
+from collections.abc import Iterable, Sequence
 
 from models.errors import InputError
 from models.progress import set_quiet
-from pipeline.commands import command_modules
+from pipeline.commands import command_module, command_names, command_summary
 
 
 class _Parser(argparse.ArgumentParser):
@@ -22,13 +23,21 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Iterable[str] | None = None) -> argparse.ArgumentParser:
+    """The CLI's parser: every sub-command listed (name and help); the ``commands`` named
+    (default: all) imported and given their arguments, the others left unimported (a call
+    names one command, and its start-up then imports that command's code only)."""
     parser = _Parser(prog="durability", description=__doc__.splitlines()[0])
     parser.add_argument("--debug", action="store_true", help="show tracebacks")
     parser.add_argument("--quiet", action="store_true", help="no progress bars or summary lines")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name, module in command_modules():
-        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+    wanted = None if commands is None else set(commands)
+    for name in command_names():
+        help_text = command_summary(name)[0]
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if wanted is not None and name not in wanted:
+            continue
+        module = command_module(name)
         p.add_argument(
             "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
         )
@@ -43,8 +52,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_of(argv: Sequence[str]) -> list[str]:
+    """The sub-command an argument list names: its first word that is not an option (the
+    CLI's own options take no value), as a list of at most one name."""
+    for a in argv:
+        if not a.startswith("-"):
+            return [a] if a in command_names() else []
+    return []
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_command_of(argv))
     args = parser.parse_args(argv)
     set_quiet(args.quiet)
     try:

@@ -30,15 +30,14 @@ PLAN_SET = {
 }
 
 
-@functools.lru_cache(maxsize=1)
-def _stage_parsers() -> dict[str, argparse.ArgumentParser]:
-    from pipeline.cli import (
-        build_parser,
-    )  # the CLI's own parser (imported late: no cycle)
+@functools.lru_cache(maxsize=None)
+def _stage_parser(stage: str) -> argparse.ArgumentParser:
+    """The CLI's own parser of one stage (only that command's module is imported)."""
+    from pipeline.cli import build_parser  # imported late: no cycle
 
-    parser = build_parser()
+    parser = build_parser([stage])
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    return dict(sub.choices)
+    return sub.choices[stage]
 
 
 def _options_of(parser: argparse.ArgumentParser) -> dict[str, argparse.Action]:
@@ -98,10 +97,12 @@ def check_option(
 
 def check_run_options(file: Path, options: Mapping[str, Mapping[str, Any]]) -> None:
     """Every stage's options of a run file (``{stage: {key: value}}``), before any step runs."""
-    parsers = _stage_parsers()
+    from pipeline.commands import command_names
+
+    stages = command_names()
     for stage, table in options.items():
-        if stage not in parsers:
-            raise InputError(file, stage, "a stage of the run" + did_you_mean(stage, parsers))
-        opts = _options_of(parsers[stage])
+        if stage not in stages:
+            raise InputError(file, stage, "a stage of the run" + did_you_mean(stage, stages))
+        opts = _options_of(_stage_parser(stage))
         for key, value in table.items():
             check_option(file, stage, key, value, opts)

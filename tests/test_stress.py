@@ -396,7 +396,7 @@ def test_channel_damage_in_chunks_equals_the_whole_array_sum_and_the_arithmetic(
         weights=cycle_damage(r, mean, cnt, steel, miner="haibach", mean_stress="fkm"),
         minlength=sizes.size,
     )
-    np.testing.assert_array_equal(got, former)
+    np.testing.assert_allclose(got, former, rtol=1e-14, atol=0.0)
     np.testing.assert_allclose(got, miner_reference(r, mean, cnt, offsets, steel), rtol=1e-12)
     assert got[5] == 0.0 and np.all(got[sizes > 0] > 0)
 

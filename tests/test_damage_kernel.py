@@ -1,0 +1,278 @@
+"""The compiled Miner sum (``channel_damage``, ``channel_damage_supported``) against the
+documented per-cycle formulas in numpy (``equivalent_amplitude``, ``SNCurve.damage_per_cycle``,
+summed per channel by ``np.bincount``), over every mean-stress rule and Miner variant, integer
+and fractional slopes, with and without support factors; plus a worked example by hand."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numba
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from models.params import PACKAGE_DATA, Params
+from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, equivalent_amplitude, load_material
+from stages.fatigue.damage import CHUNK_CYCLES, channel_damage, channel_damage_supported
+
+STEEL = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+# a fractional slope sends the S-N curve through pow, an integer one through repeated products
+MATERIALS = {
+    "k=5": STEEL,
+    "k=5.5": dataclasses.replace(STEEL, basquin_slope=5.5),
+    "k=3": dataclasses.replace(STEEL, basquin_slope=3.0, mean_stress_sensitivity=0.4),
+}
+
+
+def numpy_miner(r, mean, count, offsets, material, support, miner, mean_stress):
+    """Per channel: sum of count / N(S_a,eq / n) over its entries, in numpy (the documented
+    formulas), np.bincount over the owners."""
+    offsets = np.asarray(offsets)
+    n_ch = offsets.size - 1
+    owner = np.repeat(np.arange(n_ch), np.diff(offsets))
+    sl = slice(offsets[0], offsets[-1])
+    amp = equivalent_amplitude(
+        0.5 * r[sl],
+        mean[sl],
+        mean_stress,
+        ultimate=material.ultimate,
+        yield_strength=material.yield_strength,
+        sensitivity=material.mean_stress_sensitivity,
+    )
+    with np.errstate(invalid="ignore"):  # 0 x inf where a zero count is beyond the strength
+        per_cycle = material.sn_curve(miner).damage_per_cycle(amp / support[owner])
+        d = np.where(count[sl] > 0.0, count[sl] * per_cycle, 0.0)
+    return np.bincount(owner, weights=d, minlength=n_ch)
+
+
+def edge_cycles(material):
+    """Entries on every boundary of the formulas, as (range, mean) pairs (Pa), for a channel
+    of support 1 or 2 (powers of two divide exactly): the knee (S_a,eq = S_D n exactly, mean
+    0 for every rule), the FKM ranges' limits (S_m = -S_a, S_a, 3 S_a), SWT's S_max = 0, the
+    static strength of Goodman, Gerber and Soderberg (denominator 0, and beyond), zero
+    range, a negative mean."""
+    sd = material.component_fatigue_strength
+    sa = 0.8 * sd
+    pairs = [
+        (2.0 * sd, 0.0),  # knee with support 1
+        (4.0 * sd, 0.0),  # knee with support 2
+        (2.0 * sa, -sa),
+        (2.0 * sa, sa),
+        (2.0 * sa, 3.0 * sa),
+        (2.0 * sa, -2.0 * sa),
+        (2.0 * sa, 5.0 * sa),
+        (2.0 * sa, material.ultimate),
+        (2.0 * sa, material.yield_strength),
+        (2.0 * sa, 1.3 * material.ultimate),
+        (0.0, 0.0),
+        (0.0, -100e6),
+        (2.0 * sa, -0.7 * material.ultimate),
+        (2.0 * np.nextafter(sd, 0.0), 0.0),  # just below the knee
+    ]
+    return np.array(pairs).T
+
+
+def sweep_case(rng, material, *, n_channels=300):
+    """Channels of 0 to 200 entries (empty ones first, last and between), ranges up to 2.5 R_m
+    (beyond the static strength), means of either sign up to 1.5 R_m, counts 0, 0.5, 1, 2;
+    two channels of the edge entries with support 1 and 2; the support factors 1 to 1.6."""
+    sizes = rng.integers(0, 200, n_channels)
+    sizes[[0, 7, -1]] = 0
+    sizes[3] = 2 * CHUNK_CYCLES + 11  # a channel longer than a task
+    r_m = material.ultimate
+    n = int(sizes.sum())
+    r = np.abs(rng.standard_normal(n)) * 0.4 * r_m
+    r[rng.random(n) < 0.02] = rng.random() * 2.5 * r_m
+    mean = rng.standard_normal(n) * 0.3 * r_m
+    mean[rng.random(n) < 0.02] = 1.5 * r_m
+    count = rng.choice([0.0, 0.5, 1.0, 2.0], n, p=[0.1, 0.3, 0.5, 0.1])
+    er, em = edge_cycles(material)
+    r = np.concatenate([r, er, er])
+    mean = np.concatenate([mean, em, em])
+    count = np.concatenate([count, np.ones(2 * er.size)])
+    sizes = np.concatenate([sizes, [er.size, er.size]])
+    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    support = 1.0 + 0.6 * rng.random(sizes.size)
+    support[-2:] = [1.0, 2.0]
+    return r, mean, count, offsets, support
+
+
+@pytest.mark.parametrize("label", sorted(MATERIALS))
+def test_kernel_equals_the_numpy_formulas_over_every_rule_and_variant(label):
+    """1e-12 per channel (measured: a few 1e-16), inf where a counted cycle is beyond the
+    static strength; 0 for empty channels."""
+    material = MATERIALS[label]
+    rng = np.random.default_rng(sorted(MATERIALS).index(label) + 40)
+    r, mean, count, offsets, support = sweep_case(rng, material)
+    ones = np.ones(support.size)
+    for mean_stress in MEAN_STRESS_METHODS:
+        for miner in MINER_VARIANTS:
+            for sup in (ones, support):
+                got = channel_damage_supported(
+                    r, mean, count, offsets, material, sup, miner=miner, mean_stress=mean_stress
+                )
+                want = numpy_miner(r, mean, count, offsets, material, sup, miner, mean_stress)
+                case = f"{mean_stress}/{miner}/{'ones' if sup is ones else 'support'}"
+                np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0, err_msg=case)
+                assert np.array_equal(np.isinf(got), np.isinf(want)), case
+                assert got[0] == got[7] == got[-3] == 0.0, case
+            plain = channel_damage(
+                r, mean, count, offsets, material, miner=miner, mean_stress=mean_stress
+            )
+            np.testing.assert_array_equal(
+                plain,
+                channel_damage_supported(
+                    r, mean, count, offsets, material, ones, miner=miner, mean_stress=mean_stress
+                ),
+            )
+    # the sweep reaches the branches it means to: cycles beyond the static strength (Goodman)
+    gm = channel_damage(r, mean, count, offsets, material, mean_stress="goodman")
+    assert np.isinf(gm).any() and np.isfinite(gm).any()
+
+
+def test_edge_entries_one_by_one():
+    """Each boundary entry alone in its channel, support 1 and 2: equal to the formulas."""
+    for label, material in MATERIALS.items():
+        er, em = edge_cycles(material)
+        for sup in (1.0, 2.0):
+            offsets = np.arange(er.size + 1, dtype=np.int64)
+            support = np.full(er.size, sup)
+            for mean_stress in MEAN_STRESS_METHODS:
+                for miner in MINER_VARIANTS:
+                    got = channel_damage_supported(
+                        er,
+                        em,
+                        np.ones(er.size),
+                        offsets,
+                        material,
+                        support,
+                        miner=miner,
+                        mean_stress=mean_stress,
+                    )
+                    want = numpy_miner(
+                        er, em, np.ones(er.size), offsets, material, support, miner, mean_stress
+                    )
+                    np.testing.assert_allclose(
+                        got,
+                        want,
+                        rtol=1e-12,
+                        atol=0.0,
+                        err_msg=f"{label}/{mean_stress}/{miner}/{sup}",
+                    )
+
+
+def test_a_worked_example_by_hand():
+    """Steel (S_D = 450 MPa x 0.69, N_D = 1e6, k = 5), no mean stress: a cycle of amplitude
+    2 S_D does 2^5 / 1e6, half a cycle of S_D / 2 does 0.5 x 2^-9 / 1e6 (Haibach, k2 = 9),
+    nothing under Miner original, 0.5 x 2^-5 / 1e6 under Miner elementary."""
+    sd = 450e6 * 0.69
+    r = np.array([4.0 * sd, sd])
+    mean = np.zeros(2)
+    count = np.array([1.0, 0.5])
+    offsets = np.array([0, 2])
+    want = {
+        "haibach": 32e-6 + 0.5 * 2.0**-9 / 1e6,
+        "original": 32e-6,
+        "elementary": 32e-6 + 0.5 * 2.0**-5 / 1e6,
+    }
+    for miner, d in want.items():
+        got = channel_damage(r, mean, count, offsets, STEEL, miner=miner, mean_stress="none")
+        np.testing.assert_allclose(got, [d], rtol=1e-14)
+    # a support factor 2 halves every amplitude: 1 / 1e6 + 0.5 x 4^-9 / 1e6
+    got = channel_damage_supported(
+        r, mean, count, offsets, STEEL, np.array([2.0]), miner="haibach", mean_stress="none"
+    )
+    np.testing.assert_allclose(got, [1e-6 + 0.5 * 4.0**-9 / 1e6], rtol=1e-14)
+
+
+def test_support_is_the_scaled_stress_for_homogeneous_rules():
+    """FKM, SWT and none are homogeneous of degree 1 in (S_a, S_m): dividing the amplitude by
+    n equals dividing the cycle's range and mean by n."""
+    rng = np.random.default_rng(3)
+    r, mean, count, offsets, support = sweep_case(rng, STEEL, n_channels=80)
+    owner = np.repeat(np.arange(support.size), np.diff(offsets))
+    for mean_stress in ("fkm", "swt", "none"):
+        a = channel_damage_supported(
+            r, mean, count, offsets, STEEL, support, mean_stress=mean_stress
+        )
+        b = channel_damage(
+            r / support[owner],
+            mean / support[owner],
+            count,
+            offsets,
+            STEEL,
+            mean_stress=mean_stress,
+        )
+        np.testing.assert_allclose(a, b, rtol=1e-13, atol=0.0, err_msg=mean_stress)
+
+
+def test_sums_in_index_order_on_any_number_of_threads_and_offsets_not_from_zero():
+    """The channel sums are sequential in index order: the same bits on 1 and 2 threads; CSR
+    offsets that start inside the arrays read only their own entries."""
+    rng = np.random.default_rng(8)
+    r, mean, count, offsets, support = sweep_case(rng, STEEL)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = channel_damage_supported(r, mean, count, offsets, STEEL, support)
+    finally:
+        numba.set_num_threads(threads)
+    np.testing.assert_array_equal(
+        one, channel_damage_supported(r, mean, count, offsets, STEEL, support)
+    )
+    sub = offsets[10:40]
+    got = channel_damage(r, mean, count, sub, STEEL)
+    np.testing.assert_array_equal(got, channel_damage(r, mean, count, offsets, STEEL)[10:39])
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    data=st.lists(
+        st.tuples(
+            st.floats(0.0, 3000e6),
+            st.floats(-1500e6, 1500e6),
+            st.sampled_from([0.0, 0.5, 1.0, 3.0]),
+        ),
+        max_size=40,
+    ),
+    cuts=st.lists(st.integers(0, 40), max_size=5),
+    mean_stress=st.sampled_from(MEAN_STRESS_METHODS),
+    miner=st.sampled_from(MINER_VARIANTS),
+    label=st.sampled_from(sorted(MATERIALS)),
+    sup=st.floats(1.0, 3.0),
+)
+def test_kernel_equals_the_numpy_formulas_on_any_cycles(data, cuts, mean_stress, miner, label, sup):
+    material = MATERIALS[label]
+    arr = np.array(data, dtype=float).reshape(-1, 3)
+    offsets = np.unique(np.clip([0, *cuts, arr.shape[0]], 0, arr.shape[0])).astype(np.int64)
+    support = np.full(offsets.size - 1, sup)
+    got = channel_damage_supported(
+        arr[:, 0],
+        arr[:, 1],
+        arr[:, 2],
+        offsets,
+        material,
+        support,
+        miner=miner,
+        mean_stress=mean_stress,
+    )
+    want = numpy_miner(
+        arr[:, 0], arr[:, 1], arr[:, 2], offsets, material, support, miner, mean_stress
+    )
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
+
+
+def test_bad_arguments_are_refused():
+    r = np.ones(3)
+    offsets = np.array([0, 3])
+    with pytest.raises(ValueError, match="mean-stress method"):
+        channel_damage(r, r, r, offsets, STEEL, mean_stress="walker")
+    with pytest.raises(ValueError, match="Miner variant"):
+        channel_damage(r, r, r, offsets, STEEL, miner="corten")
+    with pytest.raises(ValueError, match="one factor per channel"):
+        channel_damage_supported(r, r, r, offsets, STEEL, np.ones(2))
+    with pytest.raises(ValueError, match="offsets"):
+        channel_damage(r, r, r, np.array([0, 4]), STEEL)
+    assert channel_damage(r, r, r, np.array([0]), STEEL).shape == (0,)
