@@ -376,8 +376,9 @@ def miner_reference(cycle_range, cycle_mean, count, offsets, m):
 
 def test_channel_damage_in_chunks_equals_the_whole_array_sum_and_the_arithmetic():
     """The chunked, threaded Miner sum against the former whole-array path (every cycle's
-    damage, then np.bincount over the owners: bit for bit) and against the arithmetic above
-    (1e-12), on channels of 0 to 3 chunks of cycles."""
+    damage, then np.bincount over the owners: 1e-14, the compiled kernel raises the integer
+    slope by repeated products) and against the arithmetic above (1e-12), on channels of 0
+    to 3 chunks of cycles."""
     from stages.fatigue.damage import CHUNK_CYCLES, cycle_damage
 
     steel = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
