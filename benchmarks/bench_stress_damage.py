@@ -12,8 +12,10 @@ block with every time block, at numpy's own rate for that shape in the stage's c
 blocks (single-threaded BLAS on one thread per core, as the stage runs it), plus one vectorised
 numpy pass over the product (the sign of the slope of every component, ``np.signbit(np.diff)``),
 block by block on the same threads. Prints the ratio of our total to the floor (aim <= 2), the
-damage rate in cycle entries per second (aim >= 30 M/s) and the machine's load average before
-and after (the machine may be shared).
+damage rate in cycle entries per second (aim >= 30 M/s) with its ratio to that aim and to the
+per-cycle numpy formulas (``cycle_damage``, in chunks of whole channels on one thread per core,
+summed by ``np.bincount``: the former path) on the same cycles, and the machine's load average
+before and after (the machine may be shared).
 """
 
 from __future__ import annotations
@@ -28,7 +30,8 @@ from threadpoolctl import threadpool_limits
 
 from models.params import PACKAGE_DATA, Params
 from models.progress import set_quiet
-from stages.fatigue import channel_damage, load_material
+from stages.fatigue import channel_damage, cycle_damage, load_material
+from stages.fatigue.damage import CHUNK_CYCLES
 from stages.rainflow import count_cycles
 from stages.stress import recover_turning_points
 from stages.stress.recovery import BLOCK_ROWS, BLOCK_TIME
@@ -76,6 +79,30 @@ def floor(modes: np.ndarray, q: np.ndarray) -> tuple[float, float, float]:
     return wall, sum(p[0] for p in parts), sum(p[1] for p in parts)
 
 
+def numpy_damage(cyc, steel) -> np.ndarray:
+    """Miner sum per channel by the per-cycle numpy formulas, chunks of whole channels of
+    about CHUNK_CYCLES entries on one thread per core (numpy releases the GIL)."""
+    offsets = cyc.offsets
+    n_ch = offsets.size - 1
+    marks = np.arange(0, offsets[-1], CHUNK_CYCLES)
+    bounds = np.unique(np.concatenate([[0], np.searchsorted(offsets, marks), [n_ch]]))
+    bounds = bounds[bounds <= n_ch]
+    out = np.zeros(n_ch)
+
+    def chunk(k: int) -> None:
+        c0, c1 = int(bounds[k]), int(bounds[k + 1])
+        a, b = offsets[c0], offsets[c1]
+        d = cycle_damage(
+            cyc.range[a:b], cyc.mean[a:b], cyc.count[a:b], steel, miner="haibach", mean_stress="fkm"
+        )
+        owner = np.repeat(np.arange(c1 - c0), np.diff(offsets[c0 : c1 + 1]))
+        out[c0:c1] = np.bincount(owner, weights=d, minlength=c1 - c0)
+
+    with ThreadPoolExecutor(max(1, numba.get_num_threads())) as pool:
+        list(pool.map(chunk, range(bounds.size - 1)))
+    return out
+
+
 def main() -> None:
     set_quiet(True)
     rng = np.random.default_rng(5)
@@ -107,6 +134,8 @@ def main() -> None:
         cyc.range, cyc.mean, cyc.count, cyc.offsets, steel, miner="haibach", mean_stress="fkm"
     )
     t3 = time.perf_counter()
+    ref = numpy_damage(cyc, steel)
+    t4 = time.perf_counter()
     load1 = os.getloadavg()
 
     total = t3 - t0
@@ -130,7 +159,14 @@ def main() -> None:
         f"ratio to the floor: {total / t_floor:.2f} (aim <= 2); throughput "
         f"{N_NODES * n_t / total / 1e6:.1f} M node-samples/s"
     )
-    print(f"damage: {cyc.range.size / (t3 - t2) / 1e6:.1f} M cycle entries/s (aim >= 30)")
+    rate = cyc.range.size / (t3 - t2) / 1e6
+    rate_np = cyc.range.size / (t4 - t3) / 1e6
+    pos = ref > 0.0
+    print(
+        f"damage: {rate:.1f} M cycle entries/s, {rate / 30.0:.2f}x the aim of 30 M/s; numpy "
+        f"formulas {rate_np:.1f} M/s ({t4 - t3:.2f} s): {rate / rate_np:.2f}x; max relative "
+        f"difference {np.max(np.abs(dmg[pos] / ref[pos] - 1.0)):.1e}"
+    )
     print(
         "load average (1, 5, 15 min) before "
         + ", ".join(f"{v:.2f}" for v in load0)
