@@ -129,9 +129,12 @@ def read_results(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-def write_results(study: Study, rows: list[dict], folder: Path, meta: dict) -> Path:
+def write_results(
+    study: Study, rows: list[dict], folder: Path, meta: dict, notes: tuple[str, ...] = ()
+) -> Path:
     """``results.csv``, ``campaign.json`` (counts, times) and ``index.html`` with its figures,
-    the page written whole to a temporary folder first."""
+    the page written whole to a temporary folder first; ``notes``: paragraphs added to the
+    page's results (the design loop's answer)."""
     import matplotlib.pyplot as plt
 
     from stages.campaign import output_against_axis, pareto_figure, pareto_front
@@ -162,6 +165,7 @@ def write_results(study: Study, rows: list[dict], folder: Path, meta: dict) -> P
             f"{study.run.file.name}; steps: {meta['steps_total']} distinct, "
             f"{meta['steps_ran']} ran in this invocation, {meta['steps_reused']} were "
             "already done.",
+            *notes,
         ]
         sections = []
         if study.pareto:

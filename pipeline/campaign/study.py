@@ -442,7 +442,12 @@ def load_study(path: str | Path, root: Path = PROJECT_ROOT) -> Study:
             if pareto.get(k) not in outputs:
                 raise InputError(path, f"pareto.{k}", "one of the outputs", pareto.get(k))
     optimise_t = _table(raw, "optimise", path) if optimise else {}
-    _unknown(optimise_t, ("tolerance", "description", "note"), path, "optimise")
+    _unknown(
+        optimise_t,
+        ("tolerance", "screen", "seed", "step", "batch", "max_evaluations", "description", "note"),
+        path,
+        "optimise",
+    )  # the values are checked by pipeline/campaign/optimise.py settings_of
     name = path.stem
     return Study(
         file=path,

@@ -1,0 +1,204 @@
+"""The design loop (``durability optimise``, pipeline/campaign/optimise.py) over several axes.
+
+The search against problems whose optimum is known analytically (Lagrange conditions), its
+reproducibility (same seed, same sequence of designs), its study settings' refusals, and the
+command's whole path (cases, Dask-free execution in this process, optimise.json, history.csv,
+index.html) on the saloon, whose simulations are cheap.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from models.errors import InputError
+from pipeline.campaign.constraint import parse_constraint
+from pipeline.campaign.optimise import Evaluation, Settings, optimise, settings_of
+from pipeline.campaign.study import load_study
+from pipeline.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _evaluator(objective, constrained, constraint, calls=None):
+    def evaluate(points, phase):
+        if calls is not None:
+            calls.append((phase, [dict(p) for p in points]))
+        out = []
+        for x in points:
+            g = constrained(x)
+            out.append(Evaluation(f"case{len(out)}", x, objective(x), g, constraint.holds(g)))
+        return out
+
+    return evaluate
+
+
+def test_two_axes_reach_the_lagrange_optimum_on_a_curved_boundary():
+    # minimise a + 2 b subject to a b >= 8 on [0.5, 8]^2: 1 = lambda b, 2 = lambda a, so
+    # a = 2 b, b = 2, a = 4, objective 8 (the optimum is on the boundary, inside the box)
+    c = parse_constraint("g >= 8")
+    s = Settings(
+        ["a", "b"], np.array([0.5, 0.5]), np.array([8.0, 8.0]), np.array([0.05, 0.05]), 4, 1
+    )
+    r = optimise(_evaluator(lambda x: x["a"] + 2 * x["b"], lambda x: x["a"] * x["b"], c), s, c)
+    best = r.best()
+    assert r.converged and best.feasible
+    assert best.objective == pytest.approx(8.0, rel=5e-3)  # measured 8.019 (0.23 %)
+    assert best.x["a"] == pytest.approx(4.0, abs=0.1) and best.x["b"] == pytest.approx(
+        2.0, abs=0.05
+    )
+    assert len(r.evaluations) <= s.max_evaluations
+    assert r.evaluations[:4] and all(e.phase == "screen" for e in r.evaluations[:4])
+
+
+def test_a_steep_life_bound_ends_on_the_box_corner_it_should():
+    # mass 4 + 0.9 w + 0.15 t, life 3e5 ((w/5)^0.5 (t/34)^2)^8 >= 3e5 on w 3-7 mm, t 30-38 mm:
+    # Lagrange gives t = 24 w, beyond the box, so t = 38 and w = 5 (34/38)^4 = 3.2047 mm
+    c = parse_constraint("life >= 3e5")
+    s = Settings(
+        ["w", "t"], np.array([3.0, 30.0]), np.array([7.0, 38.0]), np.array([0.5, 1.0]), 4, 1
+    )
+    life = lambda x: 3e5 * ((x["w"] / 5) ** 0.5 * (x["t"] / 34) ** 2) ** 8  # noqa: E731
+    r = optimise(_evaluator(lambda x: 4 + 0.9 * x["w"] + 0.15 * x["t"], life, c), s, c)
+    best = r.best()
+    assert r.converged
+    assert best.x["t"] == 38.0 and best.x["w"] == pytest.approx(5 * (34 / 38) ** 4, abs=0.25)
+    assert best.constrained >= 3e5
+    assert len(r.evaluations) <= 20  # measured 13: the search is affordable at 16 mm arms
+
+
+def test_one_axis_and_an_upper_bound():
+    # minimise (x - 1)^2 subject to x <= 0.3 on [-2, 2]: the optimum is the bound, x = 0.3
+    c = parse_constraint("y <= 0.3")
+    s = Settings(["x"], np.array([-2.0]), np.array([2.0]), np.array([0.01]), 2, 0)
+    r = optimise(_evaluator(lambda x: (x["x"] - 1) ** 2, lambda x: x["x"], c), s, c)
+    assert r.converged and r.best().x["x"] == pytest.approx(0.3, abs=0.02)
+    assert r.best().constrained <= 0.3
+
+
+def test_same_seed_same_sequence_and_an_infeasible_problem_says_so():
+    c = parse_constraint("g >= 8")
+    s = Settings(["a", "b"], np.array([0.5, 0.5]), np.array([8.0, 8.0]), np.array([0.2, 0.2]), 4, 7)
+    f, g = (lambda x: x["a"] + 2 * x["b"]), (lambda x: x["a"] * x["b"])
+    runs = []
+    for _ in range(2):
+        calls = []
+        optimise(_evaluator(f, g, c, calls), s, c)
+        runs.append(calls)
+    assert runs[0] == runs[1]  # the same batches of designs, in the same order
+    other = Settings(s.names, s.lo, s.hi, s.tolerance, 4, 8)
+    calls = []
+    optimise(_evaluator(f, g, c, calls), other, c)
+    assert calls[0] != runs[0][0]  # another seed screens other designs
+    never = parse_constraint("g >= 100")  # a b <= 64 in the box: no feasible design
+    s.max_evaluations = 12
+    r = optimise(_evaluator(f, g, never), s, never)
+    assert r.best() is None and "no evaluated design" in r.notes[-1]
+    assert len(r.evaluations) == 12  # the budget holds
+    # the search walked towards the feasible region: its last incumbent is the corner (8, 8)
+    assert max(e.constrained for e in r.evaluations) == 64.0
+
+
+def test_nan_outputs_are_never_feasible_nor_best():
+    c = parse_constraint("g >= 1")
+    s = Settings(["a"], np.array([0.0]), np.array([1.0]), np.array([0.1]), 2, 0)
+    r = optimise(_evaluator(lambda x: x["a"], lambda x: math.nan, c), s, c)
+    assert r.best() is None and not any(e.feasible for e in r.evaluations)
+
+
+SALOON_OPT = """
+description = "saloon: the softest damper whose kerb bounce stays under a bound"
+run = "studies/runs/saloon.toml"
+[design]
+kind = "lhs"
+count = 2
+seed = 1
+[axes.damper]
+file = "vehicle"
+key = ["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]
+scale = true
+range = [0.6, 1.4]
+unit = "1"
+[axes.depth]
+file = "events/pothole"
+key = "profile.depth"
+range = [40, 50]
+unit = "mm"
+[fixed.kerb]
+file = "events/kerb"
+key = "traverse.duration"
+value = 0.6
+unit = "s"
+[fixed.pothole]
+file = "events/pothole"
+key = "traverse.duration"
+value = 0.6
+unit = "s"
+[outputs]
+keys = ["sim.fvm.kerb.rr.tyre_force.max", "sim.fvm.kerb.rr.body_z.max"]
+[optimise]
+tolerance = { damper = 0.1, depth = 2.5 }
+max_evaluations = 5
+"""
+
+
+def test_study_settings_and_their_refusals(tmp_path):
+    c = parse_constraint("sim.fvm.kerb.rr.body_z.max <= 1")
+    study = tmp_path / "s.toml"
+    study.write_text(SALOON_OPT)
+    s = settings_of(load_study(study), "sim.fvm.kerb.rr.tyre_force.max", c)
+    assert s.names == ["damper", "depth"] and s.tolerance.tolist() == [0.1, 2.5]
+    assert (s.screen, s.batch, s.max_evaluations) == (2, 2, 5)
+    for old, new, field in (
+        ("tolerance = { damper = 0.1, depth = 2.5 }", "tolerance = 0.1", "optimise.tolerance"),
+        ("depth = 2.5 }", "depth = 20 }", "optimise.tolerance.depth"),
+        ("max_evaluations = 5", "step = 0.9", "optimise.step"),
+        ("max_evaluations = 5", "batch = 0", "optimise.batch"),
+        ("max_evaluations = 5", "screen = 1.5", "optimise.screen"),
+    ):
+        study.write_text(SALOON_OPT.replace(old, new))
+        with pytest.raises(InputError, match=field.replace(".", r"\.")):
+            settings_of(load_study(study), "sim.fvm.kerb.rr.tyre_force.max", c)
+    study.write_text(SALOON_OPT)
+    with pytest.raises(InputError, match="outputs.keys"):
+        settings_of(load_study(study), "sim.fvm.kerb.rr.body_z.min", c)
+
+
+def test_the_command_on_the_saloon_writes_its_answer_and_reruns_nothing(tmp_path, capsys):
+    study = tmp_path / "saloon-opt.toml"
+    study.write_text(SALOON_OPT)
+    build = tmp_path / "build"
+    argv = [
+        "optimise",
+        "--study",
+        str(study),
+        "--minimise",
+        "sim.fvm.kerb.rr.tyre_force.max",
+        "--subject-to",
+        "sim.fvm.kerb.rr.body_z.max <= 1",
+        "--workers",
+        "0",
+        "--build",
+        str(build),
+    ]
+    assert main(argv) == 0
+    folder = build / "campaigns" / "saloon-opt"
+    result = json.loads((folder / "optimise.json").read_text())
+    with open(folder / "history.csv", newline="") as f:
+        history = list(csv.DictReader(f))
+    assert len(history) == len(result["evaluations"]) == 5  # the budget
+    feasible = [e for e in result["evaluations"] if e["feasible"]]
+    assert feasible, "the bound of 1 m holds for every design"
+    best = min(feasible, key=lambda e: e["objective"])
+    assert result["best"]["x"] == best["x"] and result["best"]["margin"] > 0
+    assert [h["best"] for h in history].count("True") == 1
+    assert "Design loop" in (folder / "index.html").read_text()
+    first = (folder / "history.csv").read_bytes()
+    assert main(argv) == 0  # the same seed: the same designs, all already in the store
+    assert (folder / "history.csv").read_bytes() == first
+    assert json.loads((folder / "campaign.json").read_text())["steps_ran"] == 0
