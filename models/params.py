@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import difflib
 import hashlib
+import os
 import tomllib
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -358,7 +360,18 @@ def check_table(data: dict, schema: Any, file: Path, prefix: str = "") -> None:
 
 
 def file_sha256(path: str | Path) -> str:
-    """SHA-256 of a file's bytes (provenance of inputs)."""
+    """SHA-256 of a file's bytes (provenance of inputs).
+
+    Hashed once per process for the same file version: a step checks an input's hash against
+    the provenance of another input and then records it in its own (the stress step hashed the
+    240 MB flex artifact twice, 0.35 s each); a rewritten file (another inode, size or
+    modification time) is hashed again."""
+    st = os.stat(path)
+    return _sha256_of(os.path.realpath(path), st.st_ino, st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=256)
+def _sha256_of(path: str, inode: int, size: int, mtime_ns: int) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for chunk in iter(lambda: f.read(1 << 20), b""):

@@ -16,6 +16,7 @@ import os
 import sys
 import tempfile
 import zipfile
+from collections.abc import MutableMapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
@@ -181,8 +182,53 @@ def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray], prov: Mapping[
     write_bytes(path, npz_bytes(arrays))
 
 
-def read_npz(path: str | Path, required: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
-    """Load an artifact (never with pickle); refuse a missing file or missing keys clearly."""
+class NpzArrays(MutableMapping):
+    """An artifact's arrays by key, each read from the file at its first use (never with
+    pickle): a step reads only what it uses (the stress step needs the flex artifact's stress
+    modes, 87 of its 240 MB, not its FE matrices). Assigning or deleting keys changes only this
+    mapping. A member that cannot be read is bad input (InputError naming the file and key)."""
+
+    def __init__(self, path: Path, names: list[str]):
+        self._path = path
+        self._names = dict.fromkeys(names)  # ordered, as in the file
+        self._arrays: dict[str, np.ndarray] = {}
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key in self._arrays:
+            return self._arrays[key]
+        if key not in self._names:
+            raise KeyError(key)
+        try:
+            with np.load(self._path, allow_pickle=False) as z:
+                arr = z[key]
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+            raise InputError(
+                self._path, key, "a readable array", str(exc) or type(exc).__name__
+            ) from None
+        self._arrays[key] = arr
+        return arr
+
+    def __setitem__(self, key: str, value: np.ndarray) -> None:
+        self._names[key] = None
+        self._arrays[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self._names[key]
+        self._arrays.pop(key, None)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def __repr__(self) -> str:
+        return f"NpzArrays({str(self._path)!r}, {list(self._names)})"
+
+
+def read_npz(path: str | Path, required: tuple[str, ...] = ()) -> NpzArrays:
+    """An artifact's arrays (:class:`NpzArrays`: each read at its first use, never with
+    pickle); refuse a missing file, a file that is no readable .npz, or missing keys clearly."""
     path = Path(path)
     try:
         with open(path, "rb") as f:
@@ -200,7 +246,7 @@ def read_npz(path: str | Path, required: tuple[str, ...] = ()) -> dict[str, np.n
         )
     try:
         with np.load(path, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
+            data = NpzArrays(path, list(z.files))
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
         raise InputError(
             path, None, "a readable .npz artifact", str(exc) or type(exc).__name__
