@@ -3,15 +3,20 @@ bushings, tabulated damper and stops) with the flexible lower arm over the 12 mm
 2 s at 1 ms output.
 
 Prints the wall time of the dynamic solve against the 2 s of simulated time (real-time factor,
-aim < 1), the same run with the rigid arm (the peer in the same run), the share of the solve spent
-in the Python user functions (tyre fan, damper, stops, road; measured with cProfile, which
-inflates Python time a little, so the share is an upper bound). Exudyn's two-thread option
-(``parallel.numberOfThreads = 2``) is left out: on this shared 2-core machine it did not finish
-the 2 s in 10 minutes. Uses the shipped arm's flex artifact (built first if missing or stale).
+aim < 1, best of ``REPEAT``), its CPU time (``time.process_time``: what the solve itself costs,
+less disturbed than the wall time by the other jobs of a shared machine), Newton iterations and
+Jacobians per step, the same run with the rigid arm (the peer in the same run, and its ratio),
+the model's build time (the FFRF body's inertia invariants from the flex artifact), the load
+average, and the share of the solve spent in the Python user functions (tyre fan, damper, stops,
+road; measured with cProfile, which inflates Python time a little, so the share is an upper
+bound). Exudyn's two-thread option (``parallel.numberOfThreads = 2``) is left out: on this shared
+2-core machine it did not finish the 2 s in 10 minutes. Uses the shipped arm's flex artifact
+under ``--build`` (default ``build/``; built first if missing or stale).
 """
 
 from __future__ import annotations
 
+import argparse
 import cProfile
 import os
 import pstats
@@ -25,6 +30,7 @@ os.chdir(ROOT)
 
 from models.corner import DoubleWishboneCorner  # noqa: E402
 from models.corner_layout import RIGID_PARTS  # noqa: E402
+from models.exudyn_module import compiled_module  # noqa: E402
 from models.mpv_vehicle import build  # noqa: E402
 from models.params import Params  # noqa: E402
 from models.progress import set_quiet  # noqa: E402
@@ -36,6 +42,7 @@ from pipeline.runner import execute, steps_for  # noqa: E402
 from stages.simulate.corner import arm_model, profile_road, rigid_parts  # noqa: E402
 
 DURATION, STEP = 2.0, 1e-3
+REPEAT = 2
 USER_FUNCTIONS = (
     "tyre",
     "bump_fn",
@@ -65,17 +72,29 @@ def model(vehicle, arm, flex, parts):
     return m, s
 
 
-def solve(arm, flex, parts, vehicle, profile=False):
-    m, s = model(vehicle, arm, flex, parts)
-    prof = cProfile.Profile() if profile else None
+def solve(arm, flex, parts, vehicle, profile=False) -> dict[str, float]:
+    """One dynamic solve: wall and CPU time (s), Newton iterations and Jacobians per step, the
+    model's build time (s) and, with ``profile``, the Python user functions' share."""
     t0 = time.perf_counter()
+    m, s = model(vehicle, arm, flex, parts)
+    built = time.perf_counter() - t0
+    prof = cProfile.Profile() if profile else None
+    t0, c0 = time.perf_counter(), time.process_time()
     if prof:
         prof.enable()
     m.mbs.SolveDynamic(s)
     if prof:
         prof.disable()
-    wall = time.perf_counter() - t0
-    share = None
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    it = m.mbs.sys["dynamicSolver"].it
+    steps = int(round(DURATION / STEP))
+    out = {
+        "wall": wall,
+        "cpu": cpu,
+        "build": built,
+        "newton": it.newtonStepsCount / steps,
+        "jacobians": it.newtonJacobiCount / steps,
+    }
     if prof:
         st = pstats.Stats(prof)
         python = sum(
@@ -84,8 +103,13 @@ def solve(arm, flex, parts, vehicle, profile=False):
             if k[2] in USER_FUNCTIONS
             and k[0].endswith(("corner.py", "road.py", "tyre.py", "corner_rates.py"))
         )
-        share = python / wall
-    return wall, share
+        out["share"] = python / wall
+    return out
+
+
+def best_of(arm, flex, parts, vehicle) -> dict[str, float]:
+    """The run with the shortest wall time of ``REPEAT``."""
+    return min((solve(arm, flex, parts, vehicle) for _ in range(REPEAT)), key=lambda r: r["wall"])
 
 
 def corner_artifacts(build: Path = ROOT / "build") -> tuple[Path, dict[str, Path]]:
@@ -98,30 +122,39 @@ def corner_artifacts(build: Path = ROOT / "build") -> tuple[Path, dict[str, Path
 
 
 def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", type=Path, default=ROOT / "build", help="artifact folder")
+    args = ap.parse_args()
     set_quiet(True)
     vehicle = Params.load(ROOT / "models" / "mpv.toml")
-    flex_path, part_paths = corner_artifacts()
+    flex_path, part_paths = corner_artifacts(args.build)
     flex = read_npz(flex_path)
     parts = {n: read_npz(p) for n, p in part_paths.items()}
     n_modes = flex["mode_basis"].shape[1]
-    flexible, _ = solve("flexible", flex, parts, vehicle)
+    load0 = os.getloadavg()[0]
+    f = best_of("flexible", flex, parts, vehicle)
     print(
         f"FVM, flexible arm ({len(flex['nodes'])} nodes, {n_modes} modes), kerb 12 mm, "
-        f"{DURATION:g} s at {STEP * 1e3:g} ms: dynamic solve {flexible:.2f} s "
-        f"= {flexible / DURATION:.2f} x real time (aim < 1)",
+        f"{DURATION:g} s at {STEP * 1e3:g} ms, Exudyn {compiled_module()}: dynamic solve "
+        f"{f['wall']:.2f} s wall = {f['wall'] / DURATION:.2f} x real time (aim < 1; best of "
+        f"{REPEAT}), CPU {f['cpu']:.2f} s = {f['cpu'] / DURATION:.2f} x; Newton "
+        f"{f['newton']:.2f} iterations and {f['jacobians']:.4f} Jacobians a step; model built "
+        f"in {f['build']:.2f} s",
         flush=True,
     )
-    rigid, _ = solve("rigid", flex, parts, vehicle)
+    r = best_of("rigid", flex, parts, vehicle)
     print(
-        f"  rigid arm, same run: {rigid:.2f} s (the flexible arm costs {flexible / rigid:.1f}x)",
+        f"  rigid arm, same run: {r['wall']:.2f} s wall, CPU {r['cpu']:.2f} s (the flexible "
+        f"arm costs {f['wall'] / r['wall']:.1f}x wall, {f['cpu'] / r['cpu']:.1f}x CPU)",
         flush=True,
     )
-    profiled, share = solve("flexible", flex, parts, vehicle, profile=True)
+    p = solve("flexible", flex, parts, vehicle, profile=True)
     print(
-        f"  Python user functions (cProfile, {profiled:.2f} s profiled): {100 * share:.1f} % "
-        f"of the solve; Exudyn's solver the rest, {100 * (1 - share):.1f} %",
+        f"  Python user functions (cProfile, {p['wall']:.2f} s profiled): {100 * p['share']:.1f} % "
+        f"of the solve; Exudyn's solver the rest, {100 * (1 - p['share']):.1f} %",
         flush=True,
     )
+    print(f"  load average {load0:.1f} before, {os.getloadavg()[0]:.1f} after (2 cores)")
     return 0
 
 

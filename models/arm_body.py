@@ -9,6 +9,7 @@ centre (the flex artifact's ``interface_centre``): docs/meshing-notes.md, "Exudy
 
 from __future__ import annotations
 
+from collections import ChainMap
 from dataclasses import dataclass, field
 from typing import Mapping, Protocol
 
@@ -160,9 +161,12 @@ class FlexibleArm:
         if self._cms is None:
             from models.flexible_body import ffrf_interface_from_arrays
 
-            shifted = dict(self.arrays)
-            shifted["nodes"] = self.nodes
-            self._cms = ffrf_interface_from_arrays(shifted, "NodeType.RotationRxyz")
+            # a view with the shifted nodes: the artifact's other arrays are read when used
+            # (the stress modes, 60 MB on the shipped arm, never: stress_modes=False)
+            shifted = ChainMap({"nodes": self.nodes}, self.arrays)
+            self._cms = ffrf_interface_from_arrays(
+                shifted, "NodeType.RotationRxyz", stress_modes=False
+            )
         return self._cms
 
     def add(self, mbs: exu.MainSystem, gravity: float) -> ArmHandles:

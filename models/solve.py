@@ -19,6 +19,19 @@ from models.elements import StationSensors, station_channels
 from models.progress import bar
 from models.road import RoadGate, StationRoad
 
+# Newton's method of the implicit solver. Exudyn's default relative tolerance 1e-8 (of the
+# residual of the step's first guess, about 1.1e4 N here, the weights) takes 4 modified-Newton
+# iterations a step after the kerb on a Jacobian kept since before it; 1e-6 with a fresh Jacobian
+# after 2 iterations that do not converge takes 2.3 a step (MPV FVM, flexible arm, 12 mm kerb,
+# 2 s at 1 ms: 3.08 -> 2.30 iterations, 16 -> 19 Jacobians, 22 % less CPU). Every channel stays
+# within 1.2e-4 of its range of the 1e-8 solution (the ball joint's lateral force, 0.08 N of
+# 697 N; the damper, bushing and tyre forces within 2e-5), about 100x below the step's own
+# discretisation error (a 2 ms step moves the damper force by 3.2 %, so 1 ms is about 1 % off).
+# Alone, 1e-6 is slower (4.35 iterations a step): fewer slow steps trigger the Jacobian update,
+# so the stale Jacobian lives longer; the update after 2 iterations is what makes it pay.
+NEWTON_RELATIVE_TOLERANCE = 1e-6
+NEWTON_ITERATIONS_PER_JACOBIAN = 2
+
 
 @dataclass(frozen=True)
 class Solution:
@@ -28,7 +41,8 @@ class Solution:
 
 
 def settings(step: float, duration: float) -> exu.SimulationSettings:
-    """Generalized-alpha (Exudyn's default, spectral radius 0.9) at a fixed ``step`` (s)."""
+    """Generalized-alpha (Exudyn's default, spectral radius 0.9) at a fixed ``step`` (s), Newton
+    to :data:`NEWTON_RELATIVE_TOLERANCE`."""
     n = int(round(duration / step))
     if n < 1 or abs(n * step - duration) > 1e-9 * duration:
         raise ValueError(f"duration {duration} s is not a whole number of steps of {step} s")
@@ -38,6 +52,8 @@ def settings(step: float, duration: float) -> exu.SimulationSettings:
     s.timeIntegration.endTime = duration
     s.timeIntegration.numberOfSteps = n
     s.timeIntegration.verboseMode = 0
+    s.timeIntegration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
+    s.timeIntegration.newton.maxModifiedNewtonIterations = NEWTON_ITERATIONS_PER_JACOBIAN
     s.staticSolver.verboseMode = 0
     s.show.computationTime = False
     s.show.statistics = False
