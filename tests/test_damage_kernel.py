@@ -276,3 +276,29 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="offsets"):
         channel_damage(r, r, r, np.array([0, 4]), STEEL)
     assert channel_damage(r, r, r, np.array([0]), STEEL).shape == (0,)
+
+
+# -- the strain-life kernels: the notch rule's point carries its strain -------------------------
+
+
+@pytest.mark.parametrize("rule, k_p", [(0, 0.0), (0, 1.6), (1, 0.0), (2, 1.6)])
+def test_notch_point_strain_is_the_cyclic_curve_of_its_stress(rule, k_p):
+    """notch_point's strain (Newton's plastic term carried over the last step) against
+    ro_strain of its stress: 1e-15; Neuber's product sigma eps against L^2 / E (classic) or
+    L K_p eps(L / K_p) (extended), Glinka's energy against L^2 / 2E: 1e-13 (the root's
+    tolerance), over elastic to far plastic loads of either sign."""
+    from stages.fatigue.notch import notch_point, notch_stress, ro_strain
+
+    E, K, n = 206e9, 1184e6, 0.187
+    for load in np.concatenate([-np.geomspace(1e5, 3e9, 60), np.geomspace(1e5, 3e9, 60)]):
+        s, e = notch_point(load, E, K, n, rule, k_p)
+        assert s == notch_stress(load, E, K, n, rule, k_p)
+        assert np.sign(s) == np.sign(e) == np.sign(load)
+        np.testing.assert_allclose(e, ro_strain(s, E, K, n), rtol=1e-15)
+        a, sa, ea = abs(load), abs(s), abs(e)
+        if rule == 0:
+            rhs = a * a / E if k_p == 0.0 else a * k_p * ro_strain(a / k_p, E, K, n)
+            np.testing.assert_allclose(sa * ea, rhs, rtol=1e-13)
+        elif rule == 1:
+            energy = sa * sa / (2 * E) + sa / (1 + n) * (sa / K) ** (1 / n)
+            np.testing.assert_allclose(energy, a * a / (2 * E), rtol=1e-13)

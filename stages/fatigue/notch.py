@@ -22,7 +22,7 @@ loading (the primary curve) and a branch is the same rule at half the range, dou
 
 Neuber and Glinka are solved by Newton's method from sigma = |L|, where the (convex,
 increasing) residual is non-negative: the iterates fall monotonically onto the root, to a
-relative 1e-14.
+relative 1e-14; the strain of the root comes with it (:func:`notch_point`).
 """
 
 from __future__ import annotations
@@ -66,16 +66,20 @@ def _seeger_beste(a, E, K, n, k_p):
 
 
 @numba.njit(cache=True, nogil=True)
-def notch_stress(load, E, K, n, rule, k_p):
-    """Local stress (Pa, with the sign of ``load``) on the primary curve for the elastic notch
-    stress ``load`` (Pa); ``rule`` 0 Neuber, 1 Glinka, 2 Seeger-Beste; ``k_p`` > 1 the plastic
-    notch factor of the extended Neuber rule (0: classic) and of Seeger-Beste (required)."""
+def notch_point(load, E, K, n, rule, k_p):
+    """(local stress, local strain) on the primary curve for the elastic notch stress ``load``
+    (Pa), both with the sign of ``load``; ``rule`` 0 Neuber, 1 Glinka, 2 Seeger-Beste; ``k_p``
+    > 1 the plastic notch factor of the extended Neuber rule (0: classic) and of Seeger-Beste
+    (required). The strain is :func:`ro_strain` of the stress to rounding: Newton's plastic
+    term (sigma / K')^(1/n') of the last iterate, carried over the last (converged) step to
+    first order, so the curve is not evaluated again."""
     a = abs(load)
     if a == 0.0:
-        return 0.0
+        return 0.0, 0.0
     if rule == _SEEGER_BESTE:
         s = _seeger_beste(a, E, K, n, k_p)
-        return s if load >= 0.0 else -s
+        e = ro_strain(s, E, K, n)
+        return (s, e) if load >= 0.0 else (-s, -e)
     inv_n = 1.0 / n
     if rule == _NEUBER:
         if k_p > 0.0:
@@ -85,8 +89,8 @@ def notch_stress(load, E, K, n, rule, k_p):
     else:
         rhs = a * a / (2.0 * E)
     s = a
+    p = (s / K) ** inv_n
     for _ in range(200):
-        p = (s / K) ** inv_n
         if rule == _NEUBER:
             g = s * s / E + s * p - rhs
             dg = 2.0 * s / E + (1.0 + inv_n) * p
@@ -94,18 +98,33 @@ def notch_stress(load, E, K, n, rule, k_p):
             g = s * s / (2.0 * E) + s * p / (1.0 + n) - rhs
             dg = s / E + p * (1.0 + inv_n) / (1.0 + n)
         step = g / dg
-        s -= step
-        if abs(step) <= 1e-14 * s:
+        s_next = s - step
+        if abs(step) <= 1e-14 * s_next:
+            # converged: the last step is below 1e-14 of the iterate, so the plastic term
+            # follows it to first order, p (1 - step / s)^(1/n') = p (1 - step / (n' s)) up
+            # to a remainder of 1/(2n'^2) (step / s)^2 < 1e-26 (below rounding)
+            p = p * (1.0 - inv_n * step / s)
+            s = s_next
             break
-    return s if load >= 0.0 else -s
+        s = s_next
+        p = (s / K) ** inv_n
+    e = s / E + p
+    return (s, e) if load >= 0.0 else (-s, -e)
+
+
+@numba.njit(cache=True, nogil=True)
+def notch_stress(load, E, K, n, rule, k_p):
+    """Local stress (Pa, with the sign of ``load``) on the primary curve for the elastic notch
+    stress ``load`` (Pa): the stress of :func:`notch_point`."""
+    return notch_point(load, E, K, n, rule, k_p)[0]
 
 
 @numba.njit(cache=True, nogil=True)
 def branch(delta_load, E, K, n, rule, k_p):
     """(delta_sigma, delta_eps) of a Masing branch for the elastic range ``delta_load`` (Pa,
     signed): twice the primary rule at half the range."""
-    ds = 2.0 * notch_stress(0.5 * delta_load, E, K, n, rule, k_p)
-    return ds, 2.0 * ro_strain(0.5 * ds, E, K, n)
+    s, e = notch_point(0.5 * delta_load, E, K, n, rule, k_p)
+    return 2.0 * s, 2.0 * e
 
 
 def rule_code(rule: str) -> int:
