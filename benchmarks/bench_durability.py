@@ -1,10 +1,12 @@
 """Wall time of the default durability run per stage, cold (empty build folder) and warm
 (everything up to date), on this machine's cores; plus one event edited (only its dependents
-rerun). The aim: the whole cold run under 3 minutes once the virtual environment exists.
+rerun). The aim: the whole cold run under 90 s on 2 cores once the virtual environment exists.
 
-Runs ``durability run --times`` (the same plan ``make durability`` executes) into a fresh
-folder under /tmp, so the project's own build/ is left alone. Prints one table and the ratios
-cold / 180 s (the aim) and warm / cold.
+Runs ``durability run --times`` (the same plan ``make durability`` executes, with one worker
+process per core) into a fresh folder under /tmp, so the project's own build/ is left alone.
+Prints one table (each stage's summed step time), the ratios cold / 90 s (the aim), the steps'
+summed time / the cold wall time (how well the workers overlap) and warm / cold, and the load
+average before and after (the machine may be shared).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 DUR = Path(sys.executable).with_name("durability")
-AIM_S = 180.0
+AIM_S = 90.0  # s, the default run on 2 cores
 
 
 def timed_run(build: Path, run_file: Path, label: str) -> dict:
@@ -61,13 +63,20 @@ def main() -> int:
         run_file = tmp / "run.toml"
         run_file.write_text(run_text)
         build = tmp / "build"
+        load_before = os.getloadavg()
         cold = timed_run(build, run_file, "cold")
         warm = timed_run(build, run_file, "warm")
         pave = events / "pave.toml"
         pave.write_text(pave.read_text() + "\n")
         edit = timed_run(build, run_file, "edit")
         stages = list(dict.fromkeys(s["stage"] for s in cold["steps"]))
-        print(f"cores: {os.cpu_count()}")
+        load_after = os.getloadavg()
+        print(
+            f"cores: {len(os.sched_getaffinity(0))}; load average (1, 5, 15 min) before "
+            + " ".join(f"{x:.2f}" for x in load_before)
+            + ", after "
+            + " ".join(f"{x:.2f}" for x in load_after)
+        )
         print(f"{'stage':<10} {'cold s':>9} {'warm s':>9} {'pave edited s':>14}")
         for st in stages:
             row = [
@@ -85,6 +94,11 @@ def main() -> int:
             + ", ".join(ran_edit)
         )
         print(f"ratio cold run / aim {AIM_S:.0f} s: {cold['process_seconds'] / AIM_S:.2f}")
+        summed = sum(s["seconds"] for s in cold["steps"] if s["ran"])
+        print(
+            f"ratio steps' summed time / cold wall time: {summed / cold['process_seconds']:.2f}"
+            f" ({summed:.1f} s of steps)"
+        )
         print(f"ratio warm / cold: {warm['process_seconds'] / cold['process_seconds']:.3f}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -709,20 +709,22 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
 
 
 def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:
-    """The files the report reads."""
-    files: list[Path] = [
-        run.file,
-        run.mission,
-        a.flex,
-        a.flex_render,
-        a.study1_dir / "table.md",
-        *a.study1_figures,
-        a.study2_dir / "table.md",
-        *a.study2_figures,
-    ]
+    """The files the report reads, the ends of the longest chains first: Make (``--jobs``)
+    starts a goal's prerequisites in the order listed, so the damage chains (mesh, reduce,
+    simulate, stress, rainflow, fatigue) start before the paper studies and the pictures, which
+    then fill the second core instead of leaving the chains' last steps alone at the end."""
+    files: list[Path] = [run.file, run.mission]
     for m in run.models:
         files += [a.damage(m), a.damage_summary(m)]
         files += [a.sim(m, e) for e in run.events]
+    files += [
+        a.flex,
+        a.flex_render,
+        a.study2_dir / "table.md",
+        *a.study2_figures,
+        a.study1_dir / "table.md",
+        *a.study1_figures,
+    ]
     if not run.placement:
         files.append(a.arm_jounce)
     return tuple(files)

@@ -264,11 +264,13 @@ def execute(
     *,
     force: bool = False,
     on_step: Callable[[StepResult], None] | None = None,
+    jobs: int = 1,
 ) -> list[StepResult]:
-    """Run the stale steps in order through the CLI's commands (InputError propagates: exit 2).
+    """Run the stale steps through the CLI's commands (InputError propagates: exit 2), in plan
+    order in this process (``jobs`` 1), or on ``jobs`` worker processes (:func:`_execute_jobs`).
 
     A step whose input is neither present nor made by an earlier step is refused before
-    anything runs, naming the file.
+    anything runs, naming the file. Results come in plan order either way.
     """
     write_options(steps)
     made = {s.target for s in steps} | {o for s in steps for o in s.outputs}
@@ -276,6 +278,8 @@ def execute(
         for p in s.inputs:
             if p not in made and not p.exists():
                 raise InputError(p, None, f"an existing input of step '{s.name}'")
+    if jobs > 1:
+        return _execute_jobs(steps, force, on_step, jobs)
     results = []
     dirty: set[Path] = set()
     for i, s in enumerate(steps, 1):
@@ -292,6 +296,120 @@ def execute(
         if on_step is not None:
             on_step(r)
     return results
+
+
+def step_graph(steps: Sequence[Step]) -> tuple[list[set[int]], list[int]]:
+    """For each step, the steps (indices) writing its inputs, and its height: the number of
+    steps on the longest chain from it to the end of the plan (itself included). The plan lists
+    a step after the steps it reads from, so one backward pass gives the heights."""
+    writer = {o: i for i, s in enumerate(steps) for o in s.outputs}
+    needs = [{writer[p] for p in s.inputs if p in writer} - {i} for i, s in enumerate(steps)]
+    for i, deps in enumerate(needs):
+        if any(d > i for d in deps):
+            raise ValueError(f"step '{steps[i].name}' comes before a step writing its input")
+    height = [1] * len(steps)
+    for i in reversed(range(len(steps))):
+        for d in needs[i]:
+            height[d] = max(height[d], height[i] + 1)
+    return needs, height
+
+
+def _worker_start(quiet: bool) -> None:
+    from models.progress import set_quiet
+
+    set_quiet(quiet)
+
+
+def _worker_step(command: str, argv: tuple[str, ...], name: str) -> tuple[int, float, tuple]:
+    """One step in a worker: (exit status, seconds, the InputError's parts or ()). An
+    InputError travels as its parts: its constructor's arguments are not its pickled ones."""
+    t0 = time.perf_counter()
+    try:
+        code = run_command(command, argv, name)
+    except InputError as exc:
+        return 2, time.perf_counter() - t0, (str(exc), exc.file, exc.field, exc.expected)
+    return code, time.perf_counter() - t0, ()
+
+
+def _input_error(parts: tuple) -> InputError:
+    message, file, field, expected = parts
+    exc = InputError.__new__(InputError)
+    Exception.__init__(exc, message)
+    exc.file, exc.field, exc.expected, exc.got = file, field, expected, None
+    return exc
+
+
+def _execute_jobs(
+    steps: Sequence[Step],
+    force: bool,
+    on_step: Callable[[StepResult], None] | None,
+    jobs: int,
+) -> list[StepResult]:
+    """The steps on ``jobs`` worker processes, each step as soon as the steps writing its
+    inputs are done, the longest remaining chain first (:func:`step_graph`; ties in plan
+    order). A step reruns by the serial rule (stale, forced, or an input rewritten by this
+    run), decided when it becomes ready, so the same steps run with the same inputs and write
+    the same bytes. The workers live for the whole run: each imports the commands' code (and
+    Exudyn, numba's compiled kernels) once, not once per step as Make's processes do.
+    Processes are spawned (no fork of a parent holding library threads)."""
+    import heapq
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    from models.progress import is_quiet
+
+    needs, height = step_graph(steps)
+    waiting = [len(d) for d in needs]
+    children: list[list[int]] = [[] for _ in steps]
+    for i, deps in enumerate(needs):
+        for d in deps:
+            children[d].append(i)
+    ready = [(-height[i], i) for i in range(len(steps)) if not waiting[i]]
+    heapq.heapify(ready)
+    results: list[StepResult | None] = [None] * len(steps)
+    dirty: set[Path] = set()
+
+    def finish(i: int, ran: bool, seconds: float) -> None:
+        results[i] = r = StepResult(steps[i], ran, seconds)
+        if on_step is not None:
+            on_step(r)
+        for c in children[i]:
+            waiting[c] -= 1
+            if not waiting[c]:
+                heapq.heappush(ready, (-height[c], c))
+
+    pool = ProcessPoolExecutor(
+        max_workers=jobs,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_worker_start,
+        initargs=(is_quiet(),),
+    )
+    running: dict = {}
+    try:
+        while ready or running:
+            while ready and len(running) < jobs:
+                _, i = heapq.heappop(ready)
+                s = steps[i]
+                if not (force or is_stale(s) or any(p in dirty for p in s.inputs)):
+                    finish(i, False, 0.0)
+                    continue
+                say(f"[{i + 1}/{len(steps)}] {s.name}")
+                running[pool.submit(_worker_step, s.command, s.argv, s.name)] = i
+            if not running:
+                continue
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in sorted(done, key=lambda f: running[f]):
+                i = running.pop(fut)
+                code, seconds, error = fut.result()
+                if error:
+                    raise _input_error(error)
+                if code != 0:
+                    raise RuntimeError(f"step '{steps[i].name}' exited with status {code}")
+                dirty.update(steps[i].outputs)
+                finish(i, True, seconds)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    return [r for r in results if r is not None]
 
 
 class _StepParser(argparse.ArgumentParser):

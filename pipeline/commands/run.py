@@ -8,12 +8,14 @@ lines of the stale steps, ``--make-rules FILE`` writes the plan as Make rules (w
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from collections import defaultdict
 from pathlib import Path
 
 from models.progress import say
 from pipeline.artifacts import write_bytes, write_json
+from pipeline.checks import bounded_int
 from pipeline.plan import Artifacts, add_run_arguments, default_plan, load_run
 from pipeline.runner import OPTIONS_DIR, RUN_MARK, execute, is_stale, make_rules, write_options
 
@@ -35,6 +37,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="FILE",
         help="write the plan as GNU Make rules to FILE and run nothing",
+    )
+    p.add_argument(
+        "--jobs",
+        type=bounded_int(1, 256, "worker processes"),
+        default=None,
+        help="steps run at once, each in a worker process (default: one per core; 1: all "
+        "in this process, in plan order)",
     )
     p.add_argument(
         "--times",
@@ -69,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
                 made.update(s.outputs)
         return 0
     t0 = time.perf_counter()
-    results = execute(steps, force=args.force)
+    jobs = args.jobs if args.jobs is not None else len(os.sched_getaffinity(0))
+    results = execute(steps, force=args.force, jobs=jobs)
     wall = time.perf_counter() - t0
     per_stage: dict[str, float] = defaultdict(float)
     for r in results:
