@@ -91,7 +91,9 @@ def generate_arm(
         gmsh.model.mesh.generate(3)
         gmsh.model.mesh.optimize("Netgen")  # on the linear mesh; deterministic with one thread
         gmsh.model.mesh.setOrder(2)
-        mass_props.update(straighten_inverted(gmsh))
+        # mesh.min_jacobian_ratio (optional, 0 if absent): also straighten the nearly folded
+        ratio = arm.number("mesh.min_jacobian_ratio") if arm.has("mesh.min_jacobian_ratio") else 0.0
+        mass_props.update(straighten_inverted(gmsh, ratio))
         out_msh.parent.mkdir(parents=True, exist_ok=True)
         gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
         gmsh.option.setNumber("Mesh.Binary", 1)
@@ -110,7 +112,7 @@ def generate_arm(
         gmsh.finalize()
 
 
-def straighten_inverted(gmsh) -> dict:
+def straighten_inverted(gmsh, min_ratio: float = 0.0) -> dict:
     """Make every curved Tet10 valid by moving its mid-edge nodes back onto the chords.
 
     ``setOrder(2)`` puts the boundary mid nodes on the CAD surface; on the small fillets some
@@ -119,6 +121,13 @@ def straighten_inverted(gmsh) -> dict:
     the mid nodes of each folded element go to their edges' midpoints (a straight-sided Tet10
     whose corners are valid is valid), repeated until none is folded. Deterministic; the price
     is a local chord error on those fillets, reported.
+
+    ``min_ratio`` > 0 (``[mesh] min_jacobian_ratio`` of the geometry file) also straightens the
+    nearly folded: det J at a node below that fraction of the straight element's. Measured on a
+    3 mm web arm (h = 12.5 mm): the five highest nodes under the 3 g jounce, 1.7-3.8 GPa, each
+    20-25 times its neighbours, were corners of curved Tet10 with det J there 0.1-3.6 % of the
+    straight element's (an element spanning a 4 mm fillet); the stress recovered at a node has
+    det J in the denominator of its gradients.
     """
     import numpy as np
 
@@ -132,7 +141,7 @@ def straighten_inverted(gmsh) -> dict:
     e = index[enodes.astype(np.int64)].reshape(-1, 10)[:, GMSH_TO_VTK_TET10]
     # folded = det J <= 0 at a node (the committed arm's criterion; reduce also checks its
     # integration points)
-    x, done = straighten_folded(original, e, points=tet10_node_points())
+    x, done = straighten_folded(original, e, points=tet10_node_points(), min_ratio=min_ratio)
     moved = np.any(x != original, axis=1)
     folded_first = int(done.sum())
     for i in np.flatnonzero(moved):

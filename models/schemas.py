@@ -279,7 +279,7 @@ LOWER_ARM_GEOMETRY = {
     "ball_joint": {"bore": "Q:m", "outer": "Q:m", "height": "Q:m"},
     "damper_mount": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
     "bumpstop_pad": {"diameter": "Q:m"},
-    "mesh": {"size": "Q:m"},
+    "mesh": {"size": "Q:m", "min_jacobian_ratio": "Q:1"},
     "refinement": {"spots": "Q:m:n,3", "radius": "Q:m", "grow": "Q:m", "size_ratio": "Q:1"},
 }
 _RIGID = {"stl_size": "Q:m", "mass": "Q:kg"}

@@ -154,6 +154,7 @@ def straighten_folded(
     elements: np.ndarray,
     points: np.ndarray | None = None,
     max_rounds: int | None = None,
+    min_ratio: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Move the mid-edge nodes of folded curved Tet10 onto their chords' midpoints.
 
@@ -166,6 +167,11 @@ def straighten_folded(
     folded). Deterministic, unlike gmsh's high-order optimisers; the price is a faceted surface
     there. Corner-inverted elements cannot be repaired (their straight det J stays <= 0).
 
+    ``min_ratio`` > 0 also straightens the nearly folded: det J below ``min_ratio`` times the
+    straight element's (6 V of its corners) at a point. The stress recovered at such a point
+    (det J in the denominator of the gradients) is a spike of one node, many times its
+    neighbours'; 0 (the default) straightens the folded only.
+
     Returns the new nodes (a copy, m) and the mask of the elements straightened.
     """
     nodes = np.array(nodes, float)
@@ -173,7 +179,10 @@ def straighten_folded(
     done = np.zeros(len(elements), bool)
     rounds = 0
     while max_rounds is None or rounds < max_rounds:
-        bad = (jacobian_determinants(nodes, elements, points) <= 0).any(axis=1)
+        det = jacobian_determinants(nodes, elements, points)
+        # a straight element's det J is 6 V everywhere: its ratio is 1, it is never taken again
+        limit = min_ratio * 6.0 * corner_volumes(nodes, elements)[:, None] if min_ratio else 0.0
+        bad = (det <= limit).any(axis=1)
         # an element still folded after being straightened is corner-inverted: stop there
         if not bad.any() or not (bad & ~done).any() and rounds > 0:
             break
