@@ -16,14 +16,18 @@ pattern search with the extreme barrier; Torczon 1997, Kolda, Lewis & Torczon 20
    ranges. They are ordered by the prediction of linear models of the objective and of the
    constrained output fitted to the evaluations near the incumbent (least squares; the
    constrained output on a log scale when it and the bound are positive, as a fatigue life is),
-   and evaluated in batches of ``batch`` points (``[optimise] batch``, default 2: one per core
+   and led by a *search step* (Booker et al. 1999's surrogate step, which leaves the poll's
+   convergence intact): the models' own optimum within the step, the linearised bound backed
+   off by ``BACK_OFF`` of the model's change over the step (``scipy.optimize.linprog``);
+   they are evaluated in batches of ``batch`` points (``[optimise] batch``, default 2: one per core
    of a laptop; a setting of the study, not the number of workers, so that the sequence does
    not depend on the cluster); the poll stops at the first batch that holds a better point (an
    opportunistic poll; a batch is always evaluated whole, so the sequence does not depend on
    which worker finishes first);
 4. a poll with a better point moves the incumbent there and keeps the step (unless the move
-   was shorter than half the step); a poll without one halves the step; the search ends when a poll at a step within every axis's tolerance
-   (``[optimise] tolerance``, in the axis's unit) has failed, or after ``max_evaluations``.
+   was shorter than half the step); a poll without one halves the step; the search ends when
+   a poll at a step within every axis's tolerance (``[optimise] tolerance``, in the axis's
+   unit) has failed, or after ``max_evaluations``.
 
 Same study, same seed: the same sequence of designs and the same answer (no clock, no
 completion order enters). Points are rounded to 6 significant digits, so a design met twice is
@@ -281,7 +285,8 @@ def settings_of(study: Study, objective: str, constraint: Constraint) -> Setting
     """The search's settings from the study: every axis with its range, the objective and the
     constrained output among the outputs, ``[optimise]`` tolerance (a number for one axis, or a
     table axis -> number), optional ``screen`` (points; default the Latin hypercube's count of
-    an ``lhs`` design, else 2 d), ``seed`` (default the design's), ``step`` (a fraction of the ranges), ``batch`` and ``max_evaluations``."""
+    an ``lhs`` design, else 2 d), ``seed`` (default the design's), ``step`` (a fraction of
+    the ranges), ``batch`` and ``max_evaluations``."""
     for field_name, key in (("--minimise", objective), ("--subject-to", constraint.key)):
         if key not in study.outputs:
             raise InputError(
