@@ -7,9 +7,12 @@ damage read from the component's S-N curve (``miner`` variant below the knee).
 :func:`cycle_damage` is the formula in numpy, cycle by cycle (:mod:`stages.fatigue.mean_stress`,
 :meth:`stages.fatigue.sn_curve.SNCurve.damage_per_cycle`). The Miner sums per channel
 (:func:`channel_damage`, :func:`channel_damage_supported`) run the same arithmetic, operation
-for operation, in one compiled pass over the cycles (:func:`_channel_sums`): mean-stress
-correction, support factor, S-N curve, count and the channel's sum in index order, with no
-temporary array of the run's size.
+for operation (but an integer S-N slope, raised by repeated products instead of pow: a few
+units in the last place), in one compiled pass over the cycles (:func:`_channel_sums`):
+mean-stress correction, support factor, S-N curve, count and the channel's sum in index
+order, with no temporary array of the run's size. Measured against the numpy formulas:
+<= 9e-16 relative per channel over every rule and variant (``tests/test_damage_kernel.py``);
+several times their rate (``benchmarks/bench_stress_damage.py`` prints both).
 """
 
 from __future__ import annotations
