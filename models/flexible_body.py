@@ -139,8 +139,9 @@ def scalar_mass(M: sp.spmatrix) -> sp.csr_matrix | None:
     node pair's 3x3 block m_ab I: the consistent mass matrix of an isotropic density, as the
     reduce stage assembles it), else None. Checked on the sorted CSR arrays: row 3a + i holds
     the columns 3b + i of row a of Ms with the same values, for i = 0, 1, 2."""
-    M = sp.csr_matrix(M, copy=True)
-    M.sort_indices()
+    M = sp.csr_matrix(M)
+    if not M.has_sorted_indices:
+        M = M.sorted_indices()
     if M.shape[0] % 3 or M.shape[0] != M.shape[1]:
         return None
     counts = np.diff(M.indptr).reshape(-1, 3)

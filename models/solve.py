@@ -82,7 +82,8 @@ def equilibrium_then_event(
                 progress.update(every)
             return True
 
-        mbs.SetPreStepUserFunction(tick)
+        if not progress.disable:  # a Python call every step, for the bar only
+            mbs.SetPreStepUserFunction(tick)
         mbs.SolveDynamic(s)
     t2 = wallclock.perf_counter()
     return Solution(time=np.arange(n + 1) * step, static_seconds=t1 - t0, dynamic_seconds=t2 - t1)
