@@ -13,9 +13,10 @@ default build.
 
 A CPU without AVX2 gets the checked build (Exudyn decides, prints why). ``DURABILITY_EXUDYN=
 checked`` selects the checked build on any machine (to chase a suspected indexing fault in a
-model: it then raises where the fast build would read out of range). Exudyn announces the fast
-build on stdout at import; the announcement goes to stderr here, so that stdout carries only a
-command's own output.
+model: it then raises where the fast build would read out of range). Exudyn announces its
+choice on stdout at import; the announcement is dropped here, so that stdout carries only a
+command's own output and stderr its one-line errors (the build a result came from is in each
+simulated artifact's provenance, :func:`models.solve.solver_provenance`).
 
 Installed when :mod:`models` is imported, without importing Exudyn (0.1 s, which the steps that
 do not simulate must not pay): a finder on ``sys.meta_path`` waits for the first import of
@@ -25,6 +26,7 @@ do not simulate must not pay): a finder on ``sys.meta_path`` waits for the first
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import sys
 
@@ -41,7 +43,7 @@ def wants_fast() -> bool:
 
 class _ChooseExudynBuild:
     """One-shot ``sys.meta_path`` finder: on the first lookup of ``exudyn`` it sets
-    ``sys.exudynFast`` and runs Exudyn's package module with stdout sent to stderr."""
+    ``sys.exudynFast`` and runs Exudyn's package module with its stdout dropped."""
 
     def find_spec(self, name, path=None, target=None):
         if name != "exudyn":
@@ -59,7 +61,7 @@ class _ChooseExudynBuild:
         run_module = loader.exec_module
 
         def exec_module(module):
-            with contextlib.redirect_stdout(sys.stderr):
+            with contextlib.redirect_stdout(io.StringIO()):
                 run_module(module)
 
         loader.exec_module = exec_module

@@ -33,6 +33,21 @@ NEWTON_RELATIVE_TOLERANCE = 1e-6
 NEWTON_ITERATIONS_PER_JACOBIAN = 2
 
 
+def solver_provenance() -> dict[str, object]:
+    """What decides the numbers beyond the model and the step, for the artifact's provenance:
+    Exudyn's compiled module (:mod:`models.exudyn_module`), the integrator and Newton's
+    settings."""
+    from models.exudyn_module import compiled_module
+
+    return {
+        "exudyn_module": compiled_module(),
+        "integrator": "generalized-alpha",
+        "spectral_radius": exu.SimulationSettings().timeIntegration.generalizedAlpha.spectralRadius,
+        "newton_relative_tolerance": NEWTON_RELATIVE_TOLERANCE,
+        "newton_iterations_per_jacobian": NEWTON_ITERATIONS_PER_JACOBIAN,
+    }
+
+
 @dataclass(frozen=True)
 class Solution:
     time: np.ndarray  # s, uniform, 0 = static equilibrium

@@ -113,12 +113,11 @@ def _has_avx2() -> bool:
     return "avx2" in flags.split()
 
 
-def test_the_fast_build_is_loaded_and_stdout_stays_the_commands():
+def test_the_fast_build_is_loaded_and_prints_nothing():
     stdout, stderr = _compiled_module({"DURABILITY_EXUDYN": ""})
     expected = "exudynCPPfast" if _has_avx2() else "exudynCPP"
-    assert stdout == expected + "\n"  # Exudyn's announcement went to stderr
-    if expected == "exudynCPPfast":
-        assert "fast version" in stderr
+    assert stdout == expected + "\n"  # Exudyn's announcement is dropped
+    assert stderr == ""  # (a bad input's error stays the one line on stderr)
 
 
 def test_the_checked_build_on_request():

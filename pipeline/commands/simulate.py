@@ -195,6 +195,7 @@ def run(args: argparse.Namespace) -> int:
     } | ({"arm": extra["arm"]} if extra else {})
     prov = provenance("simulate", options, {"vehicle": vpath, "event": event.file, **inputs})
     prov["solve_seconds"] = {"static": info["static_seconds"], "dynamic": info["dynamic_seconds"]}
+    prov["solver"] = info["solver"]  # Exudyn's compiled module and Newton's settings
     write_npz(args.out, channels, prov)
     say(
         f"simulate: {vpath.stem} {args.model} {event.name} at {info['station']}: "

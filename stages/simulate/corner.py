@@ -21,6 +21,7 @@ from models.flexible_body import csr_from_arrays
 from models.mpv_vehicle import MODELS, build, solve
 from models.params import Params
 from models.road import STATIONS, Event, RoadGate, station_roads
+from models.solve import solver_provenance
 from models.tyre import TyreOnProfile
 from stages.simulate.registry import simulator
 from stages.simulate.simple import load_case_settings
@@ -126,5 +127,6 @@ def simulate_corner(
             steps=len(solution.time) - 1,
             static_seconds=solution.static_seconds,
             dynamic_seconds=solution.dynamic_seconds,
+            solver=solver_provenance(),
         )
     return channels

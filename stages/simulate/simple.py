@@ -9,7 +9,7 @@ from models.fvm import build_fvm, wheelbase
 from models.params import Params
 from models.qvm import build_qvm, qvm_station
 from models.road import STATIONS, Event, RoadGate, station_roads
-from models.solve import run
+from models.solve import run, solver_provenance
 from stages.simulate.registry import simulator
 
 BUILDERS = {"qvm": build_qvm, "fvm": build_fvm}
@@ -75,5 +75,6 @@ def simulate_simple(
             steps=len(solution.time) - 1,
             static_seconds=solution.static_seconds,
             dynamic_seconds=solution.dynamic_seconds,
+            solver=solver_provenance(),
         )
     return channels
