@@ -18,7 +18,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import norm
+
+# Phi^-1, the standard normal quantile, from scipy.special (scipy.stats takes 0.7 s to import)
+from scipy.special import ndtri
 
 import stages.fatigue.p_raj as p_raj
 from models.params import PACKAGE_DATA, Params
@@ -104,7 +106,7 @@ def gamma_M(P_A: float) -> float:
     1.1), beta = -Phi^-1(P_A); 1 for P_A = 0.5 (no statistical assessment)."""
     if math.isclose(P_A, 0.5):
         return 1.0
-    beta = -norm.ppf(P_A)
+    beta = -float(ndtri(P_A))
     return max(10.0 ** ((0.8 * beta - 2.0) * 0.08), 1.1)
 
 
@@ -153,7 +155,7 @@ def gamma_M_RAJ(P_A: float) -> float:
     1.2), beta = -Phi^-1(P_A); 1 for P_A = 0.5."""
     if math.isclose(P_A, 0.5):
         return 1.0
-    beta = -norm.ppf(P_A)
+    beta = -float(ndtri(P_A))
     return max(10.0 ** ((0.8 * beta - 2.0) * 0.155), 1.2)
 
 
