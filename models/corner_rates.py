@@ -2,21 +2,26 @@
 bushings, tyre, torsion bar, tie-rod rubber (read from a corner vehicle file, SI on load).
 
 Each law is a plain function of the element's deflection and rate, so the tests check it
-directly and the Exudyn user functions call it. Tables are piecewise linear between their points
+directly and the Exudyn user functions call it. The laws are written with ``max`` and a
+conditional passed in (:data:`FLOAT`; Exudyn's symbolic ones in :mod:`models.corner`), no Python
+``if`` on the deflection or the rate: the same code then gives a float, or, called once with
+Exudyn's symbolic variables, the compiled expression the solver evaluates without Python. Tables are piecewise linear between their points
 and continue with the slope of their last segment beyond the last point (a stop or a damper does
 not go flat past its data); a table's first point is (0, 0).
 """
 
 from __future__ import annotations
 
-import bisect
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
 from models.errors import InputError
 from models.params import Params
 
+# The operations a law is written with: max(a, b) and where(condition, if_true, if_false).
+FLOAT = SimpleNamespace(max=max, where=lambda c, a, b: a if c else b, real=float)
 DAMPER_LAWS = ("linear", "table")
 STOP_LAWS = ("cubic", "table")
 TYRE_MODELS = ("point", "radial-spring")
@@ -83,12 +88,17 @@ class Table:
     def linear(cls, slope: float) -> "Table":
         return cls((0.0, 1.0), (0.0, float(slope)))
 
-    def __call__(self, v: float) -> float:
-        """y at v >= 0 (linear beyond the last point, with the last segment's slope)."""
+    def __call__(self, v, ops=FLOAT):
+        """y at v >= 0 (linear beyond the last point, with the last segment's slope), as the
+        sum of ramps y0 + s0 (v - x0) + sum_i (s_i - s_(i-1)) max(v - x_i, 0) over the inner
+        points x_i (s_i the slope of segment i): the piecewise-linear interpolant, written
+        without a search so that ``ops`` may be symbolic."""
         x, y = self.x, self.y
-        i = bisect.bisect_right(x, v) - 1
-        i = min(max(i, 0), len(x) - 2)
-        return y[i] + (v - x[i]) * (y[i + 1] - y[i]) / (x[i + 1] - x[i])
+        s = [(y[i + 1] - y[i]) / (x[i + 1] - x[i]) for i in range(len(x) - 1)]
+        f = y[0] + s[0] * (v - x[0])
+        for i in range(1, len(s)):
+            f = f + (s[i] - s[i - 1]) * ops.max(v - x[i], 0.0)
+        return f
 
     @property
     def last(self) -> float:
@@ -103,9 +113,10 @@ class DamperCurve:
     rebound: Table
     bump: Table
 
-    def force(self, rate: float) -> float:
-        """Damper force (N, tension positive = resisting extension) at extension rate (m/s)."""
-        return self.rebound(rate) if rate >= 0.0 else -self.bump(-rate)
+    def force(self, rate, ops=FLOAT):
+        """Damper force (N, tension positive = resisting extension) at extension rate (m/s):
+        rebound(max(v, 0)) - bump(max(-v, 0)), both tables being 0 at 0."""
+        return self.rebound(ops.max(rate, 0.0), ops) - self.bump(ops.max(-rate, 0.0), ops)
 
     @classmethod
     def from_params(cls, p: Params) -> "DamperCurve":
@@ -130,18 +141,14 @@ class StopCurve:
     elastic: Table | tuple[float, float]
     damping: float
 
-    def force(self, compression: float, rate: float) -> float:
+    def force(self, compression, rate, ops=FLOAT):
         """Force (N, >= 0) at ``compression`` (m, > 0 in contact) and its rate (m/s); zero out of
         contact, never tensile."""
-        if compression <= 0.0:
-            return 0.0
+        c = ops.max(compression, 0.0)
         e = self.elastic
-        if isinstance(e, Table):
-            f = e(compression)
-        else:
-            f = e[0] * compression + e[1] * compression**3
-        f += self.damping * rate
-        return f if f > 0.0 else 0.0
+        f = e(c, ops) if isinstance(e, Table) else e[0] * c + e[1] * c * c * c
+        f = ops.max(f + self.damping * rate, 0.0)
+        return ops.where(compression > 0.0, f, ops.real(0.0))
 
     @property
     def table_end(self) -> float:
