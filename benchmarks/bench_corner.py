@@ -7,9 +7,9 @@ aim < 1, best of ``REPEAT``), its CPU time (``time.process_time``: what the solv
 less disturbed than the wall time by the other jobs of a shared machine), Newton iterations and
 Jacobians per step, the same run with the rigid arm (the peer in the same run, and its ratio),
 the model's build time (the FFRF body's inertia invariants from the flex artifact), the load
-average, and the share of the solve spent in the Python user functions (tyre fan, damper, stops,
-road; measured with cProfile, which inflates Python time a little, so the share is an upper
-bound). Exudyn's two-thread option (``parallel.numberOfThreads = 2``) is left out: on this shared
+average, and the share of the solve spent in the Python user functions (the tyre fan over the
+road; the damper and stops are compiled symbolic functions; measured with cProfile, which
+inflates Python time a little, so the share is an upper bound). Exudyn's two-thread option (``parallel.numberOfThreads = 2``) is left out: on this shared
 2-core machine it did not finish the 2 s in 10 minutes. Uses the shipped arm's flex artifact
 under ``--build`` (default ``build/``; built first if missing or stale).
 """
