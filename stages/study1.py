@@ -279,7 +279,6 @@ def figures(
 def markdown_table(
     measures: Mapping[str, dict],
     descriptions: Mapping[str, str],
-    solve_seconds: Mapping[str, float],
 ) -> str:
     """The study-1 table in Markdown (mm, s)."""
     rows = [
@@ -323,6 +322,4 @@ def markdown_table(
                 f"| {p['qvm_tyre_force_min_n']:.0f} / {p['fvm_rr_tyre_force_min_n']:.0f} |",
             ]
         lines.append("")
-    lines += ["## Solve times (static + dynamic, wall clock)", "", "| run | s |", "|---|---:|"]
-    lines += [f"| {run} | {sec:.3f} |" for run, sec in solve_seconds.items()]
     return "\n".join(lines) + "\n"

@@ -149,12 +149,12 @@ def _peaks(peaks: list[float]) -> str:
     return " (" + ", ".join(f"{p:.0f}" for p in peaks) + " N)" if peaks else ""
 
 
-def markdown_table(m: dict, solve_seconds: Mapping[str, float]) -> str:
+def markdown_table(m: dict) -> str:
     rows = [
         "| event | arm | model | unsprung peak (mm) | sprung peak (mm) | bump-stop impacts (peaks) | "
         "bump-stop peak (N) | bump-stop impulse (N s) | tyre peak / min (N) | "
-        "tyre off ground (s) | solve (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "tyre off ground (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for event in EVENTS:
         for arm in ARMS:
@@ -168,8 +168,7 @@ def markdown_table(m: dict, solve_seconds: Mapping[str, float]) -> str:
                     f"{_peaks(r['bumpstop_impact_peaks_n'])} | "
                     f"{r['bumpstop_peak_n']:.0f} | {r['bumpstop_impulse_ns']:.2f} | "
                     f"{r['tyre_peak_n']:.0f} / {r['tyre_min_n']:.0f} | "
-                    f"{r['tyre_airborne_s']:.3f} | "
-                    f"{solve_seconds.get(f'{arm} {model} {event}', float('nan')):.2f} |"
+                    f"{r['tyre_airborne_s']:.3f} |"
                 )
     lines = [
         "# Study 2: detailed MPV corner, QVM against FVM, flexible against rigid lower arm",

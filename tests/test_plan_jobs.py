@@ -5,7 +5,6 @@ longest chains first and never runs a step before the steps writing its inputs.
 
 from __future__ import annotations
 
-import json
 import shutil
 import subprocess
 from pathlib import Path
@@ -17,26 +16,16 @@ from pipeline.runner import PROJECT_ROOT, step_graph
 
 DUR = PROJECT_ROOT / ".venv" / "bin" / "durability"
 SALOON_RUN = PROJECT_ROOT / "studies" / "runs" / "saloon.toml"
-# the wall time of the solve, recorded for the user: the one value that differs between runs
-TIMINGS = ("solve_seconds",)
 
 
 def _artifacts(build: Path) -> dict[str, bytes]:
-    """Every artifact and provenance file below ``build`` (not its rules or options files), the
-    provenance without its wall times."""
-    out = {}
-    for p in sorted(build.rglob("*")):
-        rel = p.relative_to(build).as_posix()
-        if not p.is_file() or rel.startswith("."):
-            continue
-        data = p.read_bytes()
-        if p.suffix == ".json":
-            meta = json.loads(data)
-            for k in TIMINGS:
-                meta.pop(k, None)
-            data = json.dumps(meta, sort_keys=True).encode()
-        out[rel] = data
-    return out
+    """Every artifact and provenance file below ``build`` (not its rules or options files), as
+    bytes: nothing in them may depend on the run (wall times are printed, never stored)."""
+    return {
+        p.relative_to(build).as_posix(): p.read_bytes()
+        for p in sorted(build.rglob("*"))
+        if p.is_file() and not p.relative_to(build).as_posix().startswith(".")
+    }
 
 
 @pytest.mark.skipif(shutil.which("make") is None, reason="GNU make not installed")

@@ -194,7 +194,7 @@ def run(args: argparse.Namespace) -> int:
         "seed": args.seed,
     } | ({"arm": extra["arm"]} if extra else {})
     prov = provenance("simulate", options, {"vehicle": vpath, "event": event.file, **inputs})
-    prov["solve_seconds"] = {"static": info["static_seconds"], "dynamic": info["dynamic_seconds"]}
+    # the solve's wall times are printed below, never stored: an artifact depends on its inputs only
     prov["solver"] = info["solver"]  # Exudyn's compiled module and Newton's settings
     write_npz(args.out, channels, prov)
     say(

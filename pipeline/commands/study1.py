@@ -14,7 +14,7 @@ from pathlib import Path
 from models.params import Params
 from models.progress import say
 from models.road import Event
-from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
+from pipeline.artifacts import atomic_path, provenance, read_npz, write_bytes, write_json
 from pipeline.checks import build_folder
 from stages import study1
 
@@ -39,17 +39,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    runs, inputs, solve = {}, {}, {}
+    runs, inputs = {}, {}
     for model in MODELS:
         for event in study1.EVENTS:
             path = args.sim_dir / f"saloon-{model}-{event}.npz"
             runs[(model, event)] = read_npz(
                 path, required=("time", "rr.road_z", "rr.wheel_z", "rr.body_z", "rr.tyre_force")
-            )
-            prov = read_json(path.with_suffix(".json"))
-            seconds = prov.get("solve_seconds", {})
-            solve[f"{model} {event}"] = float(
-                seconds.get("static", 0.0) + seconds.get("dynamic", 0.0)
             )
             inputs[f"{model}-{event}"] = path
     measures, descriptions = {}, {}
@@ -64,11 +59,9 @@ def run(args: argparse.Namespace) -> int:
         with atomic_path(args.out_dir / f"{stem}.png") as tmp:
             fig.savefig(tmp, format="png", metadata={"Software": None})
         fig.clf()
-    write_bytes(
-        args.out_dir / "table.md", study1.markdown_table(measures, descriptions, solve).encode()
-    )
+    write_bytes(args.out_dir / "table.md", study1.markdown_table(measures, descriptions).encode())
     result = provenance("study1", {"sim_dir": args.sim_dir}, inputs)
-    result.update(measures=measures, solve_seconds=solve)
+    result.update(measures=measures)
     write_json(args.out_dir / "table.json", result)
     q, f = measures["kerb"]["qvm"], measures["kerb"]["fvm"]["rr"]
     say(

@@ -69,7 +69,7 @@ def run_label(path: Path, prov: object) -> tuple[str, str, str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    runs, inputs, solve = {}, {}, {}
+    runs, inputs = {}, {}
     for arm, folder in (("flexible", args.sim_dir), ("rigid", args.rigid_dir)):
         for model in study2.MODELS:
             for event in study2.EVENTS:
@@ -86,10 +86,6 @@ def run(args: argparse.Namespace) -> int:
                         f"the provenance of arm {label[0]}, {label[1]}, {label[2]}{swapped}",
                     )
                 runs[label] = arrays
-                seconds = prov.get("solve_seconds", {})
-                solve[f"{arm} {model} {event}"] = float(
-                    seconds.get("static", 0.0) + seconds.get("dynamic", 0.0)
-                )
                 inputs[f"{arm}-{model}-{event}"] = path
     titles = {e: Params.load(Event.load(e).file).text("description") for e in study2.EVENTS}
     m = study2.measures(runs)
@@ -98,9 +94,9 @@ def run(args: argparse.Namespace) -> int:
         with atomic_path(args.out_dir / f"{stem}.png") as tmp:
             fig.savefig(tmp, format="png", metadata={"Software": None})
         fig.clf()
-    write_bytes(args.out_dir / "table.md", study2.markdown_table(m, solve).encode())
+    write_bytes(args.out_dir / "table.md", study2.markdown_table(m).encode())
     result = provenance("study2", {"sim_dir": args.sim_dir, "rigid_dir": args.rigid_dir}, inputs)
-    result.update(measures=m, solve_seconds=solve)
+    result.update(measures=m)
     write_json(args.out_dir / "table.json", result)
     k = m["kerb"]["flexible"]
     say(
