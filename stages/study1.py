@@ -22,19 +22,28 @@ displacements from static equilibrium, time from the start of the run:
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn: the plan reads this module
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 Channels = Mapping[str, np.ndarray]
 STATION = "rr"
 CORNER_NAMES = {"fr": "front right", "fl": "front left", "rl": "rear left", "rr": "rear right"}
 SETTLING_BAND = 0.02
+
+
+def _pyplot():
+    """matplotlib's pyplot on the Agg backend, imported at the first figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def input_window(t: np.ndarray, road: np.ndarray, tol: float = 1e-9) -> tuple[float, float]:
@@ -157,8 +166,8 @@ def event_measures(qvm: Channels, fvm: Channels, depth: float | None) -> dict:
     return out
 
 
-def _axes(title: str, ylabel: str) -> tuple[Figure, plt.Axes]:
-    fig, ax = plt.subplots(figsize=(7.0, 5.0), dpi=110)
+def _axes(title: str, ylabel: str) -> tuple[Figure, Axes]:
+    fig, ax = _pyplot().subplots(figsize=(7.0, 5.0), dpi=110)
     ax.set_title(title, fontsize=11)
     ax.set_xlabel("time (s)")
     ax.set_ylabel(ylabel)
@@ -167,7 +176,7 @@ def _axes(title: str, ylabel: str) -> tuple[Figure, plt.Axes]:
     return fig, ax
 
 
-def _note(ax: plt.Axes, text: str) -> None:
+def _note(ax: Axes, text: str) -> None:
     """The figure's key numbers, in a box under the axes (never over a curve)."""
     ax.figure.text(
         0.5,

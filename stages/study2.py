@@ -16,16 +16,14 @@ model in ``MODELS``, event in ``EVENTS``. Measures, all from static equilibrium:
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+from models.road import STATIONS
 
-from models.road import STATIONS  # noqa: E402
+if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn: the plan reads this module
+    from matplotlib.figure import Figure
 
 Channels = Mapping[str, np.ndarray]
 ARMS = ("flexible", "rigid")
@@ -33,6 +31,16 @@ MODELS = ("qvm", "fvm")
 EVENTS = ("kerb", "kerb-3mm")
 FIGURES = {"kerb": ("fig7a", "fig7b"), "kerb-3mm": ("fig8a", "fig8b")}
 CORNERS = {"fr": "front right", "fl": "front left", "rr": "rear right", "rl": "rear left"}
+
+
+def _pyplot():
+    """matplotlib's pyplot on the Agg backend, imported at the first figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def contact_episodes(force: np.ndarray) -> int:
@@ -110,7 +118,7 @@ def figures(
         ):
             if ("flexible", "qvm", event) not in runs:
                 continue
-            fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=110)
+            fig, ax = _pyplot().subplots(figsize=(7.5, 4.2), dpi=110)
             q = runs[("flexible", "qvm", event)]
             ax.plot(q["time"], 1e3 * q[f"fr.{key}"], color="k", lw=1.6, label="QVM")
             f = runs.get(("flexible", "fvm", event))
