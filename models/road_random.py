@@ -40,7 +40,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.special import gamma, kv
 
 from models.errors import InputError
 from models.params import PACKAGE_DATA, Params
@@ -95,6 +94,9 @@ def isotropic_coherence(n: np.ndarray, spacing: float, w: float = 2.0) -> np.nda
     """Cross-spectral ratio rho(n) = G_LR(n) / Gd(n) of two parallel tracks ``spacing`` m apart
     on an isotropic surface whose track PSD falls as n^-w (Kamash & Robson 1978):
     rho(u) = 2^(1-nu)/Gamma(nu) u^nu K_nu(u), u = 2 pi n spacing, nu = w/2; rho(0) = 1."""
+    # imported here: scipy.special would cost every simulation 0.3 s of start-up
+    from scipy.special import gamma, kv
+
     nu = 0.5 * w
     u = 2.0 * math.pi * np.asarray(n, dtype=float) * spacing
     rho = np.ones_like(u)
