@@ -27,7 +27,7 @@ pattern search with the extreme barrier; Torczon 1997, Kolda, Lewis & Torczon 20
 4. a poll with a better point moves the incumbent there and keeps the step (unless the move
    was shorter than half the step); a poll without one halves the step; the search ends when
    a poll at a step within every axis's tolerance (``[optimise] tolerance``, in the axis's
-   unit) has failed, or after ``max_evaluations``.
+   unit) has failed or moved less than half of it, or after ``max_evaluations``.
 
 Same study, same seed: the same sequence of designs and the same answer (no clock, no
 completion order enters). Points are rounded to 6 significant digits, so a design met twice is
@@ -239,7 +239,7 @@ def optimise(
                 f"{search.step:g} of the ranges (tolerances {np.round(tol, 4).tolist()})"
             )
             break
-        if np.all(search.step < tol * (1 - 1e-9)):  # the last failed poll was at <= tol
+        if np.all(search.step < tol * (1 - 1e-9)):  # the last poll (failed or short) at <= tol
             search.converged = True
             break
         inc = min(search.evaluations, key=search.rank)
