@@ -202,3 +202,26 @@ def test_the_command_on_the_saloon_writes_its_answer_and_reruns_nothing(tmp_path
     assert main(argv) == 0  # the same seed: the same designs, all already in the store
     assert (folder / "history.csv").read_bytes() == first
     assert json.loads((folder / "campaign.json").read_text())["steps_ran"] == 0
+
+
+def test_constraint_margin_and_holds_for_every_operator():
+    for text, inside, outside, margin in (
+        ("k >= 3", 4.0, 2.0, 1.0),
+        ("k > 3", 4.0, 3.0, 1.0),
+        ("k <= 3", 2.0, 4.0, 1.0),
+        ("k < 3", 2.0, 3.0, 1.0),
+    ):
+        c = parse_constraint(text)
+        assert c.holds(inside) and not c.holds(outside)
+        assert c.margin(inside) == margin and c.margin(outside) <= 0
+
+
+def test_a_bad_optimise_setting_exits_2_naming_it(tmp_path, capsys):
+    study = tmp_path / "bad.toml"
+    study.write_text(SALOON_OPT.replace("max_evaluations = 5", "max_evaluations = 0"))
+    argv = ["optimise", "--study", str(study), "--minimise", "sim.fvm.kerb.rr.tyre_force.max"]
+    argv += ["--subject-to", "sim.fvm.kerb.rr.body_z.max <= 1", "--workers", "0"]
+    assert main(argv + ["--build", str(tmp_path / "build")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "optimise.max_evaluations" in err[0] and "bad.toml" in err[0]
+    assert not (tmp_path / "build" / "campaigns").exists()  # nothing written
