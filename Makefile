@@ -84,9 +84,20 @@ $(shell mkdir -p $(BUILD)/.options && { test "$$(cat $(RUN_MARK) 2>/dev/null)" =
 include $(DURABILITY_RULES)
 endif
 
-# The stage targets: the plan's steps of each stage (no recipe, so `make -q durability` answers
-# whether anything is stale).
+# `make durability` runs the plan with `durability run --jobs` (the same steps, the same staleness
+# rule, the same bytes: tests/test_plan_jobs.py): its workers import the commands' code once,
+# where a rule's process pays it per step (75 s against 108 s for the default run on 2 idle
+# cores). Under -q, -n or -t (question, dry run, touch) Make answers from the plan's file rules
+# instead, so `make -q durability` says whether anything is stale and `make -n` lists the steps.
+MAKE_MODE := $(firstword -$(MAKEFLAGS))
+ifneq ($(findstring q,$(MAKE_MODE))$(findstring n,$(MAKE_MODE))$(findstring t,$(MAKE_MODE)),)
 durability: $(BUILD)/report/index.html
+else
+durability: $(DURABILITY_RULES) | $(STAMP)
+	$(DUR) run --run $(RUN) --build $(BUILD) --jobs $(shell nproc)
+endif
+# The stage targets: the plan's steps of each stage (no recipe: `make -q <stage>` answers whether
+# anything is stale).
 mesh: $(DURABILITY_TARGETS_mesh)
 reduce: $(DURABILITY_TARGETS_reduce)
 simulate: $(DURABILITY_TARGETS_simulate)
