@@ -20,7 +20,7 @@ simulated artifact's provenance, :func:`models.solve.solver_provenance`).
 
 Installed when :mod:`models` is imported, without importing Exudyn (0.1 s, which the steps that
 do not simulate must not pay): a finder on ``sys.meta_path`` waits for the first import of
-``exudyn``, as :mod:`models.numba_cache` does for its compiler.
+``exudyn`` (:mod:`models.import_hook`), as :mod:`models.numba_cache` does for its compiler.
 """
 
 from __future__ import annotations
@@ -29,6 +29,8 @@ import contextlib
 import io
 import os
 import sys
+
+from models.import_hook import on_first_import
 
 ENVIRONMENT = "DURABILITY_EXUDYN"  # "checked": Exudyn's range-checked build
 
@@ -41,39 +43,22 @@ def wants_fast() -> bool:
     return os.environ.get(ENVIRONMENT, "").strip().lower() != "checked"
 
 
-class _ChooseExudynBuild:
-    """One-shot ``sys.meta_path`` finder: on the first lookup of ``exudyn`` it sets
-    ``sys.exudynFast`` and runs Exudyn's package module with its stdout dropped."""
+def _quiet_fast_import(run_module):
+    """Exudyn's package module run with the build chosen and its announcement dropped."""
 
-    def find_spec(self, name, path=None, target=None):
-        if name != "exudyn":
-            return None
-        if self in sys.meta_path:
-            sys.meta_path.remove(self)
-        from importlib.machinery import PathFinder
-
-        spec = PathFinder.find_spec(name, path)
-        loader = getattr(spec, "loader", None)
-        if loader is None or not hasattr(loader, "exec_module"):
-            return spec
+    def exec_module(module):
         if not hasattr(sys, "exudynFast"):
             sys.exudynFast = wants_fast()
-        run_module = loader.exec_module
+        with contextlib.redirect_stdout(io.StringIO()):
+            run_module(module)
 
-        def exec_module(module):
-            with contextlib.redirect_stdout(io.StringIO()):
-                run_module(module)
-
-        loader.exec_module = exec_module
-        return spec
+    return exec_module
 
 
 def choose_when_imported() -> None:
-    """Install the finder unless Exudyn is already imported (then its choice stands)."""
-    if "exudyn" not in sys.modules and not any(
-        isinstance(f, _ChooseExudynBuild) for f in sys.meta_path
-    ):
-        sys.meta_path.insert(0, _ChooseExudynBuild())
+    """Choose the build at Exudyn's first import (unless Exudyn is already imported: then its
+    choice stands)."""
+    on_first_import("exudyn", _quiet_fast_import)
 
 
 def compiled_module() -> str:

@@ -26,6 +26,8 @@ import sys
 from functools import lru_cache
 from pathlib import Path
 
+from models.import_hook import on_first_import
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("models", "stages")
 
@@ -85,38 +87,22 @@ def install() -> None:
     locators.insert(0, ProjectSourcesLocator)
 
 
-class _InstallAfterNumba:
-    """A ``sys.meta_path`` finder that lets the other finders find ``numba``, then makes its
-    loader call :func:`install` once numba's top-level module has run (one shot: it removes
-    itself on the first lookup of ``numba``)."""
+def _install_after(run_module):
+    """numba's top-level module run, then :func:`install`."""
 
-    def find_spec(self, name, path=None, target=None):
-        if name != "numba":
-            return None
-        if self in sys.meta_path:
-            sys.meta_path.remove(self)
-        from importlib.machinery import PathFinder
+    def exec_module(module):
+        run_module(module)
+        install()
 
-        spec = PathFinder.find_spec(name, path)
-        loader = getattr(spec, "loader", None)
-        if loader is None or not hasattr(loader, "exec_module"):
-            return spec
-        run_module = loader.exec_module  # this spec's own loader instance: nothing shared
-
-        def exec_module(module):
-            run_module(module)
-            install()
-
-        loader.exec_module = exec_module
-        return spec
+    return exec_module
 
 
 def install_when_imported() -> None:
     """:func:`install` now if numba is loaded, else at its first import (idempotent)."""
     if "numba" in sys.modules:
         install()
-    elif not any(isinstance(f, _InstallAfterNumba) for f in sys.meta_path):
-        sys.meta_path.insert(0, _InstallAfterNumba())
+    else:
+        on_first_import("numba", _install_after)
 
 
 install_when_imported()
