@@ -433,8 +433,17 @@ def placement_step(run: RunConfig, a: Artifacts) -> Step:
     )
 
 
-def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
-    """A vehicle without a flexible part (the saloon): its models over the mission's events."""
+def simulation_steps(
+    run: RunConfig,
+    a: Artifacts,
+    corner_args: tuple[str, ...] = (),
+    corner_inputs: tuple[Path, ...] | None = None,
+) -> list[Step]:
+    """The run's models over the mission's events. A vehicle without a flexible part (the
+    saloon) reads its vehicle file; the detailed corner also gets ``corner_args`` (its flex and
+    rigid-part artifacts on the command line) and reads ``corner_inputs`` (vehicle file and
+    those artifacts) instead."""
+    inputs = (run.vehicle_file,) if corner_inputs is None else corner_inputs
     return [
         Step(
             f"simulate {a.case(m, e)}",
@@ -447,10 +456,11 @@ def simulation_steps(run: RunConfig, a: Artifacts) -> list[Step]:
                 "--event",
                 display_path(run.event_file(e)),
                 *_flags(run.options["simulate"]),
+                *corner_args,
                 "--out",
                 display_path(a.sim(m, e)),
             ),
-            (run.event_file(e), *event_data_files(run.event_file(e)), run.vehicle_file),
+            (run.event_file(e), *event_data_files(run.event_file(e)), *inputs),
             (a.sim(m, e),),
             "simulate",
         )
@@ -590,29 +600,7 @@ def default_plan(run: RunConfig, build: Path) -> list[Step]:
         display_path(a.flex),
         *(x for p in RIGID_PARTS for x in ("--rigid", f"{p}={display_path(a.part_mesh(p))}")),
     )
-    for m in run.models:
-        for e in run.events:
-            steps.append(
-                Step(
-                    f"simulate {a.case(m, e)}",
-                    "simulate",
-                    (
-                        "--vehicle",
-                        _vehicle_arg(run, a),
-                        "--model",
-                        m,
-                        "--event",
-                        display_path(run.event_file(e)),
-                        *_flags(o["simulate"]),
-                        *corner_args,
-                        "--out",
-                        display_path(a.sim(m, e)),
-                    ),
-                    (run.event_file(e), *event_data_files(run.event_file(e)), *corner),
-                    (a.sim(m, e),),
-                    "simulate",
-                )
-            )
+    steps += simulation_steps(run, a, corner_args, corner)
     if full:
         corner2, args2 = corner, corner_args
         if run.placement:  # a user's arm: the paper's study 2 keeps the paper's (shipped) arm
