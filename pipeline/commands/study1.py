@@ -14,7 +14,15 @@ from pathlib import Path
 from models.params import Params
 from models.progress import say
 from models.road import Event
-from pipeline.artifacts import atomic_path, provenance, read_npz, write_bytes, write_json
+from pipeline.artifacts import (
+    atomic_path,
+    portable_path,
+    portable_provenance,
+    provenance,
+    read_npz,
+    write_bytes,
+    write_json,
+)
 from pipeline.checks import build_folder
 from stages import study1
 
@@ -60,9 +68,10 @@ def run(args: argparse.Namespace) -> int:
             fig.savefig(tmp, format="png", metadata={"Software": None})
         fig.clf()
     write_bytes(args.out_dir / "table.md", study1.markdown_table(measures, descriptions).encode())
-    result = provenance("study1", {"sim_dir": args.sim_dir}, inputs)
+    table = args.out_dir / "table.json"  # its provenance names folders as in any build folder
+    result = provenance("study1", {"sim_dir": portable_path(args.sim_dir, table)}, inputs)
     result.update(measures=measures)
-    write_json(args.out_dir / "table.json", result)
+    write_json(table, portable_provenance(result, table))
     q, f = measures["kerb"]["qvm"], measures["kerb"]["fvm"]["rr"]
     say(
         f"study1: kerb sprung peak QVM {1e3 * q['sprung_peak_m']:.2f} mm, FVM rr "

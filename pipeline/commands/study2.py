@@ -16,7 +16,16 @@ from models.errors import InputError
 from models.params import Params
 from models.progress import say
 from models.road import Event
-from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_bytes, write_json
+from pipeline.artifacts import (
+    atomic_path,
+    portable_path,
+    portable_provenance,
+    provenance,
+    read_json,
+    read_npz,
+    write_bytes,
+    write_json,
+)
 from pipeline.checks import build_folder
 from stages import study2
 
@@ -95,9 +104,17 @@ def run(args: argparse.Namespace) -> int:
             fig.savefig(tmp, format="png", metadata={"Software": None})
         fig.clf()
     write_bytes(args.out_dir / "table.md", study2.markdown_table(m).encode())
-    result = provenance("study2", {"sim_dir": args.sim_dir, "rigid_dir": args.rigid_dir}, inputs)
+    table = args.out_dir / "table.json"  # its provenance names folders as in any build folder
+    result = provenance(
+        "study2",
+        {
+            "sim_dir": portable_path(args.sim_dir, table),
+            "rigid_dir": portable_path(args.rigid_dir, table),
+        },
+        inputs,
+    )
     result.update(measures=m)
-    write_json(args.out_dir / "table.json", result)
+    write_json(table, portable_provenance(result, table))
     k = m["kerb"]["flexible"]
     say(
         f"study2: kerb sprung peak QVM {1e3 * k['qvm']['sprung_peak_m']:.2f} mm, FVM "
