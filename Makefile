@@ -72,7 +72,7 @@ DURABILITY_RULES := $(BUILD)/.rules/$(RUN_ID).mk
 RUN_MARK := $(BUILD)/.options/run
 
 $(DURABILITY_RULES): $(RUN) $(wildcard pipeline/*.py pipeline/commands/*.py stages/*.py stages/*/*.py \
-                     models/*.py) | $(STAMP)
+                     models/*.py models/*/*.py) | $(STAMP)
 	$(DUR) --quiet run --run $(RUN) --build $(BUILD) --make-rules $@
 
 # Every goal but the bootstrap ones reads the plan's rules.

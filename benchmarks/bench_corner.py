@@ -28,14 +28,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.chdir(ROOT)
 
-from models.corner import DoubleWishboneCorner  # noqa: E402
-from models.corner_layout import RIGID_PARTS  # noqa: E402
-from models.exudyn_module import compiled_module  # noqa: E402
-from models.mpv_vehicle import build  # noqa: E402
-from models.params import Params  # noqa: E402
-from models.progress import set_quiet  # noqa: E402
-from models.road import STATIONS, Event, RoadGate, station_roads  # noqa: E402
-from models.solve import settings  # noqa: E402
+from models.config.params import Params  # noqa: E402
+from models.road.events import STATIONS, Event, RoadGate, station_roads  # noqa: E402
+from models.runtime.exudyn_module import compiled_module  # noqa: E402
+from models.runtime.progress import set_quiet  # noqa: E402
+from models.vehicle.corner import DoubleWishboneCorner  # noqa: E402
+from models.vehicle.corner_layout import RIGID_PARTS  # noqa: E402
+from models.vehicle.mpv_vehicle import build  # noqa: E402
+from models.vehicle.solve import settings  # noqa: E402
 from pipeline.artifacts import read_npz  # noqa: E402
 from pipeline.plan import Artifacts, default_plan, load_run  # noqa: E402
 from pipeline.runner import execute, steps_for  # noqa: E402

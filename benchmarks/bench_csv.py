@@ -1,4 +1,4 @@
-"""CSV signal reading speed and memory: ``models.csv_table.read_csv_table`` against the csv
+"""CSV signal reading speed and memory: ``models.formats.csv_table.read_csv_table`` against the csv
 module cell by cell (the reader it replaced, kept as its fallback) and ``numpy.loadtxt``, on one
 channel of 1e7 samples (``python benchmarks/bench_csv.py [N]``).
 
@@ -30,7 +30,7 @@ import json, resource, sys, time
 sys.path.insert(0, {root!r})
 import numpy as np
 from pathlib import Path
-from models.csv_table import read_csv_table, _read_csv_module
+from models.formats.csv_table import read_csv_table, _read_csv_module
 reader, path, tiny = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
 fns = {{
     "ours": lambda p: read_csv_table(p)["stress"],

@@ -68,8 +68,8 @@ def _peak_mb() -> float:
 
 
 def child_ours(mesh_path: str) -> dict:
-    from models.fe_assembly import Material
-    from models.progress import set_quiet
+    from models.fe.assembly import Material
+    from models.runtime.progress import set_quiet
     from pipeline.artifacts import read_npz
     from stages.reduce import reduce_body
 
@@ -86,14 +86,14 @@ def child_ours(mesh_path: str) -> dict:
 
 
 def _prepared(mesh_path: str):
-    from models.fe_assembly import (
+    from models.fe.assembly import (
         Material,
         NodePattern,
         mass_matrix,
         stiffness_matrix,
         straighten_inverted,
     )
-    from models.rbe2 import make_interface
+    from models.fe.rbe2 import make_interface
     from pipeline.artifacts import read_npz
     from stages.reduce import interface_order
 
@@ -115,7 +115,7 @@ def child_hcb(mesh_path: str, who: str) -> dict:
     basis beside the mesh for the comparison."""
     from exudyn.FEM import FEMinterface
 
-    from models.progress import set_quiet
+    from models.runtime.progress import set_quiet
     from stages.reduce.craig_bampton import hcb_modes, hcb_modes_exudyn
 
     set_quiet(True)

@@ -13,8 +13,8 @@ import numpy as np
 import scipy.signal as sig
 from timing import best  # benchmarks/timing.py (scripts run from benchmarks/)
 
-from models.params import PACKAGE_DATA, Params
-from models.road import STATIONS, Event
+from models.config.params import PACKAGE_DATA, Params
+from models.road.events import STATIONS, Event
 from stages.simulate import simulate
 
 REPEAT = 3

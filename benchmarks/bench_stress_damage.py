@@ -28,8 +28,8 @@ import numba
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from models.params import PACKAGE_DATA, Params
-from models.progress import set_quiet
+from models.config.params import PACKAGE_DATA, Params
+from models.runtime.progress import set_quiet
 from stages.fatigue import channel_damage, cycle_damage, load_material
 from stages.fatigue.damage import CHUNK_CYCLES
 from stages.rainflow import count_cycles

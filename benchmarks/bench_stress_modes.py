@@ -1,4 +1,4 @@
-"""Stress modes: the vectorised recovery (models.fe_stress) against Exudyn's
+"""Stress modes: the vectorised recovery (models.fe.stress_modes) against Exudyn's
 ``FEMinterface.ComputePostProcessingModes`` (pure Python, Tet4 only) on the same Tet4 mesh and
 the same Craig-Bampton basis. Prints both times, their ratio (aim >= 100x) and the largest
 difference relative to the largest stress.
@@ -15,10 +15,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from fe_meshes import beam_mesh_artifact  # noqa: E402
-from models.fe_assembly import Material  # noqa: E402
-from models.fe_stress import stress_modes  # noqa: E402
-from models.flexible_body import fem_from_arrays  # noqa: E402
-from models.progress import set_quiet  # noqa: E402
+from models.fe.assembly import Material  # noqa: E402
+from models.fe.stress_modes import stress_modes  # noqa: E402
+from models.runtime.progress import set_quiet  # noqa: E402
+from models.vehicle.flexible_body import fem_from_arrays  # noqa: E402
 from stages.reduce import reduce_body  # noqa: E402
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)

@@ -12,7 +12,7 @@ import numpy as np
 
 from meshes.fillets import fillet_concave, fillet_floor, flared_land, sharp_vertical_edges
 from meshes.sketch import disk, hull_of_circles, line_meet, outer_tangent, rounded_polygon
-from models.params import Params
+from models.config.params import Params
 
 
 class ArmFrame:

@@ -16,9 +16,9 @@ from meshes.arm import build_arm, interface_surfaces
 from meshes.fillets import SKIPPED_SEAMS
 from meshes.refine import set_hot_spot_field
 from meshes.rigid_parts import write_rigid_parts
-from models import schemas
-from models.corner_layout import ARM_INTERFACES, RIGID_PARTS
-from models.params import Params
+from models.config import schemas
+from models.config.params import Params
+from models.vehicle.corner_layout import ARM_INTERFACES, RIGID_PARTS
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -28,7 +28,7 @@ PARTS = HERE / "parts.toml"
 RIGID_PARAMS = HERE / "rigid_parts.toml"
 
 # Physical-group order of the arm's interfaces: the FIRST becomes the flexible body's floating
-# frame (models/corner_layout.py). The front bushing eye is the natural reference: it is fixed to the body.
+# frame (models/vehicle/corner_layout.py). The front bushing eye is the natural reference: it is fixed to the body.
 INTERFACE_ORDER = ARM_INTERFACES
 
 
@@ -131,7 +131,7 @@ def straighten_inverted(gmsh, min_ratio: float = 0.0) -> dict:
     """
     import numpy as np
 
-    from models.tet10 import GMSH_TO_VTK_TET10, straighten_folded, tet10_node_points
+    from models.fe.tet10 import GMSH_TO_VTK_TET10, straighten_folded, tet10_node_points
 
     tags, xyz, _ = gmsh.model.mesh.getNodes()
     original = xyz.reshape(-1, 3)

@@ -23,8 +23,8 @@ from typing import Any, Iterator, Mapping
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import file_sha256
+from models.config.params import file_sha256
+from models.runtime.errors import InputError
 from pipeline import __version__
 
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)

@@ -6,7 +6,7 @@ not trust it: node coordinates and result arrays must be finite, element and nod
 lie inside the mesh, interface node sets must be disjoint (two RBE2 interfaces sharing a node
 are one rigid body), and a part whose size or mass is implausible for the units it is declared
 in gets a warning naming the likely units. Every refusal is an
-:class:`~models.errors.InputError` (exit 2, one line, nothing written).
+:class:`~models.runtime.errors.InputError` (exit 2, one line, nothing written).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 # A suspension part (arm, knuckle, link) is centimetres to a metre across and grams to tens of
 # kilograms; a mesh in mm read as m is 1000x too large (1e9x the mass), in m read as mm 1000x
@@ -125,7 +125,7 @@ def recorded_input(artifact: Path, role: str) -> dict | None:
 def same_input(artifact: Path, role: str, given: Path, option: str) -> None:
     """Refuse ``given`` (passed as ``option``) when ``artifact`` was made from another file in
     the role ``role`` (their SHA-256 differ): results of two models must not be mixed."""
-    from models.params import file_sha256
+    from models.config.params import file_sha256
 
     rec = recorded_input(artifact, role)
     if rec is None:

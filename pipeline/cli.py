@@ -10,8 +10,8 @@ import sys
 import traceback
 from collections.abc import Iterable, Sequence
 
-from models.errors import InputError
-from models.progress import set_quiet
+from models.runtime.errors import InputError
+from models.runtime.progress import set_quiet
 from pipeline.commands import command_module, command_names, command_summary
 
 

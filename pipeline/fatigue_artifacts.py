@@ -3,7 +3,7 @@ campaign's results both read one model's damage and summary here."""
 
 from __future__ import annotations
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.artifacts import read_json, read_npz
 from pipeline.plan import Artifacts
 from stages.report.durability import ModelFatigue

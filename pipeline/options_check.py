@@ -16,8 +16,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from models.errors import InputError
-from models.params import did_you_mean
+from models.config.params import did_you_mean
+from models.runtime.errors import InputError
 
 # the arguments the plan gives each stage itself (inputs, outputs, the part): not run-file options
 PLAN_SET = {

@@ -17,11 +17,11 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from models.corner_layout import RIGID_PARTS
-from models.errors import InputError
-from models.event_files import event_data_files
-from models.params import PACKAGE_DATA, Params
-from models.schemas import RUN
+from models.config.params import PACKAGE_DATA, Params
+from models.config.schemas import RUN
+from models.road.event_files import event_data_files
+from models.runtime.errors import InputError
+from models.vehicle.corner_layout import RIGID_PARTS
 from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
 from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options

@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
 
-from models.errors import InputError
-from models.progress import say
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 _PROJECT_PACKAGES = ("pipeline", "stages", "models", "meshes")
@@ -315,7 +315,7 @@ def step_graph(steps: Sequence[Step]) -> tuple[list[set[int]], list[int]]:
 
 
 def _worker_start(quiet: bool) -> None:
-    from models.progress import set_quiet
+    from models.runtime.progress import set_quiet
 
     set_quiet(quiet)
 
@@ -356,7 +356,7 @@ def _execute_jobs(
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    from models.progress import is_quiet
+    from models.runtime.progress import is_quiet
 
     needs, height = step_graph(steps)
     waiting = [len(d) for d in needs]

@@ -16,8 +16,8 @@ from typing import Mapping
 
 import numpy as np
 
-from models.errors import InputError
-from models.rpc3_file import encode_rpc3
+from models.formats.rpc3 import encode_rpc3
+from models.runtime.errors import InputError
 
 # (name test, unit), first match wins; the simulate stage's channel names
 UNIT_RULES = (

@@ -25,9 +25,9 @@ from typing import Mapping
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
-# the corner's arm interfaces (models/corner_layout.py ARM_INTERFACES) -> [hardpoints.lower_arm]
+# the corner's arm interfaces (models/vehicle/corner_layout.py ARM_INTERFACES) -> [hardpoints.lower_arm]
 HARDPOINT_OF = {
     "front_bushing": "front_pivot",
     "rear_bushing": "rear_pivot",

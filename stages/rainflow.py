@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from models.turning_points import turning_points
+from models.signal.turning_points import turning_points
 
 RESIDUE_POLICIES = ("half", "repeated")
 

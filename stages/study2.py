@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
-from models.road import STATIONS
+from models.road.events import STATIONS
 
 if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn: the plan reads this module
     from matplotlib.figure import Figure

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.tet10 import TET10_EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
+from models.fe.tet10 import TET10_EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
 
 # Kuhn's six tetrahedra of the unit cube; cube corner k is at (k & 1, k >> 1 & 1, k >> 2 & 1).
 _KUHN = np.array(

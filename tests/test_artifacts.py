@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.artifacts import atomic_path, provenance, read_npz, write_npz
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.campaign.constraint import parse_constraint
 from pipeline.campaign.driver import prepare, run_campaign
 from pipeline.campaign.execute import check_workers, executions

@@ -107,7 +107,7 @@ def test_numba_cache_locator_is_installed_at_numbas_first_import():
         "import sys\n"
         "import models, stages\n"
         "assert 'numba' not in sys.modules\n"
-        "import models.turning_points as t\n"
+        "import models.signal.turning_points as t\n"
         "print(type(t.turning_points._cache._impl._locator).__name__)\n"
     )
     out = subprocess.run(

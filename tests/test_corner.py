@@ -19,15 +19,15 @@ import scipy.sparse as sp
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from models.arm_body import FlexibleArm, RigidArm, marker_subset
-from models.corner import BUMP_LINE, DoubleWishboneCorner, Hardpoints, RigidPart, unit
-from models.corner_rates import CornerRates, Table, tyre_force
-from models.flexible_body import csr_from_arrays, interface_names
-from models.mpv_vehicle import _lock, build
-from models.params import PACKAGE_DATA, Params
-from models.road import STATIONS, Event, RoadGate, station_roads
-from models.solve import settings
-from models.tyre import TyreOnProfile
+from models.config.params import PACKAGE_DATA, Params
+from models.road.events import STATIONS, Event, RoadGate, station_roads
+from models.vehicle.arm_body import FlexibleArm, RigidArm, marker_subset
+from models.vehicle.corner import BUMP_LINE, DoubleWishboneCorner, Hardpoints, RigidPart, unit
+from models.vehicle.corner_rates import CornerRates, Table, tyre_force
+from models.vehicle.flexible_body import csr_from_arrays, interface_names
+from models.vehicle.mpv_vehicle import _lock, build
+from models.vehicle.solve import settings
+from models.vehicle.tyre import TyreOnProfile
 
 ROOT = Path(__file__).resolve().parents[1]
 MPV = PACKAGE_DATA / "mpv.toml"  # the realistic corner of the default run
@@ -247,7 +247,7 @@ def test_tyres_carry_the_weight(vehicle, hp, model):
 
 def arm_forces(m) -> dict[str, np.ndarray]:
     """Forces on the arm at t = 0 (global = arm axes at design for the static state)."""
-    from models.mpv_vehicle import arm_channels
+    from models.vehicle.mpv_vehicle import arm_channels
 
     s = settings(1e-3, 1e-3)
     m.mbs.SolveDynamic(s)
@@ -316,8 +316,8 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
     """Unreduced FE displacement with every interface rigid (RBE2 master-slave), the frame
     interface held, forces ``loads`` (N, arm axes) at the other interfaces' weighted centres and
     the body force density ``body_force`` (m/s^2, gravity in arm axes)."""
-    from models.rbe2 import make_interface, rigid_mapping
-    from models.spd_factor import SPDFactor
+    from models.fe.rbe2 import make_interface, rigid_mapping
+    from models.fe.spd_factor import SPDFactor
 
     nodes = flex["nodes"]
     n = 3 * len(nodes)
@@ -352,9 +352,9 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
 
 def test_flexible_arm_stress_matches_full_fe_under_static_wheel_load(paper, shipped_flex):
     # the paper's corner: its joints put only forces on the arm, which the full FE solve takes
-    from models.fe_assembly import Material
-    from models.fe_stress import stress_modes
-    from models.stress_tensor import von_mises
+    from models.fe.assembly import Material
+    from models.fe.stress_modes import stress_modes
+    from models.fe.stress_tensor import von_mises
 
     vehicle, hp = paper, Hardpoints.from_params(paper)
     flex = shipped_flex
@@ -454,7 +454,7 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
 
 
 def von_mises_of(sigma: np.ndarray) -> np.ndarray:
-    from models.stress_tensor import von_mises
+    from models.fe.stress_tensor import von_mises
 
     return von_mises(sigma, axis=1)
 
@@ -575,7 +575,7 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
     """Realistic corner over the mission's pave at 40 km/h (rigid arm): the bump stop is in
     contact less than 2 % of the time, and each stop's force is non-zero only beyond its gap and
     within its table (no extrapolation)."""
-    from models.mpv_vehicle import solve
+    from models.vehicle.mpv_vehicle import solve
     from stages.simulate.corner import profile_road
 
     hp = Hardpoints.from_params(realistic)

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
-from models.corner import SYMBOLIC
-from models.corner_rates import CornerRates, Table
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
+from models.vehicle.corner import SYMBOLIC
+from models.vehicle.corner_rates import CornerRates, Table
 
 RATES = CornerRates.from_params(Params.load(PACKAGE_DATA / "mpv.toml"))
 

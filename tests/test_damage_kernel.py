@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
 from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, equivalent_amplitude, load_material
 from stages.fatigue.damage import CHUNK_CYCLES, channel_damage, channel_damage_supported
 

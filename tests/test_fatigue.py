@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from models.errors import InputError
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
+from models.runtime.errors import InputError
 from pipeline.cli import main
 from stages.fatigue import (
     EventCycles,

@@ -12,16 +12,16 @@ import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
 
-import models.tet10 as el
+import models.fe.tet10 as el
 from fe_meshes import box_tet4, box_tet10, nodes_where, surface_triangles
-from models.fe_assembly import (
+from models.fe.assembly import (
     Material,
     element_volumes,
     mass_matrix,
     physical_gradients,
     stiffness_matrix,
 )
-from models.fe_stress import stress_modes
+from models.fe.stress_modes import stress_modes
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
 L, B, H = 1.0, 0.05, 0.05  # m: cantilever length, width (y), height (z)
@@ -195,8 +195,8 @@ def test_tet10_gradients_exact_for_quadratic_and_curved_linear_fields():
 
 
 def test_inverted_curved_tet10_is_straightened_and_corner_inversion_refused():
-    from models.errors import InputError
-    from models.fe_assembly import jacobian_determinants, straighten_inverted
+    from models.fe.assembly import jacobian_determinants, straighten_inverted
+    from models.runtime.errors import InputError
 
     nodes, elements = box_tet10(0.1, 0.1, 0.1, 2, 2, 2)
     tris = surface_triangles(elements)

@@ -14,8 +14,8 @@ import pytest
 import scipy.sparse as sp
 
 from fe_meshes import beam_mesh_artifact
-from models.fe_assembly import Material
-from models.flexible_body import (
+from models.fe.assembly import Material
+from models.vehicle.flexible_body import (
     _ffrf_invariants_general,
     _ffrf_invariants_isotropic,
     csr_from_arrays,

@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
 
 from fe_meshes import beam_mesh_artifact
-from models.csv_table import _read_csv_module, read_csv_table
-from models.errors import InputError
+from models.formats.csv_table import _read_csv_module, read_csv_table
+from models.runtime.errors import InputError
 from pipeline.artifacts import provenance, write_npz
 from pipeline.cli import main
 
@@ -153,7 +153,7 @@ def toml_text(doc: dict) -> str:
 @FUZZ
 @given(doc=event_doc)
 def test_fuzz_event_files(doc):
-    from models.road import Event
+    from models.road.events import Event
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "e.toml"
@@ -185,7 +185,7 @@ mutations = st.lists(
 @FUZZ
 @given(edits=mutations)
 def test_fuzz_event_text_mutations(edits):
-    from models.road import Event
+    from models.road.events import Event
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "e.toml"
@@ -214,7 +214,7 @@ def test_fuzz_run_files(edits):
 @FUZZ
 @given(edits=mutations, which=st.sampled_from(["missions/default.toml", "materials.toml"]))
 def test_fuzz_missions_and_materials(edits, which):
-    from models.params import Params
+    from models.config.params import Params
     from pipeline.commands.reduce import load_material
     from stages.fatigue.mission import load_mission
 
@@ -399,8 +399,8 @@ def test_fuzz_nastran_decks(edits, tmp_path, capfd):
     truncate=st.sampled_from([None, 100, 600, 1500]),
 )
 def test_fuzz_rpc3_files(where, data_type, truncate):
-    from models.rpc3_file import encode_rpc3
-    from models.signal_file import read_signal
+    from models.formats.rpc3 import encode_rpc3
+    from models.formats.signal_file import read_signal
 
     raw = bytearray(
         encode_rpc3(

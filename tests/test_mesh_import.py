@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from models.params import Params
+from models.config.params import Params
 from pipeline.artifacts import read_npz
 from pipeline.cli import main
 from stages.mesh_import import quality

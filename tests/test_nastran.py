@@ -425,8 +425,8 @@ def test_lca_refused_in_the_mpv_corner_naming_interface_and_distance(
 def test_lca_overlay_moves_the_hardpoints_onto_its_points(lca_with_pad, tmp_path):
     import json
 
-    from models.params import Params
-    from models.schemas import VEHICLE
+    from models.config.params import Params
+    from models.config.schemas import VEHICLE
 
     out, overlay = tmp_path / "placed.npz", tmp_path / "vehicle.toml"
     assert (

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.params import Params
-from models.road import Event
-from models.road_opencrg import opencrg_profile, read_crg, surface_heights
+from models.config.params import Params
+from models.road.events import Event
+from models.road.opencrg import opencrg_profile, read_crg, surface_heights
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "models" / "data" / "opencrg"
@@ -114,7 +114,7 @@ def test_belgian_block_binary_nodes_bilinear_and_nan_borders():
 
 
 def test_profile_kind_tracks_and_refusals(tmp_path):
-    from models.errors import InputError
+    from models.runtime.errors import InputError
 
     ev = tmp_path / "e.toml"
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.campaign.constraint import parse_constraint
 from pipeline.campaign.optimise import Evaluation, Settings, optimise, settings_of
 from pipeline.campaign.study import load_study

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from models.tet10 import (
+from models.fe.tet10 import (
     EDGES,
     corner_volumes,
     jacobian_determinants,

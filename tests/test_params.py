@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from models.errors import InputError
-from models.params import Params
+from models.config.params import Params
+from models.runtime.errors import InputError
 
 
 def _params(tmp_path, text):
@@ -55,11 +55,11 @@ def test_bad_toml_names_the_file(tmp_path):
         _params(tmp_path, "m = = 1\n")
 
 
-# -- strict files: schemas (models/schemas.py) --------------------------------------------------
+# -- strict files: schemas (models/config/schemas.py) --------------------------------------------------
 import glob  # noqa: E402
 
-from models import schemas  # noqa: E402
-from models.params import OneOf, check_table  # noqa: E402
+from models.config import schemas  # noqa: E402
+from models.config.params import OneOf, check_table  # noqa: E402
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 SHIPPED = {

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import rainflow as rainflow_ref
 
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
 from pipeline.artifacts import read_npz
 from pipeline.cli import main
 from pipeline.plan import Artifacts, default_plan, load_run

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import rainflow
 
-from models.csv_table import read_csv_table
+from models.formats.csv_table import read_csv_table
 from pipeline.cli import main
 from stages.rainflow import count_cycles, histogram_edges, range_mean_histogram
 

@@ -15,11 +15,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from fe_meshes import beam_mesh_artifact
-from models.fe_assembly import Material
-from models.fe_stress import stress_modes
-from models.flexible_body import fem_from_arrays, interface_centres
-from models.rbe2 import interface_weights, make_interface, rigid_mapping
-from models.spd_factor import pardiso_available
+from models.fe.assembly import Material
+from models.fe.rbe2 import interface_weights, make_interface, rigid_mapping
+from models.fe.spd_factor import pardiso_available
+from models.fe.stress_modes import stress_modes
+from models.vehicle.flexible_body import fem_from_arrays, interface_centres
 from pipeline.artifacts import read_npz
 from stages.reduce import reduce_body
 from stages.reduce.craig_bampton import hcb_modes, hcb_modes_exudyn
@@ -162,7 +162,7 @@ def test_exudyn_ffrf_body_from_arrays_static_load_and_stress_sensor(flex10):
         SensorSuperElement,
     )
 
-    from models.flexible_body import add_interface_markers, ffrf_interface_from_arrays
+    from models.vehicle.flexible_body import add_interface_markers, ffrf_interface_from_arrays
 
     cms = ffrf_interface_from_arrays(flex10)
     SC = exu.SystemContainer()
@@ -211,7 +211,7 @@ def test_ffrf_interface_from_arrays_equals_exudyn(flex10):
     built from the same FEMinterface (1e-12 relative, entry by entry)."""
     from exudyn.FEM import ObjectFFRFreducedOrderInterface
 
-    from models.flexible_body import ffrf_interface_from_arrays
+    from models.vehicle.flexible_body import ffrf_interface_from_arrays
 
     ref = ObjectFFRFreducedOrderInterface(fem_from_arrays(flex10)).GetDictionary()
     ours = ffrf_interface_from_arrays(flex10).GetDictionary()
@@ -339,7 +339,7 @@ def test_cli_writes_flex_artifact_and_its_picture(tmp_path, mesh_file):
 
 
 def test_interface_order_from_mesh_names_or_frame_option():
-    from models.errors import InputError
+    from models.runtime.errors import InputError
     from stages.reduce import interface_order
 
     mesh = _beam("tet10", n=(4, 1, 1))
@@ -375,11 +375,11 @@ def test_traction_residual_flags_stress_that_loads_a_free_surface(capsys, monkey
     """|sigma n| / max |sigma_i|: 0 for a stress along the surface (sigma_xx on the top face
     z = H of the beam), 1 for the same stress acting across it (on the end face's normal x);
     the reduce stage's warning names a hot-spot node whose residual exceeds 10 %."""
-    from models.rbe2 import make_interface
-    from models.stress_tensor import traction_residual
+    from models.fe.rbe2 import make_interface
+    from models.fe.stress_tensor import traction_residual
     from stages.reduce import warn_unconverged_hot_spots
 
-    monkeypatch.setattr("models.progress._quiet", False)  # an earlier --quiet CLI call
+    monkeypatch.setattr("models.runtime.progress._quiet", False)  # an earlier --quiet CLI call
     along = traction_residual(np.array([[100e6, 0, 0, 0, 0, 0]]), np.array([[0, 0, 1.0]]))
     across = traction_residual(np.array([[100e6, 0, 0, 0, 0, 0]]), np.array([[1.0, 0, 0]]))
     np.testing.assert_allclose([along[0], across[0]], [0.0, 1.0], atol=1e-12)

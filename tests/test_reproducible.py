@@ -88,7 +88,7 @@ def test_pardiso_factorisation_in_reproducible_mode():
     pytest.importorskip("pypardiso")
     import scipy.sparse as sp
 
-    from models.spd_factor import SPDFactor
+    from models.fe.spd_factor import SPDFactor
 
     n = 50
     A = sp.diags([-np.ones(n - 1), 4 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csr")

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.params import Params
-from models.road import (
+from models.config.params import Params
+from models.road.events import (
     PROFILE_KINDS,
     STATIONS,
     Event,

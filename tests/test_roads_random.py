@@ -9,10 +9,9 @@ import numpy as np
 import pytest
 from scipy import integrate, signal, stats
 
-from models.errors import InputError
-from models.params import Params
-from models.road import EVENTS_DIR, Event
-from models.road_random import (
+from models.config.params import Params
+from models.road.events import EVENTS_DIR, Event
+from models.road.random_profiles import (
     iso8608_class,
     iso8608_psd,
     iso8608_tracks,
@@ -21,6 +20,7 @@ from models.road_random import (
     pave_surface,
     pave_tracks,
 )
+from models.runtime.errors import InputError
 
 SPACING = 1.55  # m, about the MPV's front track
 PAVE = dict(

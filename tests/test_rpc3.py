@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from models.rpc3_file import encode_rpc3, read_rpc3
-from models.signal_file import read_signal
+from models.formats.rpc3 import encode_rpc3, read_rpc3
+from models.formats.signal_file import read_signal
 from pipeline.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -121,7 +121,7 @@ def test_written_file_is_reproducible(tmp_path):
 
 
 def test_signal_by_name_or_number_and_bad_channel():
-    from models.errors import InputError
+    from models.runtime.errors import InputError
 
     by_name = read_signal(f"{TEST1}:D_23magLo")
     by_number = read_signal(f"{TEST1}:5")
@@ -250,7 +250,7 @@ def _rpc3_event(tmp_path, unit="mm", **profile):
 
 
 def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
-    from models.road import Event
+    from models.road.events import Event
 
     ev, t, z = _rpc3_event(tmp_path)
     event = Event.load(ev)
@@ -293,8 +293,8 @@ def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
 
 
 def test_rpc3_force_channel_refused(tmp_path):
-    from models.errors import InputError
-    from models.road import Event
+    from models.road.events import Event
+    from models.runtime.errors import InputError
 
     ev, _, _ = _rpc3_event(tmp_path, unit="N")
     with pytest.raises(InputError, match="displacement channel"):

@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from models.fvm import build_fvm
-from models.params import Params
-from models.qvm import build_qvm
-from models.road import STATIONS, Event, RoadGate, station_roads
-from models.solve import settings
+from models.config.params import Params
+from models.road.events import STATIONS, Event, RoadGate, station_roads
+from models.vehicle.fvm import build_fvm
+from models.vehicle.qvm import build_qvm
+from models.vehicle.solve import settings
 from stages.simulate import simulate
 
 SALOON = Params.load(Path(__file__).resolve().parents[1] / "models" / "saloon.toml")

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from fe_meshes import beam_mesh_artifact
-from models.fe_assembly import Material
+from models.fe.assembly import Material
 from pipeline.artifacts import read_npz, write_npz
 from pipeline.cli import main
 from stages.reduce import reduce_body

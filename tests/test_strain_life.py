@@ -14,9 +14,9 @@ import pandas as pd
 import pytest
 from scipy.optimize import brentq
 
-from models.errors import InputError
-from models.materials import load_strain_life, uniform_material_law
-from models.params import PACKAGE_DATA, Params
+from models.config.materials import load_strain_life, uniform_material_law
+from models.config.params import PACKAGE_DATA, Params
+from models.runtime.errors import InputError
 from pipeline.cli import main
 from stages.fatigue import fkm_nonlinear
 from stages.fatigue.damage_parameter import SWT
@@ -400,7 +400,7 @@ def test_mission_p_raj_equals_the_signal_route_for_one_event():
 
 
 def _fatigue_steel():
-    from models.materials import load_fatigue
+    from models.config.materials import load_fatigue
 
     return load_fatigue(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
 

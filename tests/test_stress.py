@@ -12,7 +12,7 @@ import pytest
 import rainflow
 
 from fe_meshes import beam_mesh_artifact
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.cli import main
 from stages.fatigue import channel_damage, load_material
@@ -310,7 +310,7 @@ def test_cube_root_cos_sin_to_a_few_ulp():
 
 
 def test_turning_point_kernel_equals_the_former_filter_in_any_blocks():
-    """The one peak-valley kernel (models.turning_points) streamed in random blocks against the
+    """The one peak-valley kernel (models.signal.turning_points) streamed in random blocks against the
     former sample-by-sample filter: identical points, with and without a gate, on signals with
     ties and flats."""
     rng = np.random.default_rng(9)
@@ -669,8 +669,8 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
         ObjectJointGeneric,
     )
 
-    from models.fe_assembly import Material
-    from models.flexible_body import (
+    from models.fe.assembly import Material
+    from models.vehicle.flexible_body import (
         add_interface_markers,
         csr_from_arrays,
         fem_from_arrays,

@@ -68,8 +68,8 @@ def test_pothole_descent_ratio():
 def test_study1_pothole_at_road_speed_descends_a_quarter_of_its_depth():
     """The paper: 'the sprung mass only has time to descend by approximately one quarter of the
     pothole depth' while the input lasts: the QVM over the 50 mm x 600 mm pothole at 10 m/s."""
-    from models.params import PACKAGE_DATA, Params
-    from models.road import Event
+    from models.config.params import PACKAGE_DATA, Params
+    from models.road.events import Event
     from stages.simulate import simulate
     from stages.study1 import input_window
 

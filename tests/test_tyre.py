@@ -1,4 +1,4 @@
-"""The radial-spring tyre (models/tyre.py) against an independent integration of the same model.
+"""The radial-spring tyre (models/vehicle/tyre.py) against an independent integration of the same model.
 
 Reference: for a wheel centre (s, zc), each ray's contact distance rho(theta) is found by a root
 search (scipy brentq) on the polyline road, and F = integral of k_r sqrt(R0 - rho) (-sin, cos)
@@ -32,9 +32,9 @@ from exudyn.itemInterface import (
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from models.road import RoadGate
-from models.solve import settings
-from models.tyre import RadialSpringTyre, TyreOnProfile
+from models.road.events import RoadGate
+from models.vehicle.solve import settings
+from models.vehicle.tyre import RadialSpringTyre, TyreOnProfile
 
 LOAD, HEIGHT, RATE = 5729.0, 0.325, 239e3  # N, m, N/m: the MPV corner's static state
 TYRE = RadialSpringTyre.for_static_load(

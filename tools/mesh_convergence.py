@@ -29,10 +29,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the project root
 
 from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm  # noqa: E402
-from models import schemas  # noqa: E402
-from models.params import Params  # noqa: E402
-from models.stress_tensor import traction_residual  # noqa: E402
-from models.tet10 import vertex_normals  # noqa: E402
+from models.config import schemas  # noqa: E402
+from models.config.params import Params  # noqa: E402
+from models.fe.stress_tensor import traction_residual  # noqa: E402
+from models.fe.tet10 import vertex_normals  # noqa: E402
 
 HERE = Path(__file__).resolve().parent.parent / "meshes"
 OUT = HERE / "convergence.json"
@@ -43,9 +43,9 @@ TOP_NODES = 5  # surface nodes per hot spot at which the traction residual is re
 def flex_body(msh: Path, material) -> dict:
     """The arrays ``durability static`` needs (nodes, elements, K, RBE2 interfaces) of a mesh,
     through the mesh stage's import (as ``durability mesh``) and the reduce stage's assembly."""
-    from models.fe_assembly import NodePattern, stiffness_matrix, straighten_inverted
-    from models.flexible_body import csr_to_arrays
-    from models.rbe2 import make_interface
+    from models.fe.assembly import NodePattern, stiffness_matrix, straighten_inverted
+    from models.fe.rbe2 import make_interface
+    from models.vehicle.flexible_body import csr_to_arrays
     from stages.mesh_import import prepare, read_volume
 
     part = Params.load(HERE / "parts.toml").section("lower_arm")
@@ -102,7 +102,7 @@ def hot_spot_table(
 
 
 def study(out: Path = OUT) -> dict:
-    from models.fe_assembly import Material
+    from models.fe.assembly import Material
     from stages.static import interface_stiffness, solve_static
     from stages.static.jounce import jounce_case
 

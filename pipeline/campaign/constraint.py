@@ -11,7 +11,7 @@ import math
 import re
 from dataclasses import dataclass
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 _GRAMMAR = re.compile(
     r"\s*([A-Za-z_][A-Za-z0-9_.\-]*)\s*(>=|<=|>|<)\s*"

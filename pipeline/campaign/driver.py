@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
 
-from models.errors import InputError
-from models.progress import bar, say
+from models.runtime.errors import InputError
+from models.runtime.progress import bar, say
 from pipeline.campaign.execute import check_workers, run_dask, run_here
 from pipeline.campaign.graph import Graph
 from pipeline.campaign.overlay import write_case

@@ -17,7 +17,7 @@ import uuid
 from pathlib import Path
 from typing import Callable, Iterable
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.artifacts import read_json, write_json
 from pipeline.campaign.graph import DONE, task_done
 
@@ -38,7 +38,7 @@ def run_step(spec: dict, *upstream: object) -> dict:
     ``upstream`` are the results of the tasks it depends on (Dask passes them; they only order
     the graph). A step already done (its ``step.json`` and outputs present) is not run again.
     """
-    from models.progress import is_quiet, set_quiet
+    from models.runtime.progress import is_quiet, set_quiet
     from pipeline.runner import run_command
 
     store = Path(spec["store"])

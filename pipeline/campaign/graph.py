@@ -19,7 +19,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from models.params import file_sha256
+from models.config.params import file_sha256
 from pipeline.plan import RunConfig, default_plan, load_run
 from pipeline.runner import Step, display_path
 

@@ -43,7 +43,7 @@ from typing import Callable
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.campaign.constraint import Constraint
 from pipeline.campaign.study import Study
 

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from pipeline.artifacts import read_json, read_npz, write_bytes, write_json
 from pipeline.campaign.graph import CasePlan
 from pipeline.campaign.study import Study

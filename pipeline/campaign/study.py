@@ -51,9 +51,9 @@ from typing import Any
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import PACKAGE_DATA, did_you_mean
-from models.units import UNITS
+from models.config.params import PACKAGE_DATA, did_you_mean
+from models.config.units import UNITS
+from models.runtime.errors import InputError
 from pipeline.plan import RunConfig, load_run
 from pipeline.runner import PROJECT_ROOT
 

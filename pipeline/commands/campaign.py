@@ -11,8 +11,8 @@ import argparse
 import os
 from pathlib import Path
 
-from models.errors import InputError
-from models.progress import say
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.campaign.driver import campaign_folder, run_campaign
 from pipeline.campaign.study import load_study
 

@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from models.csv_table import read_csv_table
-from models.errors import InputError
-from models.materials import load_fatigue, load_strain_life
-from models.params import PACKAGE_DATA, Params
-from models.progress import say
-from models.signal_file import read_signal
+from models.config.materials import load_fatigue, load_strain_life
+from models.config.params import PACKAGE_DATA, Params
+from models.formats.csv_table import read_csv_table
+from models.formats.signal_file import read_signal
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import write_json
 from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, cycle_damage, life, load_material
 from stages.fatigue.damage_parameter import DAMAGE_PARAMETERS

@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from models.errors import InputError
-from models.progress import say
-from models.rpc3_file import DATA_TYPES
+from models.formats.rpc3 import DATA_TYPES
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json
 from stages.export import export
 

@@ -14,10 +14,10 @@ from pathlib import Path
 import meshio
 import numpy as np
 
-from models.errors import InputError
-from models.materials import load_fatigue, load_strain_life
-from models.params import PACKAGE_DATA, Params, file_sha256
-from models.progress import say
+from models.config.materials import load_fatigue, load_strain_life
+from models.config.params import PACKAGE_DATA, Params, file_sha256
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import atomic_path, provenance, read_json, read_npz, write_json, write_npz
 from pipeline.checks import bounded_int
 from pipeline.commands.damage import (

@@ -13,10 +13,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from models.errors import InputError
-from models.params import Params
-from models.progress import say
-from models.schemas import LOWER_ARM_GEOMETRY
+from models.config.params import Params
+from models.config.schemas import LOWER_ARM_GEOMETRY
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import atomic_path
 from pipeline.runner import PROJECT_ROOT
 

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import Params
-from models.progress import say
-from models.schemas import PARTS
+from models.config.params import Params
+from models.config.schemas import PARTS
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, write_npz
 from pipeline.checks import check_mesh_arrays, size_warnings
 from stages.mesh_import import prepare, read_volume, rigid_part, tetralise_stl

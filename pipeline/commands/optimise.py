@@ -15,7 +15,7 @@ import os
 import time
 from pathlib import Path
 
-from models.progress import say
+from models.runtime.progress import say
 from pipeline.artifacts import write_bytes, write_json
 from pipeline.campaign.constraint import parse_constraint
 from pipeline.campaign.driver import campaign_folder, collect, executor, prepare, run_graph

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import Params
-from models.progress import say
+from models.config.params import Params
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json, write_npz
 from pipeline.commands.simulate import vehicle_file
 from stages.place import HARDPOINT_OF, TRANSFORMS, overlay_text, place_part

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from models.csv_table import csv_text
-from models.errors import InputError
-from models.progress import say
-from models.signal_file import read_signal
+from models.formats.csv_table import csv_text
+from models.formats.signal_file import read_signal
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from pipeline.checks import check_offsets, finite
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, histogram_edges, range_mean_histogram

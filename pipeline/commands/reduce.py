@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.fe_assembly import Material
-from models.materials import load_elastic
-from models.params import PACKAGE_DATA
-from models.progress import say
-from models.spd_factor import SOLVERS
+from models.config.materials import load_elastic
+from models.config.params import PACKAGE_DATA
+from models.fe.assembly import Material
+from models.fe.spd_factor import SOLVERS
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from stages.reduce import reduce_body

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.progress import say
-from models.stress_tensor import von_mises
+from models.fe.stress_tensor import von_mises
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import atomic_path, read_npz
 from stages.report.render import render_surface_field
 

@@ -17,9 +17,9 @@ import os
 import shutil
 from pathlib import Path
 
-from models.errors import InputError
-from models.params import Params, file_sha256
-from models.progress import say
+from models.config.params import Params, file_sha256
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import portable_path, read_json, read_npz, write_bytes, write_json
 from pipeline.fatigue_artifacts import read_fatigue
 from pipeline.plan import Artifacts, RunConfig, add_run_arguments, default_plan, load_run

@@ -13,7 +13,7 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-from models.progress import say
+from models.runtime.progress import say
 from pipeline.artifacts import write_bytes, write_json
 from pipeline.checks import bounded_int
 from pipeline.plan import Artifacts, add_run_arguments, default_plan, load_run

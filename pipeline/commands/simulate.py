@@ -9,13 +9,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from models.corner_layout import RIGID_PARTS
-from models.errors import InputError
-from models.mpv_vehicle import check_vehicle
-from models.params import PACKAGE_DATA, Params
-from models.progress import say
-from models.road import Event
-from models.schemas import VEHICLE
+from models.config.params import PACKAGE_DATA, Params
+from models.config.schemas import VEHICLE
+from models.road.events import Event
+from models.runtime.errors import InputError
+from models.runtime.progress import say
+from models.vehicle.corner_layout import RIGID_PARTS
+from models.vehicle.mpv_vehicle import check_vehicle
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import bounded_int, check_corner_flex, finite, positive_float
 from stages.simulate import simulate

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import Params
-from models.progress import say
-from models.spd_factor import SOLVERS
+from models.config.params import Params
+from models.fe.spd_factor import SOLVERS
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_npz
 from stages.static import parse_load, solve_static
 from stages.static.jounce import jounce_case

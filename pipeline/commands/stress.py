@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.progress import say
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import check_mesh_arrays, finite, same_input
 from stages.stress import EQUIVALENTS, SIGNS, recover_turning_points

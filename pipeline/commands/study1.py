@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from models.params import Params
-from models.progress import say
-from models.road import Event
+from models.config.params import Params
+from models.road.events import Event
+from models.runtime.progress import say
 from pipeline.artifacts import (
     atomic_path,
     portable_path,

@@ -12,10 +12,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from models.errors import InputError
-from models.params import Params
-from models.progress import say
-from models.road import Event
+from models.config.params import Params
+from models.road.events import Event
+from models.runtime.errors import InputError
+from models.runtime.progress import say
 from pipeline.artifacts import (
     atomic_path,
     portable_path,

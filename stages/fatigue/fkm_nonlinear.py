@@ -23,7 +23,7 @@ import numpy as np
 from scipy.special import ndtri
 
 import stages.fatigue.p_raj as p_raj
-from models.params import PACKAGE_DATA, Params
+from models.config.params import PACKAGE_DATA, Params
 from stages.fatigue.damage_parameter import N_MATERIAL, P_RAJ, P_RAM
 from stages.fatigue.hcm import run_sequence
 from stages.fatigue.notch import ro_strain, rule_code

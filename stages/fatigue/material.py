@@ -1,6 +1,6 @@
 """The stress-life data of a material as the S-N route uses them (:class:`FatigueMaterial`),
 built from ``[<name>.fatigue]`` of the materials file, which the project's one materials loader
-reads and checks (:mod:`models.materials`).
+reads and checks (:mod:`models.config.materials`).
 
 Fields (all quantities with unit and source):
 ``ultimate_strength`` R_m and ``yield_strength`` R_e (Pa); ``fatigue_strength`` S_D, the stress
@@ -15,9 +15,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from models.errors import InputError
-from models.materials import load_fatigue
-from models.params import Params
+from models.config.materials import load_fatigue
+from models.config.params import Params
+from models.runtime.errors import InputError
 from stages.fatigue.sn_curve import SNCurve, second_slope
 
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from models.errors import InputError
-from models.params import Params
+from models.config.params import Params
+from models.runtime.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,7 @@ class Mission:
 
 
 def load_mission(p: Params, name: str) -> Mission:
-    from models.schemas import MISSION
+    from models.config.schemas import MISSION
 
     p.check(MISSION)
     if not p.has("events"):

@@ -30,7 +30,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from models.materials import FatigueData, StrainLifeData
+from models.config.materials import FatigueData, StrainLifeData
 from stages.fatigue.damage_parameter import N_MATERIAL, P_RAJ, P_RAM, parameter_code
 from stages.fatigue.fkm_nonlinear import CurveRAJ, component_curve, component_curve_raj, raj_life
 from stages.fatigue.hcm import plan_damage, run_sequence

@@ -6,7 +6,7 @@ import contextlib
 import io
 from pathlib import Path
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 
 def read(path: Path, file_format: str, what: str):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 # SI factors per length unit of the file: (stress, density)
 FACTORS = {1.0: (1.0, 1.0), 1e-3: (1e6, 1e12)}

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import stages.mesh_import._meshio as _meshio
-from models.errors import InputError
+from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh, from_meshio
 
 # what another format's file starts with, for the message when one is named .msh

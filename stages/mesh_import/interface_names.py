@@ -10,7 +10,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 
 

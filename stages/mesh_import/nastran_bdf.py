@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 
 NAME_COMMENT = re.compile(r"^\s*\$\s*interface\s*:\s*([A-Za-z0-9_.-]+)\s*$", re.I | re.M)

@@ -1,6 +1,6 @@
 """Element checks, vectorised over elements: orientation, Jacobian at the nodes, mid-node order.
 
-Node order, shape functions, Jacobians and volumes: :mod:`models.tet10` (one module for every
+Node order, shape functions, Jacobians and volumes: :mod:`models.fe.tet10` (one module for every
 floor); here the mesh stage's judgements on them.
 """
 
@@ -9,10 +9,10 @@ from __future__ import annotations
 import numpy as np
 
 # the element geometry is the models floor's (shared with the reduce stage and the generator)
-from models.tet10 import EDGES, FLIP, corner_volumes, tet10_volumes  # noqa: F401
-from models.tet10 import jacobian_determinants as _det_j
-from models.tet10 import rule_degree2 as _rule_degree2
-from models.tet10 import tet10_node_points as _tet10_node_points
+from models.fe.tet10 import EDGES, FLIP, corner_volumes, tet10_volumes  # noqa: F401
+from models.fe.tet10 import jacobian_determinants as _det_j
+from models.fe.tet10 import rule_degree2 as _rule_degree2
+from models.fe.tet10 import tet10_node_points as _tet10_node_points
 
 # Below this corner-tet shape quality an element is a sliver: its quadratic stress field, averaged
 # per node, makes false hot spots (1887 MPa against 400-1200 MPa at the neighbours, measured on a

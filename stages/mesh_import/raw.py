@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 # meshio cell types of the tetrahedra we take; every other volume cell is refused
 TET_TYPES = {"tetra": 4, "tetra10": 10}

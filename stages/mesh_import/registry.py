@@ -9,7 +9,7 @@ import stages.mesh_import.abaqus_inp as abaqus_inp
 import stages.mesh_import.gmsh_msh as gmsh_msh
 import stages.mesh_import.nastran_bdf as nastran_bdf
 import stages.mesh_import.vtk_xml as vtk_xml
-from models.errors import InputError
+from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 
 READERS: dict[str, Callable[[Path], VolumeMesh]] = {

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 from stages.mesh_import.stl_surface import read_surface
 from stages.mesh_import.units import length_scale
 

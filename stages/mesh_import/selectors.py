@@ -13,8 +13,8 @@ from typing import Iterator
 
 import numpy as np
 
-from models.errors import InputError
-from models.params import Params
+from models.config.params import Params
+from models.runtime.errors import InputError
 
 SHAPES = ("cylinder", "sphere")
 

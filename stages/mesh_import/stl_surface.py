@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 
 def read_surface(path: str | Path):

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
-from models.tet10 import GMSH_TO_VTK_TET10
+from models.fe.tet10 import GMSH_TO_VTK_TET10
+from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.stl_surface import read_surface
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputError
+from models.runtime.errors import InputError
 
 SCALE = {"m": 1.0, "mm": 1e-3}
 MAX_SPAN_M = 20.0

@@ -17,8 +17,8 @@ import numpy as np
 import stages.mesh_import.quality as quality
 import stages.mesh_import.selectors as selectors
 import stages.mesh_import.topology as topology
-from models.errors import InputError
-from models.params import Params
+from models.config.params import Params
+from models.runtime.errors import InputError
 from stages.mesh_import.file_material import material_si
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.units import length_scale

@@ -1,11 +1,11 @@
 """The reduce stage: a tetrahedral mesh -> a Craig-Bampton flexible body with stress modes.
 
 ``reduce_body(mesh, material, n_modes)`` takes the mesh artifact's arrays and returns the flex
-artifact's arrays (keys documented in :mod:`models.flexible_body`): FE mass and stiffness
-(vectorised Tet4/Tet10 assembly, :mod:`models.fe_assembly`), one RBE2 interface per node set
-with area weights (first = floating frame, :mod:`models.rbe2`), the Craig-Bampton basis
+artifact's arrays (keys documented in :mod:`models.vehicle.flexible_body`): FE mass and stiffness
+(vectorised Tet4/Tet10 assembly, :mod:`models.fe.assembly`), one RBE2 interface per node set
+with area weights (first = floating frame, :mod:`models.fe.rbe2`), the Craig-Bampton basis
 (:mod:`.craig_bampton`), the fixed-interface frequencies, and the nodal stress modes
-(:mod:`models.fe_stress`; their unconverged hot spots, :mod:`.hot_spots`).
+(:mod:`models.fe.stress_modes`; their unconverged hot spots, :mod:`.hot_spots`).
 """
 
 from __future__ import annotations
@@ -14,19 +14,19 @@ from typing import Mapping
 
 import numpy as np
 
-from models.errors import InputError
-from models.fe_assembly import (
+from models.fe.assembly import (
     Material,
     NodePattern,
     mass_matrix,
     stiffness_matrix,
     straighten_inverted,
 )
-from models.fe_stress import stress_modes
-from models.flexible_body import csr_to_arrays
-from models.progress import say
-from models.rbe2 import make_interface
-from models.rigid_motion import rigid_properties
+from models.fe.rbe2 import make_interface
+from models.fe.rigid_motion import rigid_properties
+from models.fe.stress_modes import stress_modes
+from models.runtime.errors import InputError
+from models.runtime.progress import say
+from models.vehicle.flexible_body import csr_to_arrays
 from stages.reduce.craig_bampton import HCBResult, hcb_modes
 from stages.reduce.hot_spots import TRACTION_WARNING, hot_spot_residuals
 

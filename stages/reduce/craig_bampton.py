@@ -25,8 +25,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
-from models.rbe2 import Interface, rigid_mapping
-from models.spd_factor import SPDFactor
+from models.fe.rbe2 import Interface, rigid_mapping
+from models.fe.spd_factor import SPDFactor
 
 
 def _dofs(node_ids: np.ndarray) -> np.ndarray:

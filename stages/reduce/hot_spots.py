@@ -1,7 +1,7 @@
 """Hot spots of the stress modes: where the recovered surface stress is not converged.
 
 The stress modes themselves (nodal stress of each mode shape) are recovered by
-:func:`models.fe_stress.stress_modes`, which the static stage shares.
+:func:`models.fe.stress_modes.stress_modes`, which the static stage shares.
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ def hot_spot_residuals(
     is within ``HOT_SPOT_SHARE`` of its largest. Returns (node, mode, residual) arrays, one row
     per hot-spot node and mode.
     """
-    from models.stress_tensor import traction_residual
-    from models.stress_tensor import von_mises as vm
-    from models.tet10 import vertex_normals
+    from models.fe.stress_tensor import traction_residual
+    from models.fe.stress_tensor import von_mises as vm
+    from models.fe.tet10 import vertex_normals
 
     surf = np.setdiff1d(surface_nodes, exclude if exclude is not None else [])
     normals = vertex_normals(nodes, surface_triangles)[surf]

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.progress import bar
+from models.runtime.progress import bar
 from stages.report.figures import (
     damage_per_event_figure,
     interface_forces_figure,

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.params import Params
-from models.road import Event
+from models.config.params import Params
+from models.road.events import Event
 from stages.simulate.registry import SIMULATORS, Simulator, simulator  # noqa: F401
 
 

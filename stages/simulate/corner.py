@@ -13,16 +13,16 @@ from typing import Mapping
 
 import numpy as np
 
-from models.arm_body import FlexibleArm, RigidArm, rigid_properties
-from models.corner import DoubleWishboneCorner, RigidPart
-from models.corner_layout import RIGID_PARTS
-from models.errors import InputError
-from models.flexible_body import csr_from_arrays
-from models.mpv_vehicle import MODELS, build, solve
-from models.params import Params
-from models.road import STATIONS, Event, RoadGate, station_roads
-from models.solve import solver_provenance
-from models.tyre import TyreOnProfile
+from models.config.params import Params
+from models.road.events import STATIONS, Event, RoadGate, station_roads
+from models.runtime.errors import InputError
+from models.vehicle.arm_body import FlexibleArm, RigidArm, rigid_properties
+from models.vehicle.corner import DoubleWishboneCorner, RigidPart
+from models.vehicle.corner_layout import RIGID_PARTS
+from models.vehicle.flexible_body import csr_from_arrays
+from models.vehicle.mpv_vehicle import MODELS, build, solve
+from models.vehicle.solve import solver_provenance
+from models.vehicle.tyre import TyreOnProfile
 from stages.simulate.registry import simulator
 from stages.simulate.simple import load_case_settings
 

@@ -10,8 +10,8 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from models.params import Params
-from models.road import Event
+from models.config.params import Params
+from models.road.events import Event
 
 
 class Simulator(Protocol):

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.errors import InputError
-from models.fvm import build_fvm, wheelbase
-from models.params import Params
-from models.qvm import build_qvm, qvm_station
-from models.road import STATIONS, Event, RoadGate, station_roads
-from models.solve import run, solver_provenance
+from models.config.params import Params
+from models.road.events import STATIONS, Event, RoadGate, station_roads
+from models.runtime.errors import InputError
+from models.vehicle.fvm import build_fvm, wheelbase
+from models.vehicle.qvm import build_qvm, qvm_station
+from models.vehicle.solve import run, solver_provenance
 from stages.simulate.registry import simulator
 
 BUILDERS = {"qvm": build_qvm, "fvm": build_fvm}

@@ -9,7 +9,7 @@ simulation uses); an interface neither fixed nor loaded moves freely as a rigid 
 
 The RBE2 constraints are eliminated by master-slave substitution: u = P x with x = (the free
 interior DoFs, 6 rigid coordinates per free interface), P = [I; T_b] and T_b = [I, skew(x - c)]
-per interface node (Exudyn's RBE2 columns, :mod:`models.rbe2`); then
+per interface node (Exudyn's RBE2 columns, :mod:`models.fe.rbe2`); then
 (P^T K P) x = P^T f, solved with one sparse Cholesky (PARDISO, else SuperLU). The rigid
 coordinates' last three are MINUS the small rotations (the sign of skew(x - c) r = r' x (x - c)
 with r' = -r), so a moment M enters as -M and the rotation reported is -r.
@@ -26,15 +26,16 @@ from typing import Mapping, Sequence
 import numpy as np
 import scipy.sparse as sp
 
+from models.fe.assembly import Material
+from models.fe.rbe2 import Interface, rigid_mapping
+from models.fe.spd_factor import SPDFactor
+from models.fe.stress_modes import stress_modes
+from models.fe.stress_tensor import von_mises
+
 # The FE kernels this stage shares with reduce (RBE2 columns, one SPD factorisation, nodal
 # stress recovery of a displacement field) live in models, one implementation each.
-from models.errors import InputError
-from models.fe_assembly import Material
-from models.fe_stress import stress_modes
-from models.flexible_body import csr_from_arrays, interface_names
-from models.rbe2 import Interface, rigid_mapping
-from models.spd_factor import SPDFactor
-from models.stress_tensor import von_mises
+from models.runtime.errors import InputError
+from models.vehicle.flexible_body import csr_from_arrays, interface_names
 
 STRESS_ORDER = ("xx", "yy", "zz", "yz", "xz", "xy")
 

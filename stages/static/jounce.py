@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.params import Params
+from models.config.params import Params
 
 G = 9.81  # m/s^2, standard gravity (as the corner model)
 PARTS = ("hub", "upper_arm", "tie_rod", "lower_arm")

@@ -33,7 +33,7 @@ import math
 import numba
 import numpy as np
 
-from models.stress_tensor import von_mises_scalar
+from models.fe.stress_tensor import von_mises_scalar
 
 EQUIVALENTS = ("abs-max-principal", "signed-von-mises", "max-principal", "tresca", "critical-plane")
 SIGNS = ("hydrostatic", "abs-max-principal")

@@ -22,7 +22,7 @@ import numba
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from models.progress import bar
+from models.runtime.progress import bar
 from stages.stress.equivalent import method_code, normal_stress_coefficients
 from stages.stress.planes import plane_normals, vertex_normals
 from stages.stress.turning_points import TurningPointStream

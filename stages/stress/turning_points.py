@@ -2,7 +2,7 @@
 
 The peak-valley filter itself (hysteresis gate in Pa, state carried from one time block to the
 next, so a history never has to be held whole) is the project's one turning-point kernel,
-:mod:`models.turning_points`; this module feeds it a block of a product at a time, reducing each
+:mod:`models.signal.turning_points`; this module feeds it a block of a product at a time, reducing each
 channel's tensor rows to the equivalent stress first (into a buffer of one block's length that
 stays in cache), all compiled.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from models import turning_points as tp_kernel
+from models.signal import turning_points as tp_kernel
 from stages.stress.equivalent import equivalent_rows
 
 

@@ -1,0 +1,323 @@
+"""The schema of every kind of parameter file the project reads: which keys, and what each holds.
+
+Each loader checks its file against its schema before it computes anything
+(:meth:`models.config.params.Params.check`), so an unknown or misspelt key, a quoted number, a boolean
+or a list where one number belongs is refused with exit 2 and one line naming the file and
+the dotted field (with "did you mean" for a near miss), instead of being ignored or coerced.
+
+**To add a key** to a file, add one line to its schema below, with its entry (grammar in
+:func:`models.config.params.check_table`): ``"Q:<SI unit>"`` for a quantity holding one number (the
+unit written in the file may be any unit of that dimension, e.g. ``"Q:Pa"`` takes MPa and
+N/mm^2), ``"Q:m:3"`` for a 3-vector, ``"Q:1:n"`` a list, ``"Q:N:n,2"`` a table of rows of two;
+``"str"``, ``"str:a|b"``, ``"str[]"``, ``"bool"``, ``"int"``; a dict for a sub-table, ``"*"``
+for tables of user-chosen names, :class:`~models.config.params.OneOf` for keys that depend on a kind.
+``"open"`` marks a part whose loader validates it itself (or which is still being designed):
+only the generic checks of quantities apply there. ``description`` and ``note`` strings are
+allowed everywhere. A new road profile kind adds its keys to :data:`PROFILE_KINDS`; until it
+does, its ``[profile]`` table gets the generic checks only.
+"""
+
+from __future__ import annotations
+
+from models.config.params import OneOf
+
+XYZ = "Q:m:3"
+
+# -- road events (models/events/*.toml; models/road/events.py Event.load) ----------------------------
+_GRID = {"length": "Q:m", "spacing": "Q:m", "position": "Q:m"}
+PROFILE_KINDS: dict[str, dict] = {
+    "step": {**_GRID, "height": "Q:m"},
+    "pothole": {**_GRID, "depth": "Q:m", "pothole_length": "Q:m"},
+    "sampled": {"x": "Q:m:n", "z": "Q:m:*", **_GRID},
+    "iso8608": {
+        **_GRID,
+        "class": "str",
+        "taper": "Q:m",
+        "n_min": "Q:1/m",
+        "n_max": "Q:1/m",
+        "track_spacing": "Q:m",
+        "seed": "Q:1",
+    },
+    "pave": {
+        **_GRID,
+        "course_min": "Q:m",
+        "course_max": "Q:m",
+        "joint_min": "Q:m",
+        "joint_max": "Q:m",
+        "joint_depth": "Q:m",
+        "height_sd": "Q:m",
+        "height_limit": "Q:m",
+        "crown": "Q:m",
+        "seed": "Q:1",
+    },
+    # models/road/rpc3.py
+    "rpc3": {
+        "file": "str",
+        "channel": "str",
+        "left_channel": "str",
+        "right_channel": "str",
+        "position": "Q:m",
+    },
+    # models/road/opencrg.py
+    "opencrg": {
+        "file": "str",
+        "left_offset": "Q:m",
+        "right_offset": "Q:m",
+        "start": "Q:m",
+        "position": "Q:m",
+        "length": "Q:m",
+        "spacing": "Q:m",
+    },
+}
+EVENT = {
+    "profile": OneOf("kind", PROFILE_KINDS),
+    "traverse": {"speed": "Q:m/s", "duration": "Q:s", "tyre": "str:disc|point"},
+}
+
+# -- ISO 8608 road classes (models/iso8608.toml; models/road/random_profiles.py) -------------------------
+ISO8608 = {
+    "reference": {"n0": "Q:1/m", "w": "Q:1", "n_low": "Q:1/m", "n_high": "Q:1/m"},
+    "classes": {"*": {"gd_n0": "Q:m^3", "lower": "Q:m^3", "upper": "Q:m^3"}},
+}
+
+# -- mission profiles (models/missions/*.toml; stages/fatigue/mission.py) -----------------------
+MISSION = {
+    "distance": "Q:m",
+    "events": {"*": {"count": "Q:1", "distance": "Q:m"}},
+}
+
+# -- materials (models/materials.toml; reduce's elastic constants, the fatigue stage's data) ----
+MATERIALS = {
+    "*": {
+        "E": "Q:Pa",
+        "nu": "Q:1",
+        "rho": "Q:kg/m^3",
+        # stress-life data (models/config/materials.py load_fatigue; support constants: FKM n_sigma(G))
+        "fatigue": {
+            "grade": "str",
+            "ultimate_strength": "Q:Pa",
+            "yield_strength": "Q:Pa",
+            "fatigue_strength": "Q:Pa",
+            "knee_cycles": "Q:cycles",
+            "basquin_slope": "Q:1",
+            "mean_stress_sensitivity": "Q:1",
+            "surface_factor": "Q:1",
+            "size_factor": "Q:1",
+            "allowable_damage_sum": "Q:1",
+            "support_a_G": "Q:1",
+            "support_b_G": "Q:Pa",
+        },
+        # cyclic data of the strain-life route (models/config/materials.py load_strain_life)
+        "strain_life": {
+            "E": "Q:Pa",
+            "K_prime": "Q:Pa",
+            "n_prime": "Q:1",
+            "sigma_f_prime": "Q:Pa",
+            "epsilon_f_prime": "Q:1",
+            "b": "Q:1",
+            "c": "Q:1",
+            "surface_factor": "Q:1",
+            "allowable_damage_sum": "Q:1",
+        },
+    },
+}
+
+# -- run files (models/runs/*.toml; pipeline/plan.py load_run) ---------------------------------
+# each [<stage>.options] key is a command-line option of that stage, checked against the
+# stage's own arguments (pipeline/options_check.py)
+RUN_STAGES = ("mesh", "reduce", "simulate", "stress", "rainflow", "fatigue")
+RUN = {
+    "vehicle": "str",
+    "models": "str[]",
+    "part": "str",
+    "mesh_file": "str",
+    "mission": "str",
+    "events_dir": "str",
+    # optional (pipeline/plan.py): another vehicle file than models/<vehicle>.toml, materials
+    # file, the arm generator's geometry file (the mesh is then generated) and the file its
+    # hardpoints come from, and "chain" (mesh to fatigue only, a campaign's case)
+    "vehicle_file": "str",
+    "materials": "str",
+    "arm_generator": "str",
+    "arm_hardpoints": "str",
+    "scope": "str:full|chain",
+    # a user's arm (pipeline/plan.py, stages/place.py): the parts file of its mesh step (its
+    # interface selectors), and how its interfaces map onto the lower-arm hardpoints
+    "parts_file": "str",
+    "arm_placement": {
+        "interfaces": {"*": "str"},
+        "transform": "str:none|best-fit",
+        "tolerance": "Q:m",
+        "overlay": "bool",
+    },
+    **{stage: {"options": {"*": "scalar"}} for stage in RUN_STAGES},
+}
+
+# -- parts and their interface selectors (meshes/parts.toml; durability mesh --part) ------------
+SELECTOR = OneOf(
+    "shape",
+    {
+        "cylinder": {
+            "centre": XYZ,
+            "axis": "Q:1:3",
+            "radius": "Q:m",
+            "length": "Q:m",
+            "tolerance": "Q:m",
+        },
+        "sphere": {"centre": XYZ, "radius": "Q:m"},
+    },
+)
+PARTS = {
+    "*": {
+        "interfaces": "str",
+        "material": "str",
+        "density": "Q:kg/m^3",
+        "mass": "Q:kg",
+        "cad_volume": "Q:m^3",
+        "selectors": {"*": SELECTOR},
+    },
+}
+
+# -- vehicles (models/<vehicle>.toml; durability simulate --vehicle) ---------------------------
+_SIMPLE_CORNER = {
+    "wheel_mass": "Q:kg",
+    "suspension_stiffness": "Q:N/m",
+    "suspension_damping": "Q:N s/m",
+    "tyre_stiffness": "Q:N/m",
+    "tyre_damping": "Q:N s/m",
+}
+VEHICLE_SIMPLE = {
+    "kind": "str",
+    "models": "str[]",
+    "event_station": "str",
+    "gravity": "Q:m/s^2",
+    "solver": {"step": "Q:s"},
+    "tyre": {"rolling_radius": "Q:m"},
+    "geometry": {"suspension_length": "Q:m"},
+    "qvm": {"station": "str", "body_mass": "Q:kg", **_SIMPLE_CORNER},
+    "fvm": {
+        "body_mass": "Q:kg",
+        "pitch_inertia": "Q:kg m^2",
+        "roll_inertia": "Q:kg m^2",
+        "yaw_inertia": "Q:kg m^2",
+        "cg_to_front_axle": "Q:m",
+        "cg_to_rear_axle": "Q:m",
+        "half_track": "Q:m",
+        "front": _SIMPLE_CORNER,
+        "rear": _SIMPLE_CORNER,
+    },
+}
+VEHICLE_CORNER = {
+    "kind": "str",
+    "models": "str[]",
+    "event_station": "str",
+    "gravity": "Q:m/s^2",
+    "hardpoints": {"*": {"*": XYZ}},
+    "torsion_bar": {
+        "rate": "Q:N m/rad",
+        "initial_twist": "Q:rad",
+        "damping": "Q:N m s/rad",
+    },
+    # the force elements of the detailed corner (damper tables, bushings, stops) are being
+    # extended by the corner's own loader, which checks them: generic checks only for now
+    "damper": "open",
+    "bump_stop": "open",
+    "rebound_stop": "open",
+    "bushings": "open",
+    "tyre": "open",
+    "tie_rod_rubber": "open",
+    "parts": {"check_tolerance": "Q:1", "*": "Q:kg"},
+    "arm": {"mesh": "str", "material": "str", "modes": "Q:1", "damping_ratio": "Q:1"},
+    "body": {
+        "qvm": {"mass": "Q:kg"},
+        "fvm": {
+            "mass": "Q:kg",
+            "front_axle_load": "Q:kg",
+            "wheelbase": "Q:m",
+            "rear_half_track": "Q:m",
+            "cg_height": "Q:m",
+            "radius_of_gyration_pitch": "Q:m",
+            "radius_of_gyration_roll": "Q:m",
+            "radius_of_gyration_yaw": "Q:m",
+            "body_point_height": "Q:m",
+        },
+    },
+    "simple_corner": {
+        "wheel_mass": "Q:kg",
+        "spring_stiffness": "Q:N/m",
+        "tyre_stiffness": "Q:N/m",
+        "spring_damping": "Q:N s/m",
+        "tyre_damping": "Q:N s/m",
+        "wheel_radius": "Q:m",
+    },
+    "solver": {"step": "Q:s"},
+}
+VEHICLES = {"simple": VEHICLE_SIMPLE, "corner": VEHICLE_CORNER}
+VEHICLE = OneOf("kind", VEHICLES)
+
+# -- the geometry generator's inputs (meshes/*.toml; meshes/generate.py) -----------------------
+LOWER_ARM_GEOMETRY = {
+    "section": {
+        k: "Q:m"
+        for k in (
+            "thickness",
+            "web",
+            "rib",
+            "leg",
+            "notch_apex",
+            "notch_round",
+            "pocket_round",
+            "boss_fillet",
+            "pocket_fillet",
+            "outline_eye",
+            "outline_ball_joint",
+            "boss_clearance",
+        )
+    },
+    "front_bushing": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
+    "rear_bushing": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
+    "ball_joint": {"bore": "Q:m", "outer": "Q:m", "height": "Q:m"},
+    "damper_mount": {"bore": "Q:m", "outer": "Q:m", "length": "Q:m"},
+    "bumpstop_pad": {"diameter": "Q:m"},
+    "mesh": {"size": "Q:m", "min_jacobian_ratio": "Q:1"},
+    "refinement": {"spots": "Q:m:n,3", "radius": "Q:m", "grow": "Q:m", "size_ratio": "Q:1"},
+}
+_RIGID = {"stl_size": "Q:m", "mass": "Q:kg"}
+RIGID_PARTS_GEOMETRY = {
+    "upper_arm": {
+        **_RIGID,
+        **{
+            k: "Q:m"
+            for k in (
+                "eye_outer",
+                "eye_bore",
+                "eye_length",
+                "ball_joint_outer",
+                "ball_joint_bore",
+                "ball_joint_height",
+            )
+        },
+    },
+    "tie_rod": {**_RIGID, "end_radius": "Q:m"},
+    "hub": {
+        **_RIGID,
+        **{
+            k: "Q:m"
+            for k in (
+                "tyre_radius",
+                "rim_radius",
+                "tyre_width",
+                "tread",
+                "sidewall",
+                "disc",
+                "disc_offset",
+                "hub_radius",
+                "hub_length",
+                "brake_radius",
+                "brake_thickness",
+                "brake_offset",
+                "knuckle_radius",
+            )
+        },
+    },
+}

@@ -1,0 +1,73 @@
+"""A road profile and the registry of profile kinds (the ``kind`` of an event's [profile] table).
+
+The bottom of the road models: :mod:`models.road.events` (events, the tyre's envelope) and every module
+that adds a profile kind (:mod:`models.road.random_profiles`, ...) import from here, so the kinds' modules
+never import :mod:`models.road.events`, which imports them to register their kinds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from models.config.params import Params
+from models.runtime.errors import InputError
+
+
+@dataclass(frozen=True)
+class SampledProfile:
+    """A road profile: ``x`` (n,) m non-decreasing; ``z`` (n,) or (2, n) m (left, right)."""
+
+    x: np.ndarray
+    z: np.ndarray
+
+    def track(self, side: str) -> np.ndarray:
+        """Heights under the ``"left"`` or ``"right"`` wheels (m)."""
+        if self.z.ndim == 1:
+            return self.z
+        return self.z[0 if side == "left" else 1]
+
+
+ProfileBuilder = Callable[[Params, int], SampledProfile]
+PROFILE_KINDS: dict[str, ProfileBuilder] = {}
+
+
+def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
+    """Register a profile builder under ``name`` (the ``kind`` of an event's [profile] table)."""
+
+    def register(builder: ProfileBuilder) -> ProfileBuilder:
+        PROFILE_KINDS[name] = builder
+        return builder
+
+    return register
+
+
+def profile_file(p: Params, data_dir: Path, what: str) -> Path:
+    """The profile's ``file`` key resolved: an absolute path, a path beside the event file, or a
+    file shipped in ``data_dir``, in that order; else an InputError naming the field and ``what``
+    (e.g. "an OpenCRG file")."""
+    name = Path(p.text("file"))
+    for path in (name, Path(p.file).parent / name, data_dir / name):
+        if path.is_file():
+            return path
+    raise InputError(
+        p.file,
+        f"{p.prefix}.file",
+        f"{what} (absolute, beside the event file or in {data_dir})",
+        str(name),
+    )
+
+
+def check_profile(profile: SampledProfile, file: str | Path, prefix: str) -> SampledProfile:
+    """Refuse a profile whose shapes or abscissae are unusable (InputError naming the field)."""
+    x, z = profile.x, profile.z
+    if x.ndim != 1 or len(x) < 2 or np.any(np.diff(x) < 0):
+        raise InputError(file, f"{prefix}.x", "at least two non-decreasing abscissae")
+    if not (z.shape == x.shape or z.shape == (2, len(x))):
+        raise InputError(
+            file, f"{prefix}.z", f"{len(x)} heights or two tracks of {len(x)}", f"shape {z.shape}"
+        )
+    return profile

@@ -1,0 +1,7 @@
+"""What every floor needs and nothing domain-specific: the one error type for bad input
+(:mod:`errors`), progress bars and summary lines (:mod:`progress`), the choice of Exudyn's
+compiled module (:mod:`exudyn_module`), numba's cache key (:mod:`numba_cache`) and the
+first-import hook both use (:mod:`import_hook`).
+
+May import: the standard library and third-party packages only (the bottom of ``models``).
+"""

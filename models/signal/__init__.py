@@ -1,0 +1,6 @@
+"""Kernels on time histories that more than one stage uses: the turning points (peaks and
+valleys) of a history, shared by the stress and rainflow stages (:mod:`turning_points`).
+
+May import: :mod:`models.config`, :mod:`models.runtime`; not :mod:`models.fe` or
+:mod:`models.formats` (independent siblings).
+"""

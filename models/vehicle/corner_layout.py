@@ -1,0 +1,14 @@
+"""The detailed corner's parts and the lower arm's interfaces: the one list of each.
+
+Light on purpose (no Exudyn): the plan, the mesh generator, the simulate stage and the corner
+model all read these names, and the plan must be cheap to build.
+"""
+
+from __future__ import annotations
+
+# The rigid parts of the double-wishbone corner (models/vehicle/corner.py), each a mesh artifact of its
+# STL (meshes/<part>.stl): hub with wheel, upper arm, tie rod.
+RIGID_PARTS = ("hub", "upper_arm", "tie_rod")
+
+# The lower arm's interfaces in the mesh's order; the first is the flexible body's floating frame.
+ARM_INTERFACES = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad")

@@ -1,0 +1,131 @@
+"""Static equilibrium under gravity, then the event: the one way every vehicle model is solved.
+
+Exudyn facts this relies on (docs/exudyn-notes.md): sensors store every 10 ms unless told
+otherwise, so the write period is set to the solver step; ``SolveStatic`` needs
+``updateInitialValues=True`` or the dynamic run restarts from the undeformed state; and
+time-dependent user functions run during the static solve (at t = 1 s), so the road is gated shut
+until the static solve is done.
+"""
+
+from __future__ import annotations
+
+import time as wallclock
+from dataclasses import dataclass
+
+import exudyn as exu
+import numpy as np
+
+from models.road.events import RoadGate, StationRoad
+from models.runtime.progress import bar
+from models.vehicle.elements import StationSensors, station_channels
+
+# Newton's method of the implicit solver. Exudyn's default relative tolerance 1e-8 (of the
+# residual of the step's first guess, about 1.1e4 N here, the weights) takes 4 modified-Newton
+# iterations a step after the kerb on a Jacobian kept since before it; 1e-6 with a fresh Jacobian
+# after 2 iterations that do not converge takes 2.3 a step (MPV FVM, flexible arm, 12 mm kerb,
+# 2 s at 1 ms: 3.08 -> 2.30 iterations, 16 -> 19 Jacobians, 22 % less CPU). Every channel stays
+# within 1.2e-4 of its range of the 1e-8 solution (the ball joint's lateral force, 0.08 N of
+# 697 N; the damper, bushing and tyre forces within 2e-5), about 100x below the step's own
+# discretisation error (a 2 ms step moves the damper force by 3.2 %, so 1 ms is about 1 % off).
+# Alone, 1e-6 is slower (4.35 iterations a step): fewer slow steps trigger the Jacobian update,
+# so the stale Jacobian lives longer; the update after 2 iterations is what makes it pay.
+NEWTON_RELATIVE_TOLERANCE = 1e-6
+NEWTON_ITERATIONS_PER_JACOBIAN = 2
+
+
+def solver_provenance() -> dict[str, object]:
+    """What decides the numbers beyond the model and the step, for the artifact's provenance:
+    Exudyn's compiled module (:mod:`models.runtime.exudyn_module`), the integrator and Newton's
+    settings."""
+    from models.runtime.exudyn_module import compiled_module
+
+    return {
+        "exudyn_module": compiled_module(),
+        "integrator": "generalized-alpha",
+        "spectral_radius": exu.SimulationSettings().timeIntegration.generalizedAlpha.spectralRadius,
+        "newton_relative_tolerance": NEWTON_RELATIVE_TOLERANCE,
+        "newton_iterations_per_jacobian": NEWTON_ITERATIONS_PER_JACOBIAN,
+    }
+
+
+@dataclass(frozen=True)
+class Solution:
+    time: np.ndarray  # s, uniform, 0 = static equilibrium
+    static_seconds: float  # wall-clock time of the static solve
+    dynamic_seconds: float  # wall-clock time of the dynamic solve
+
+
+def settings(step: float, duration: float) -> exu.SimulationSettings:
+    """Generalized-alpha (Exudyn's default, spectral radius 0.9) at a fixed ``step`` (s), Newton
+    to :data:`NEWTON_RELATIVE_TOLERANCE`."""
+    n = int(round(duration / step))
+    if n < 1 or abs(n * step - duration) > 1e-9 * duration:
+        raise ValueError(f"duration {duration} s is not a whole number of steps of {step} s")
+    s = exu.SimulationSettings()
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = step
+    s.timeIntegration.endTime = duration
+    s.timeIntegration.numberOfSteps = n
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
+    s.timeIntegration.newton.maxModifiedNewtonIterations = NEWTON_ITERATIONS_PER_JACOBIAN
+    s.staticSolver.verboseMode = 0
+    s.show.computationTime = False
+    s.show.statistics = False
+    return s
+
+
+def equilibrium_then_event(
+    mbs: exu.MainSystem, gate: RoadGate, step: float, duration: float, label: str = "simulate"
+) -> Solution:
+    """Assemble, find the static equilibrium on level road, then run the event from it."""
+    s = settings(step, duration)
+    mbs.Assemble()
+    gate.open = False
+    t0 = wallclock.perf_counter()
+    mbs.SolveStatic(s, updateInitialValues=True)
+    t1 = wallclock.perf_counter()
+    gate.open = True
+    n = s.timeIntegration.numberOfSteps
+    with bar(total=n, desc=label, unit="step") as progress:
+        every = max(n // 100, 1)
+        count = [0]
+
+        def tick(mbs, t):
+            count[0] += 1
+            if count[0] % every == 0:
+                progress.update(every)
+            return True
+
+        if not progress.disable:  # a Python call every step, for the bar only
+            mbs.SetPreStepUserFunction(tick)
+        mbs.SolveDynamic(s)
+    t2 = wallclock.perf_counter()
+    return Solution(time=np.arange(n + 1) * step, static_seconds=t1 - t0, dynamic_seconds=t2 - t1)
+
+
+@dataclass
+class BuiltModel:
+    """An assembled-to-be Exudyn model with its road gate, roads and station sensors."""
+
+    system: exu.SystemContainer
+    mbs: exu.MainSystem
+    gate: RoadGate
+    roads: dict[str, StationRoad]
+    stations: dict[str, StationSensors]
+
+
+def run(
+    model: BuiltModel, step: float, duration: float, label: str = "simulate"
+) -> tuple[dict[str, np.ndarray], Solution]:
+    """Solve ``model`` (static, then the event) and return its contract channels."""
+    sol = equilibrium_then_event(model.mbs, model.gate, step, duration, label)
+    recorded = np.asarray(model.mbs.GetSensorStoredData(next(iter(model.stations.values())).wheel))
+    if len(recorded) != len(sol.time) or not np.allclose(
+        recorded[:, 0], sol.time, atol=step * 1e-6
+    ):
+        raise RuntimeError(f"sensors recorded {len(recorded)} rows, expected {len(sol.time)}")
+    channels: dict[str, np.ndarray] = {"time": sol.time}
+    for c, sensors in model.stations.items():
+        channels.update(station_channels(model.mbs, sensors, c, model.roads[c], sol.time))
+    return channels, sol
