@@ -25,6 +25,7 @@ import numpy as np
 
 from models.config.params import file_sha256
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 from pipeline import __version__
 
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
@@ -133,9 +134,6 @@ def provenance(stage: str, options: Mapping[str, Any], inputs: Mapping[str, str 
     }
 
 
-_PROJECT_ROOT = Path(__file__).resolve().parent.parent
-
-
 def portable_path(p: str | Path, artifact: str | Path) -> str:
     """How an artifact's provenance names its input ``p``, the same in any build folder and any
     checkout: relative to the artifact's own folder when ``p`` lies in the artifact's build
@@ -145,8 +143,8 @@ def portable_path(p: str | Path, artifact: str | Path) -> str:
     here = Path(os.path.abspath(artifact)).parent
     if p.is_relative_to(here.parent):
         return os.path.relpath(p, here)
-    if p.is_relative_to(_PROJECT_ROOT):
-        return p.relative_to(_PROJECT_ROOT).as_posix()
+    if p.is_relative_to(PROJECT_ROOT):
+        return p.relative_to(PROJECT_ROOT).as_posix()
     return str(p)
 
 
@@ -265,3 +263,44 @@ def read_json(path: str | Path) -> Any:
         raise InputError(path, None, "an existing JSON file") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise InputError(path, None, "valid JSON", str(exc)) from None
+
+
+def provenance_file(artifact: str | Path) -> Path:
+    """The provenance file of ``artifact``: the ``.json`` beside it (``x.npz`` -> ``x.json``)."""
+    return Path(artifact).with_suffix(".json")
+
+
+def read_provenance(artifact: str | Path, required: bool = True) -> dict:
+    """The provenance written beside ``artifact`` (:func:`write_npz`): the one reader of it.
+
+    ``required``: a missing file is bad input (:class:`InputError`); otherwise ``{}``. A file
+    that is not a JSON object is bad input either way."""
+    meta = provenance_file(artifact)
+    if not meta.exists():
+        if required:
+            raise InputError(
+                artifact, None, "an artifact with its provenance beside it", f"no {meta.name}"
+            )
+        return {}
+    prov = read_json(meta)
+    if not isinstance(prov, dict):
+        raise InputError(meta, None, "a provenance object (stage, versions, options, inputs)")
+    return prov
+
+
+def recorded_input(artifact: str | Path, role: str, required: bool = True) -> dict | None:
+    """The provenance record (``{"path", "sha256"}``) of input ``role`` of ``artifact``; None
+    when it records no such input (or, not ``required``, has no provenance)."""
+    inputs = read_provenance(artifact, required).get("inputs", {})
+    rec = inputs.get(role) if isinstance(inputs, dict) else None
+    return rec if isinstance(rec, dict) and "sha256" in rec else None
+
+
+def recorded_path(recorded: str | Path, artifact: str | Path) -> Path:
+    """An input path as ``artifact``'s provenance records it (:func:`portable_path`) resolved:
+    relative to the artifact's folder, else to the project's root, else as given."""
+    p = Path(recorded)
+    for candidate in (Path(artifact).parent / p, PROJECT_ROOT / p, p):
+        if candidate.exists():
+            return candidate
+    return p

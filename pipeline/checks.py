@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from models.runtime.errors import InputError
+from pipeline.artifacts import recorded_input
 
 # A suspension part (arm, knuckle, link) is centimetres to a metre across and grams to tens of
 # kilograms; a mesh in mm read as m is 1000x too large (1e9x the mass), in m read as mm 1000x
@@ -105,21 +106,6 @@ def size_warnings(nodes: np.ndarray, units: str | None, mass: float | None = Non
             f"in {likely}, or a density in the wrong unit)"
         )
     return out
-
-
-def recorded_input(artifact: Path, role: str) -> dict | None:
-    """The provenance record (``{"path", "sha256"}``) of input ``role`` of an artifact, from the
-    ``.json`` beside it; None if the artifact records no such input."""
-    from pipeline.artifacts import read_json
-
-    meta = Path(artifact).with_suffix(".json")
-    if not meta.exists():
-        raise InputError(
-            artifact, None, "an artifact with its provenance beside it", f"no {meta.name}"
-        )
-    prov = read_json(meta)
-    rec = prov.get("inputs", {}).get(role) if isinstance(prov, dict) else None
-    return rec if isinstance(rec, dict) and "sha256" in rec else None
 
 
 def same_input(artifact: Path, role: str, given: Path, option: str) -> None:

@@ -38,9 +38,9 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 from models.runtime.progress import say
 
-PROJECT_ROOT = Path(__file__).resolve().parent.parent
 _PROJECT_PACKAGES = ("pipeline", "stages", "models", "meshes")
 
 

@@ -30,8 +30,9 @@ import numpy as np
 
 from models.config.units import UNITS
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 
-PACKAGE_DATA = Path(__file__).resolve().parents[1]  # models/: the parameter files
+PACKAGE_DATA = PROJECT_ROOT / "models"  # the parameter files
 
 
 class Params:

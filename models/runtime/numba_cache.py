@@ -27,8 +27,9 @@ from functools import lru_cache
 from pathlib import Path
 
 from models.runtime.import_hook import on_first_import
+from models.runtime.paths import PROJECT_ROOT
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = PROJECT_ROOT
 PACKAGES = ("models", "stages")
 
 
