@@ -15,7 +15,6 @@ from models.road.events import (
     Event,
     RoadGate,
     SampledProfile,
-    profile_kind,
     station_roads,
     tyre_envelope,
 )
@@ -111,7 +110,7 @@ def test_disc_on_a_slope_and_on_any_sampled_profile():
 
 
 def test_registry_extends_the_event_kinds(tmp_path):
-    @profile_kind("test-ramp")
+    @PROFILE_KINDS.register("test-ramp")
     def ramp(p: Params, seed: int) -> SampledProfile:
         x = np.linspace(0, 3, 3001)
         return SampledProfile(x, np.clip(x - 1.0, 0, None) * p.number("slope") + seed * 0.0)

@@ -4,7 +4,7 @@ Every command that reads a load history (``durability rainflow --signal``, ``dur
 --signal``) goes through :func:`read_signal`, so a new format is added here once. ``.csv``: a
 column by header name or 0-based index (:mod:`models.formats.csv_table`); ``.rsp``/``.rpc``/``.tim``
 (RPC-III): a channel by name or 1-based number (:mod:`models.formats.rpc3`). Further formats
-register a reader with :func:`signal_format`.
+register a reader with ``@SIGNAL_FORMATS.register(extension, ...)``.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 from models.runtime.errors import InputError
+from models.runtime.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -30,19 +31,8 @@ class Signal:
     unit: str | None = None
 
 
-# extension (lower case, with dot) -> reader(path, channel or None) -> Signal
-SIGNAL_FORMATS: dict[str, Callable[[Path, str | None], Signal]] = {}
-
-
-def signal_format(*extensions: str):
-    """Register a reader ``f(path, channel) -> Signal`` for the given extensions."""
-
-    def register(f):
-        for ext in extensions:
-            SIGNAL_FORMATS[ext.lower()] = f
-        return f
-
-    return register
+# extension (with dot, any case) -> reader(path, channel or None) -> Signal
+SIGNAL_FORMATS: Registry[Callable[[Path, str | None], Signal]] = Registry(casefold=True)
 
 
 def split_spec(spec: str) -> tuple[Path, str | None]:
@@ -60,11 +50,7 @@ def read_signal(spec: str) -> Signal:
     Raises :class:`~models.runtime.errors.InputError` for an unknown format, a missing or ambiguous
     channel, or fewer than two samples."""
     path, channel = split_spec(spec)
-    reader = SIGNAL_FORMATS.get(path.suffix.lower())
-    if reader is None:
-        raise InputError(
-            path, "extension", f"one of {', '.join(sorted(SIGNAL_FORMATS))}", path.suffix or "none"
-        )
+    reader = SIGNAL_FORMATS.lookup(path.suffix, path, "extension", got=path.suffix or "none")
     sig = reader(path, channel)
     if sig.values.size < 2:
         raise InputError(path, sig.name, "at least two samples", sig.values.size)
@@ -73,7 +59,7 @@ def read_signal(spec: str) -> Signal:
     return sig
 
 
-@signal_format(".csv")
+@SIGNAL_FORMATS.register(".csv")
 def _read_csv(path: Path, channel: str | None) -> Signal:
     from models.formats.csv_table import read_csv_table
 
@@ -91,7 +77,7 @@ def _read_csv(path: Path, channel: str | None) -> Signal:
     return Signal(path, channel, table[channel])
 
 
-@signal_format(".rsp", ".rpc", ".tim")
+@SIGNAL_FORMATS.register(".rsp", ".rpc", ".tim")
 def _read_rpc3(path: Path, channel: str | None) -> Signal:
     from models.formats.rpc3 import channel as pick
     from models.formats.rpc3 import read_rpc3

@@ -30,13 +30,7 @@ from models.config.params import PACKAGE_DATA, Params
 
 # The profile type and the kinds' registry live below this module and the kinds' modules, so a
 # kind's module (models/road/random_profiles.py, ...) imports them from there and no import runs in a circle.
-from models.road.profile import (  # noqa: F401
-    PROFILE_KINDS,
-    ProfileBuilder,
-    SampledProfile,
-    check_profile,
-    profile_kind,
-)
+from models.road.profile import PROFILE_KINDS, SampledProfile, check_profile
 from models.runtime.errors import InputError
 
 EVENTS_DIR = PACKAGE_DATA / "events"
@@ -65,7 +59,7 @@ def _on_grid(p: Params, field: str, x: np.ndarray) -> int:
     return i
 
 
-@profile_kind("step")
+@PROFILE_KINDS.register("step")
 def step_profile(p: Params, seed: int) -> SampledProfile:
     """Flat road, then a step of ``height`` (m, up if positive) at ``position``."""
     x = _grid(p)
@@ -74,7 +68,7 @@ def step_profile(p: Params, seed: int) -> SampledProfile:
     return SampledProfile(x, z)
 
 
-@profile_kind("pothole")
+@PROFILE_KINDS.register("pothole")
 def pothole_profile(p: Params, seed: int) -> SampledProfile:
     """Flat road with a rectangular pothole of ``depth``, its edges (the corners of the level
     road) at ``position`` and ``position + pothole_length``; its walls span one sample."""
@@ -90,7 +84,7 @@ def pothole_profile(p: Params, seed: int) -> SampledProfile:
     return SampledProfile(x, z)
 
 
-@profile_kind("sampled")
+@PROFILE_KINDS.register("sampled")
 def sampled_profile(p: Params, seed: int) -> SampledProfile:
     """A measured or hand-made profile: lists ``x`` (m) and ``z`` (m; one list, or [left, right])."""
     x = np.atleast_1d(p.quantity("x", "m"))
@@ -285,7 +279,7 @@ def station_roads(
 
 
 # Other profile kinds register themselves on import (one line each); their modules import
-# SampledProfile and profile_kind from models.road.profile, never from this module.
+# SampledProfile and PROFILE_KINDS from models.road.profile, never from this module.
 from models.road import (  # noqa: E402  (registration imports, after the registry)
     opencrg,  # noqa: F401  (kind "opencrg")
     random_profiles,  # noqa: F401  (kinds "iso8608", "pave")

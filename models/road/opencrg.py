@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from models.config.params import PACKAGE_DATA, Params
-from models.road.profile import SampledProfile, profile_file, profile_kind
+from models.road.profile import PROFILE_KINDS, SampledProfile, profile_file
 from models.runtime.errors import InputError
 
 CRG_DIR = PACKAGE_DATA / "data" / "opencrg"
@@ -57,7 +57,7 @@ def surface_heights(road, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.asarray(road.uv_to_z(np.asarray(u, float), np.asarray(v, float)), float)
 
 
-@profile_kind("opencrg")
+@PROFILE_KINDS.register("opencrg")
 def opencrg_profile(p: Params, seed: int) -> SampledProfile:
     """Two wheel tracks of an OpenCRG road (module doc); ``seed`` is unused (measured road)."""
     road = read_crg(crg_path(p))

@@ -15,6 +15,7 @@ import numpy as np
 
 from models.config.params import Params
 from models.runtime.errors import InputError
+from models.runtime.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -32,17 +33,9 @@ class SampledProfile:
 
 
 ProfileBuilder = Callable[[Params, int], SampledProfile]
-PROFILE_KINDS: dict[str, ProfileBuilder] = {}
-
-
-def profile_kind(name: str) -> Callable[[ProfileBuilder], ProfileBuilder]:
-    """Register a profile builder under ``name`` (the ``kind`` of an event's [profile] table)."""
-
-    def register(builder: ProfileBuilder) -> ProfileBuilder:
-        PROFILE_KINDS[name] = builder
-        return builder
-
-    return register
+# the ``kind`` of an event's [profile] table -> builder(profile table, seed); a kind's module
+# registers its builder with ``@PROFILE_KINDS.register(kind)``
+PROFILE_KINDS: Registry[ProfileBuilder] = Registry()
 
 
 def profile_file(p: Params, data_dir: Path, what: str) -> Path:

@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from models.config.params import PACKAGE_DATA, Params
-from models.road.profile import SampledProfile, profile_kind
+from models.road.profile import PROFILE_KINDS, SampledProfile
 from models.runtime.errors import InputError
 
 ISO8608_TABLE = PACKAGE_DATA / "iso8608.toml"
@@ -281,7 +281,7 @@ def _shifted(x: np.ndarray, start: float, z: np.ndarray, x_road: np.ndarray) -> 
     return out
 
 
-@profile_kind("iso8608")
+@PROFILE_KINDS.register("iso8608")
 def iso8608_profile(p: Params, seed: int) -> SampledProfile:
     """Profile kind ``iso8608``: ``class`` (A..H), ``length``, ``spacing``, ``position``,
     ``n_min``, ``n_max``, ``track_spacing``, ``taper``, ``seed``."""
@@ -313,7 +313,7 @@ def iso8608_profile(p: Params, seed: int) -> SampledProfile:
     return SampledProfile(x, _shifted(x, start, z, x_road))
 
 
-@profile_kind("pave")
+@PROFILE_KINDS.register("pave")
 def pave_profile(p: Params, seed: int) -> SampledProfile:
     """Profile kind ``pave``: ``length``, ``spacing``, ``position``, ``course_min``,
     ``course_max``, ``joint_min``, ``joint_max``, ``joint_depth``, ``height_sd``,

@@ -23,7 +23,7 @@ from models.config.params import PACKAGE_DATA, Params
 from models.config.units import UNITS
 from models.formats.rpc3 import channel as pick
 from models.formats.rpc3 import read_rpc3
-from models.road.profile import SampledProfile, profile_file, profile_kind
+from models.road.profile import PROFILE_KINDS, SampledProfile, profile_file
 from models.runtime.errors import InputError
 
 RPC3_DIR = PACKAGE_DATA / "data" / "rpc3"
@@ -52,7 +52,7 @@ def displacement(path: Path, spec: str, p: Params, field: str) -> tuple[np.ndarr
     return c.values * UNITS[unit][0], c.dt
 
 
-@profile_kind("rpc3")
+@PROFILE_KINDS.register("rpc3")
 def rpc3_profile(p: Params, seed: int) -> SampledProfile:
     """Two tracks from displacement channels (module doc); ``seed`` is unused (measured)."""
     path = rpc3_path(p)

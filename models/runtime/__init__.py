@@ -1,7 +1,8 @@
 """What every floor needs and nothing domain-specific: the one error type for bad input
 (:mod:`errors`), progress bars and summary lines (:mod:`progress`), the choice of Exudyn's
 compiled module (:mod:`exudyn_module`), numba's cache key (:mod:`numba_cache`) and the
-first-import hook both use (:mod:`import_hook`).
+first-import hook both use (:mod:`import_hook`), the one registry of implementations by key or file
+extension (:mod:`registry`) and the project root (:mod:`paths`).
 
 May import: the standard library and third-party packages only (the bottom of ``models``).
 """

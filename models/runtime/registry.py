@@ -1,14 +1,15 @@
-"""One registry of named implementations: file readers by extension, road profile kinds,
-simulators by vehicle kind (meshio's format-registry pattern, written once).
+"""One registry of named implementations: mesh readers and signal readers by file extension, road
+profile kinds, simulators by vehicle kind (meshio's format-registry pattern, written once).
 
-A :class:`Registry` maps keys to callables, registered with a decorator at import time; a
-lookup of an unknown key raises :class:`~models.runtime.errors.InputError` naming the file, the
-field and the keys there are.
+A :class:`Registry` is a read-only mapping from keys to implementations, filled at import time
+(a table given to the constructor, or a decorator on each implementation); a lookup of an unknown
+key raises :class:`~models.runtime.errors.InputError` naming the file, the field and the keys
+there are.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Generic, TypeVar
 
@@ -17,22 +18,31 @@ from models.runtime.errors import InputError
 T = TypeVar("T")
 
 
-class Registry(Generic[T]):
-    """Named implementations of one kind (``what``: e.g. "a signal file format").
+class Registry(Mapping[str, T], Generic[T]):
+    """Named implementations of one kind, iterated in sorted order of their keys.
 
+    ``expected``: what a good key is, for the error of an unknown one, with ``{keys}`` standing
+    for the registered keys (comma-separated, sorted), e.g. ``"one of {keys}"``.
     ``casefold``: keys are compared in lower case (file extensions).
+    ``items``: implementations registered at construction (key -> implementation).
     """
 
-    def __init__(self, what: str, casefold: bool = False):
-        self.what = what
+    def __init__(
+        self,
+        expected: str = "one of {keys}",
+        casefold: bool = False,
+        items: Mapping[str, T] | None = None,
+    ):
+        self.expected = expected
         self.casefold = casefold
-        self._items: dict[str, T] = {}
+        self._items: dict[str, T] = {self._key(k): v for k, v in (items or {}).items()}
 
     def _key(self, key: str) -> str:
         return key.lower() if self.casefold else key
 
     def register(self, *keys: str) -> Callable[[T], T]:
-        """Decorator: register the decorated object under every key of ``keys``."""
+        """Decorator: register the decorated object under every key of ``keys`` (a later
+        registration of a key replaces the earlier)."""
 
         def add(obj: T) -> T:
             for k in keys:
@@ -41,8 +51,12 @@ class Registry(Generic[T]):
 
         return add
 
-    def __contains__(self, key: object) -> bool:
-        return isinstance(key, str) and self._key(key) in self._items
+    def __getitem__(self, key: str) -> T:
+        return self._items[self._key(key)]
+
+    def __delitem__(self, key: str) -> None:
+        """Drop ``key`` (a test's temporary registration)."""
+        del self._items[self._key(key)]
 
     def __iter__(self) -> Iterator[str]:
         return iter(sorted(self._items))
@@ -50,14 +64,12 @@ class Registry(Generic[T]):
     def __len__(self) -> int:
         return len(self._items)
 
-    def get(self, key: str, default: T | None = None) -> T | None:
-        """The implementation registered under ``key``, or ``default``."""
-        return self._items.get(self._key(key), default)
-
-    def lookup(self, key: str, file: str | Path | None, field: str | None) -> T:
+    def lookup(self, key: str, file: str | Path | None, field: str | None, got: object = None) -> T:
         """The implementation registered under ``key``; an unknown key is bad input of ``file``'s
-        ``field`` (:class:`InputError` listing the keys there are)."""
+        ``field`` (:class:`InputError`: expected :attr:`expected` with the keys there are, got
+        ``got``, default ``key``)."""
         obj = self._items.get(self._key(key))
         if obj is None:
-            raise InputError(file, field, f"{self.what}: one of {', '.join(self)}", key)
+            expected = self.expected.format(keys=", ".join(self))
+            raise InputError(file, field, expected, key if got is None else got)
         return obj

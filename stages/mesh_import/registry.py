@@ -10,17 +10,22 @@ import stages.mesh_import.gmsh_msh as gmsh_msh
 import stages.mesh_import.nastran_bdf as nastran_bdf
 import stages.mesh_import.vtk_xml as vtk_xml
 from models.runtime.errors import InputError
+from models.runtime.registry import Registry
 from stages.mesh_import.raw import VolumeMesh
 
-READERS: dict[str, Callable[[Path], VolumeMesh]] = {
-    ".msh": gmsh_msh.read,  # Gmsh 2.2 and 4.1, ASCII or binary
-    ".inp": abaqus_inp.read,  # Abaqus input deck
-    ".bdf": nastran_bdf.read,  # Nastran bulk data
-    ".nas": nastran_bdf.read,
-    ".dat": nastran_bdf.read,
-    ".vtu": vtk_xml.read,  # VTK XML unstructured grid
-    ".vtk": vtk_xml.read_legacy,  # VTK legacy
-}
+READERS: Registry[Callable[[Path], VolumeMesh]] = Registry(
+    "a mesh file ending in {keys} (or .stl for a surface)",
+    casefold=True,
+    items={
+        ".msh": gmsh_msh.read,  # Gmsh 2.2 and 4.1, ASCII or binary
+        ".inp": abaqus_inp.read,  # Abaqus input deck
+        ".bdf": nastran_bdf.read,  # Nastran bulk data
+        ".nas": nastran_bdf.read,
+        ".dat": nastran_bdf.read,
+        ".vtu": vtk_xml.read,  # VTK XML unstructured grid
+        ".vtk": vtk_xml.read_legacy,  # VTK legacy
+    },
+)
 
 NASTRAN = (".bdf", ".nas", ".dat")  # read compressed too (gzip), by the Nastran reader
 
@@ -31,14 +36,7 @@ def read_volume(path: str | Path) -> VolumeMesh:
     suffix = path.suffix.lower()
     if suffix == ".gz" and Path(path.stem).suffix.lower() in NASTRAN:  # lca.nas.gz
         suffix = Path(path.stem).suffix.lower()
-    reader = READERS.get(suffix)
-    if reader is None:
-        raise InputError(
-            path,
-            "format",
-            "a mesh file ending in " + ", ".join(sorted(READERS)) + " (or .stl for a surface)",
-            path.suffix or "no extension",
-        )
+    reader = READERS.lookup(suffix, path, "format", got=path.suffix or "no extension")
     if not path.is_file():
         raise InputError(path, None, "an existing, readable mesh file")
     return reader(path)

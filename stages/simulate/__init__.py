@@ -1,7 +1,7 @@
 """Simulate one load case (vehicle, model, event, station): the contract channels.
 
 One entry, :func:`simulate`, dispatches on the vehicle file's ``kind``. Each kind's module
-registers its simulator with :func:`stages.simulate.registry.simulator` (never importing this
+registers its simulator in :data:`stages.simulate.registry.SIMULATORS` (never importing this
 package) and is imported at the end of this file (one line per kind): ``simple`` is the saloon's
 QVM/FVM (study 1).
 """
@@ -12,7 +12,7 @@ import numpy as np
 
 from models.config.params import Params
 from models.road.events import Event
-from stages.simulate.registry import SIMULATORS, Simulator, simulator  # noqa: F401
+from stages.simulate.registry import SIMULATORS, Simulator  # noqa: F401
 
 
 def simulate(vehicle: Params, model: str, event: Event, **options: object) -> dict[str, np.ndarray]:

@@ -23,7 +23,7 @@ from models.vehicle.flexible_body import csr_from_arrays
 from models.vehicle.mpv_vehicle import MODELS, build, solve
 from models.vehicle.solve import solver_provenance
 from models.vehicle.tyre import TyreOnProfile
-from stages.simulate.registry import simulator
+from stages.simulate.registry import SIMULATORS
 from stages.simulate.simple import load_case_settings
 
 ARMS = ("flexible", "rigid")
@@ -77,7 +77,7 @@ def profile_road(event: Event, station: str, gate: RoadGate) -> TyreOnProfile:
     return TyreOnProfile(xs, np.interp(xs, x, z), event.speed, gate)
 
 
-@simulator("corner")
+@SIMULATORS.register("corner")
 def simulate_corner(
     vehicle: Params,
     model: str,

@@ -1,4 +1,5 @@
-"""The simulators by vehicle kind: each kind's module registers its simulator here.
+"""The simulators by vehicle kind: each kind's module registers its simulator here, with
+``@SIMULATORS.register(kind)``.
 
 Apart from the package's ``__init__`` (which imports the kinds' modules so that they register),
 so that a kind's module never imports the package that imports it.
@@ -6,12 +7,13 @@ so that a kind's module never imports the package that imports it.
 
 from __future__ import annotations
 
-from typing import Callable, Protocol
+from typing import Protocol
 
 import numpy as np
 
 from models.config.params import Params
 from models.road.events import Event
+from models.runtime.registry import Registry
 
 
 class Simulator(Protocol):
@@ -20,14 +22,5 @@ class Simulator(Protocol):
     ) -> dict[str, np.ndarray]: ...
 
 
-SIMULATORS: dict[str, Simulator] = {}
-
-
-def simulator(kind: str) -> Callable[[Simulator], Simulator]:
-    """Register the simulator of vehicle files whose ``kind`` is ``kind``."""
-
-    def register(fn: Simulator) -> Simulator:
-        SIMULATORS[kind] = fn
-        return fn
-
-    return register
+# a vehicle file's ``kind`` -> the simulator of its load cases
+SIMULATORS: Registry[Simulator] = Registry()

@@ -10,7 +10,7 @@ from models.runtime.errors import InputError
 from models.vehicle.fvm import build_fvm, wheelbase
 from models.vehicle.qvm import build_qvm, qvm_station
 from models.vehicle.solve import run, solver_provenance
-from stages.simulate.registry import simulator
+from stages.simulate.registry import SIMULATORS
 
 BUILDERS = {"qvm": build_qvm, "fvm": build_fvm}
 
@@ -34,7 +34,7 @@ def load_case_settings(
     return station, duration, step
 
 
-@simulator("simple")
+@SIMULATORS.register("simple")
 def simulate_simple(
     vehicle: Params,
     model: str,
