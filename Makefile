@@ -5,7 +5,10 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 DUR := $(VENV)/bin/durability
-STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
+# The venv is the lock (requirements.lock: every package at one version, with its hashes) plus the
+# project itself; the stamp's name changes with either file, so an edit to one reinstalls.
+LOCK := requirements.lock
+STAMP := $(VENV)/.installed-$(shell cat pyproject.toml $(LOCK) | sha256sum | cut -c1-12)
 export MPLBACKEND := Agg
 # `make clean durability`, `make mesh reduce`: several goals run one after another, each in a make
 # of its own (a parallel make would run `clean` beside the up-to-date checks of the others).
@@ -25,12 +28,21 @@ MAKEFLAGS += --jobs=$(shell nproc)
 
 setup: $(STAMP)
 
-$(STAMP): pyproject.toml
+# pip installs only what the lock names, each file checked against its hash (pip itself too); a
+# package the lock no longer names leaves the venv; the project goes in without its dependencies
+# and without build isolation, so its build uses the lock's setuptools, not a fresh download.
+$(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PY) -m pip install -q --require-hashes -r $(LOCK)
+	@unlocked=$$(comm -23 <($(PY) -m pip freeze -q --exclude-editable | $(LOCK_NAMES)) \
+	                      <(grep -E '^[A-Za-z0-9]' $(LOCK) | $(LOCK_NAMES))); \
+	 test -z "$$unlocked" || { echo "not in $(LOCK), uninstalled:" $$unlocked; \
+	                           $(PY) -m pip uninstall -q -y $$unlocked; }
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
 	@rm -f $(VENV)/.installed-*
 	@touch $@
+# The normalised project names of `name==version` lines, sorted (for comm).
+LOCK_NAMES = sed -E 's/[=; ].*//' | tr 'A-Z_.' 'a-z--' | sort -u
 
 # The suite runs the lint first (layers, cycles, ruff), then pytest on both cores.
 test: $(STAMP)
@@ -43,12 +55,12 @@ LINT_PACKAGES := pipeline stages models meshes
 lint: $(STAMP)
 	$(VENV)/bin/lint-imports --config pyproject.toml
 	$(PY) tools/import_cycles.py . $(LINT_PACKAGES)
+	$(PY) tools/check_lock.py
 	$(VENV)/bin/ruff check $(LINT_PACKAGES) tests benchmarks tools
 	$(VENV)/bin/ruff format --check $(LINT_PACKAGES) tests benchmarks tools
 
-# Benchmarks also need their peers (the `bench` extra: pyLife).
+# Benchmarks also need their peers (the `bench` extra: pyLife), which the lock holds.
 bench: $(STAMP)
-	$(PY) -m pip install -q -e '.[test,bench]'
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
 
 clean:
