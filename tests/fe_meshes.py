@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.fe.tet10 import TET10_EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
+from models.fe.tet10 import EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
 
 # Kuhn's six tetrahedra of the unit cube; cube corner k is at (k & 1, k >> 1 & 1, k >> 2 & 1).
 _KUHN = np.array(
@@ -53,7 +53,7 @@ def _orient(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
 
 def tet4_to_tet10(nodes: np.ndarray, elements: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Add the mid-edge nodes (shared between elements) to a Tet4 mesh."""
-    edges = np.sort(elements[:, TET10_EDGES], axis=2).reshape(-1, 2)
+    edges = np.sort(elements[:, EDGES], axis=2).reshape(-1, 2)
     unique, inverse = np.unique(edges, axis=0, return_inverse=True)
     mids = 0.5 * (nodes[unique[:, 0]] + nodes[unique[:, 1]])
     mid_ids = len(nodes) + inverse.reshape(-1, 6)

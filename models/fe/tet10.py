@@ -17,7 +17,6 @@ import numpy as np
 
 # mid-edge node k (node 4 + k) sits on the edge EDGES[k]
 EDGES = np.array([[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3]])
-TET10_EDGES = EDGES
 # swapping corners 1 and 2 turns an element inside out; the mid-edge slots follow:
 # 01 <-> 20, 12 stays (as 21), 03 stays, 13 <-> 23
 FLIP = {4: np.array([0, 2, 1, 3]), 10: np.array([0, 2, 1, 3, 6, 5, 4, 7, 9, 8])}

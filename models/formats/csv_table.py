@@ -377,13 +377,22 @@ def _refuse(path: Path, block: bytes, index: int, number: int, col: int, names: 
         raise _NotFast from None
     if '"' in text or "\r" in text.rstrip("\r") or not any(c.strip() for c in cells):
         raise _NotFast
+    _row_values(path, number, cells, names)
+    raise _NotFast  # a cell only Python's float() reads (e.g. other white space)
+
+
+def _row_values(path: Path, number: int, cells: list[str], names: list[str]) -> list[float]:
+    """The numbers of file line ``number``'s ``cells``, one per column of ``names``; a wrong cell
+    count or a cell that is no finite number -> :class:`InputError` naming the row (and column)."""
     if len(cells) != len(names):
         raise InputError(path, f"row {number}", f"{len(names)} cells", len(cells))
+    values = []
     for j, cell in enumerate(cells):
         v = _number(cell.strip())
         if v is None or not math.isfinite(v):
             raise InputError(path, f"row {number}, column {names[j]}", "a finite number", cell)
-    raise _NotFast  # a cell only Python's float() reads (e.g. other white space)
+        values.append(v)
+    return values
 
 
 def _read_csv_module(path: Path) -> dict[str, np.ndarray]:
@@ -408,13 +417,7 @@ def _read_csv_module(path: Path) -> dict[str, np.ndarray]:
         raise InputError(path, "header", "distinct column names", ",".join(names))
     values = np.empty((len(data), len(names)))
     for i, (number, row) in enumerate(data):
-        if len(row) != len(names):
-            raise InputError(path, f"row {number}", f"{len(names)} cells", len(row))
-        for j, cell in enumerate(row):
-            v = _number(cell.strip())
-            if v is None or not math.isfinite(v):
-                raise InputError(path, f"row {number}, column {names[j]}", "a finite number", cell)
-            values[i, j] = v
+        values[i] = _row_values(path, number, row, names)
     return {name: values[:, j] for j, name in enumerate(names)}
 
 
