@@ -215,8 +215,8 @@ def test_fuzz_run_files(edits):
 @given(edits=mutations, which=st.sampled_from(["missions/default.toml", "materials.toml"]))
 def test_fuzz_missions_and_materials(edits, which):
     from models.config.params import Params
-    from pipeline.commands.reduce import load_material
     from stages.fatigue.mission import load_mission
+    from stages.reduce.material import elastic_material
 
     text = (ROOT / "models" / which).read_text()
     with tempfile.TemporaryDirectory() as tmp:
@@ -226,7 +226,7 @@ def test_fuzz_missions_and_materials(edits, which):
             if which.startswith("missions"):
                 load_mission(Params.load(path), "m")
             else:
-                load_material(path, "steel")
+                elastic_material(path, "steel")
         except InputError as exc:
             one_line_refusal(exc)
 

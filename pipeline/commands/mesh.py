@@ -15,19 +15,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
-from models.config.params import Params
-from models.config.schemas import PARTS
-from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, write_npz
 from pipeline.checks import check_mesh_arrays, size_warnings
-from stages.mesh_import import prepare, read_volume, rigid_part, tetralise_stl
+from stages.mesh_import import prepare, read_volume, rigid_part
 from stages.mesh_import.interface_names import load_names, rename
-from stages.mesh_import.quality import SLIVER_QUALITY, shape_quality
-from stages.mesh_import.stl_surface import read_surface
-from stages.mesh_import.units import length_scale
+from stages.mesh_import.quality import SLIVER_QUALITY, sliver_count
+from stages.mesh_import.rigid import part_density
+from stages.mesh_import.selectors import part_table
+from stages.mesh_import.tetralise import tetralise_stl_mm
 
 HELP = "import a part: FE volume mesh (Gmsh, Abaqus, Nastran, VTK) or STL -> mesh artifact"
 ORDER = 10
@@ -86,31 +82,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _part(args: argparse.Namespace) -> Params | None:
-    if args.part is None:
-        return None
-    parts = Params.load(args.parts, PARTS)
-    if not parts.has(args.part):
-        raise InputError(args.parts, args.part, f"a part table, one of {parts.keys()}")
-    return parts.section(args.part)
-
-
 def run(args: argparse.Namespace) -> int:
-    part = _part(args)
+    part = None if args.part is None else part_table(args.parts, args.part)
     inputs = {"input": args.input} | ({"parts": args.parts} if part is not None else {})
     options = {"units": args.units, "part": args.part}
     is_stl = args.input.suffix.lower() == ".stl"
     if is_stl and not args.flexible:
-        if args.density is not None:
-            density = args.density
-        elif part is not None:
-            density = part.quantity("density", "kg/m^3", positive=True)
-        else:
-            raise InputError(
-                args.input,
-                "density",
-                "--density or --part NAME (density in the parts file) for a rigid STL part",
-            )
+        density = part_density(args.input, args.density, part)
         arrays, summary = rigid_part(args.input, density, args.units)
         options["density"] = density
         write_npz(args.out, arrays, provenance("mesh", options, inputs))
@@ -122,10 +100,8 @@ def run(args: argparse.Namespace) -> int:
             say(f"mesh: warning: {args.input.name}: {warning}")
         return 0
     if is_stl:
-        scale = length_scale(read_surface(args.input).vertices, args.units, args.input)
-        raw = tetralise_stl(args.input, args.size * 1e-3 / scale, args.order)
+        raw, units = tetralise_stl_mm(args.input, args.size, args.order, args.units)
         options |= {"flexible": True, "size_mm": args.size, "order": args.order}
-        units = "m" if scale == 1.0 else "mm"
     else:
         raw = read_volume(args.input)
         units = args.units
@@ -155,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
             f"mesh: the file's material: E {float(arrays['material.E']) / 1e9:.4g} GPa, nu "
             f"{float(arrays['material.nu']):.4g}, rho {float(arrays['material.rho']):.5g} kg/m^3"
         )
-    slivers = int(np.sum(shape_quality(arrays["nodes"], arrays["elements"]) < SLIVER_QUALITY))
+    slivers = sliver_count(arrays["nodes"], arrays["elements"])
     if slivers:
         say(
             f"mesh: warning: {slivers} elements of shape quality below {SLIVER_QUALITY} "

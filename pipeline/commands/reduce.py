@@ -13,15 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
-from models.config.materials import load_elastic
 from models.config.params import PACKAGE_DATA
-from models.fe.assembly import Material
 from models.fe.spd_factor import SOLVERS
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import bounded_int, check_mesh_arrays, finite, size_warnings
 from stages.reduce import reduce_body
+from stages.reduce.material import elastic_material, mesh_material
 
 HELP = "Craig-Bampton reduction of a Tet4/Tet10 mesh with RBE2 interfaces and stress modes"
 ORDER = 20
@@ -63,26 +62,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
-def load_material(path: Path, name: str) -> Material:
-    """E, nu, rho of ``[name]`` in the materials file (unknown name -> InputError), through
-    the project's one materials loader."""
-    e = load_elastic(path, name)
-    return Material(E=e.E, nu=e.nu, rho=e.rho)
-
-
-def mesh_material(mesh, path: Path) -> Material:
-    """The mesh artifact's own material (``material.E|nu|rho``, SI), else InputError."""
-    if not all(f"material.{k}" in mesh for k in ("E", "nu", "rho")):
-        raise InputError(
-            path,
-            "material.E",
-            "a mesh with its own material (a Nastran deck's MAT1), or --material NAME",
-        )
-    return Material(
-        E=float(mesh["material.E"]), nu=float(mesh["material.nu"]), rho=float(mesh["material.rho"])
-    )
-
-
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.modes <= MAX_MODES:
         raise InputError(
@@ -95,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     mesh = read_npz(args.mesh, required=MESH_REQUIRED)
     check_mesh_arrays(mesh, args.mesh)
     material = (
-        load_material(args.materials, args.material)
+        elastic_material(args.materials, args.material)
         if args.material is not None
         else mesh_material(mesh, args.mesh)
     )

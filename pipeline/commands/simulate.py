@@ -9,31 +9,21 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from models.config.params import PACKAGE_DATA, Params
+from models.config.params import Params
 from models.config.schemas import VEHICLE
 from models.road.events import Event
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from models.vehicle.corner_layout import RIGID_PARTS
-from models.vehicle.mpv_vehicle import check_vehicle
-from pipeline.artifacts import provenance, read_npz, write_npz
-from pipeline.checks import bounded_int, check_corner_flex, finite, positive_float
+from pipeline.artifacts import provenance, write_npz
+from pipeline.checks import bounded_int, finite, positive_float
+from pipeline.corner_artifacts import corner_inputs
+from pipeline.vehicle_files import vehicle_file
 from stages.simulate import simulate
+from stages.simulate.load_case import MAX_STEPS, check_cost
 
 HELP = "simulate a vehicle model over a road event (static equilibrium, then the event)"
 ORDER = 30
-
-
-def vehicle_file(name: str) -> Path:
-    """``models/<name>.toml`` for a vehicle name, or the path of a vehicle file itself."""
-    path = Path(name)
-    if path.suffix == ".toml":
-        return path
-    path = PACKAGE_DATA / f"{name}.toml"
-    if not path.exists() or not Params.load(path).has("kind"):
-        known = sorted(f.stem for f in PACKAGE_DATA.glob("*.toml") if Params.load(f).has("kind"))
-        raise InputError(None, "--vehicle", f"one of {', '.join(known)} or a .toml file", name)
-    return path
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -94,75 +84,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", required=True, type=Path, help="output .npz")
 
 
-def _rigid_paths(values: list[str]) -> dict[str, Path]:
-    """``--rigid PART=FILE`` options: exactly one artifact for each rigid part of the corner."""
-    out: dict[str, Path] = {}
-    for v in values:
-        name, sep, file = v.partition("=")
-        if not sep or name not in RIGID_PARTS or not file or name in out:
-            raise InputError(
-                None, "--rigid", f"PART=FILE, once for each of {', '.join(RIGID_PARTS)}", v
-            )
-        out[name] = Path(file)
-    missing = [n for n in RIGID_PARTS if n not in out]
-    if missing:
-        raise InputError(
-            None,
-            "--rigid",
-            f"PART=FILE for each of {', '.join(RIGID_PARTS)}",
-            f"none for {', '.join(missing)}",
-        )
-    return out
-
-
-def corner_inputs(
-    vehicle: Params, arm: str | None, flex: Path | None, rigid: list[str]
-) -> tuple[dict, dict[str, Path]]:
-    """A corner vehicle's artifacts (every one named on the command line, none built here):
-    the simulator's keyword options and the provenance inputs."""
-    check_vehicle(vehicle)  # every field, before any artifact is read
-    if flex is None:
-        raise InputError(None, "--flex", "the lower arm's flex artifact (durability reduce)")
-    part_paths = _rigid_paths(rigid)
-    arrays = read_npz(flex, required=("nodes", "mode_basis", "mass_matrix.data", "interface_names"))
-    check_corner_flex(arrays, flex, vehicle)  # before Exudyn sees it (no solver chatter)
-    parts = {
-        n: read_npz(p, required=("mass", "centre_of_mass", "inertia"))
-        for n, p in part_paths.items()
-    }
-    inputs = {"flex": flex} | {f"part.{n}": p for n, p in part_paths.items()}
-    return {"arm": arm or "flexible", "flex": arrays, "parts": parts}, inputs
-
-
-# About 3 ms a step for the corner with the flexible arm (README, bench_corner): 2e6 steps are
-# about 2 hours; a mistyped duration (1e9 s) would run for years without a word.
-MAX_STEPS = 2_000_000
-
-
-def check_cost(vehicle: Params, event: Event, args: argparse.Namespace) -> None:
-    """Refuse a run of more than MAX_STEPS solver steps unless --force, with its cost."""
-    step = (
-        args.step if args.step is not None else vehicle.quantity("solver.step", "s", positive=True)
-    )
-    duration = args.duration if args.duration is not None else event.duration
-    steps = duration / step
-    if steps > MAX_STEPS and not args.force:
-        raise InputError(
-            None,
-            "--duration",
-            f"at most {MAX_STEPS:.0e} solver steps, or --force "
-            f"(about {steps * 3e-3 / 3600:.3g} h at 3 ms a step)",
-            f"{duration:g} s at {step:g} s = {steps:.3g} steps",
-        )
-
-
 def run(args: argparse.Namespace) -> int:
     vpath = vehicle_file(args.vehicle)
     vehicle = Params.load(vpath, VEHICLE)
     event = Event.load(args.event, seed=args.seed)
     if args.out.suffix != ".npz":
         raise InputError(None, "--out", "a path ending in .npz", str(args.out))
-    check_cost(vehicle, event, args)
+    check_cost(vehicle, event, args.step, args.duration, args.force)
     info: dict = {}
     extra, inputs = {}, {}
     if vehicle.has("kind") and vehicle.text("kind") == "corner":

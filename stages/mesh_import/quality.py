@@ -28,6 +28,11 @@ def shape_quality(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     return 6.0 * np.sqrt(2.0) * corner_volumes(nodes, elements) / longest**3
 
 
+def sliver_count(nodes: np.ndarray, elements: np.ndarray) -> int:
+    """How many elements are slivers (shape quality below :data:`SLIVER_QUALITY`)."""
+    return int(np.sum(shape_quality(nodes, elements) < SLIVER_QUALITY))
+
+
 def tet10_jacobians_at_nodes(nodes: np.ndarray, elements: np.ndarray) -> np.ndarray:
     """det(dx/dxi) of each Tet10 at each of its ten nodes: (ne, 10); 6 V for a straight one."""
     return _det_j(nodes, elements, _tet10_node_points())

@@ -11,9 +11,24 @@ from pathlib import Path
 
 import numpy as np
 
+from models.config.params import Params
 from models.runtime.errors import InputError
 from stages.mesh_import.stl_surface import read_surface
 from stages.mesh_import.units import length_scale
+
+
+def part_density(path: Path, density: float | None, part: Params | None) -> float:
+    """A rigid part's density (kg/m^3): ``density`` when given (``--density``), else the part
+    table's ``density``; neither is bad input naming the surface file ``path``."""
+    if density is not None:
+        return density
+    if part is not None:
+        return part.quantity("density", "kg/m^3", positive=True)
+    raise InputError(
+        path,
+        "density",
+        "--density or --part NAME (density in the parts file) for a rigid STL part",
+    )
 
 
 def rigid_part(

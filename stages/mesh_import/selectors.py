@@ -9,14 +9,25 @@ reach). Lengths in m or mm, converted by the unit-checked loader.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Iterator
 
 import numpy as np
 
 from models.config.params import Params
+from models.config.schemas import PARTS
 from models.runtime.errors import InputError
 
 SHAPES = ("cylinder", "sphere")
+
+
+def part_table(parts_file: Path, name: str) -> Params:
+    """The table ``[name]`` of the parts file (density, interface selectors and order); a name
+    the file has no table for is bad input naming the file and the names it has."""
+    parts = Params.load(parts_file, PARTS)
+    if not parts.has(name):
+        raise InputError(parts_file, name, f"a part table, one of {parts.keys()}")
+    return parts.section(name)
 
 
 def select(sel: Params, points: np.ndarray, surface_nodes: np.ndarray) -> np.ndarray:

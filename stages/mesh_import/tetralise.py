@@ -17,6 +17,7 @@ from models.fe.tet10 import GMSH_TO_VTK_TET10
 from models.runtime.errors import InputError
 from stages.mesh_import.raw import VolumeMesh
 from stages.mesh_import.stl_surface import read_surface
+from stages.mesh_import.units import length_scale
 
 # gmsh's Tet10 numbers the last two mid-edge nodes 23, 13; VTK (contract) 13, 23
 FEATURE_ANGLE_DEG = 40.0  # surface patches split where facets meet at more than this
@@ -66,3 +67,14 @@ def tetralise_stl(path: str | Path, size: float, order: int = 2) -> VolumeMesh:
     if order == 2:
         elements = elements[:, GMSH_TO_VTK_TET10]
     return VolumeMesh(coords.reshape(-1, 3), elements, {})
+
+
+def tetralise_stl_mm(
+    path: Path, size_mm: float, order: int, units: str | None
+) -> tuple[VolumeMesh, str]:
+    """:func:`tetralise_stl` with the element size in mm whatever the STL's length unit
+    (``units`` "m" or "mm", or None: judged from the surface's size, as
+    :func:`~stages.mesh_import.units.length_scale` does). Returns the volume mesh in the STL's
+    units and those units."""
+    scale = length_scale(read_surface(path).vertices, units, path)
+    return tetralise_stl(path, size_mm * 1e-3 / scale, order), ("m" if scale == 1.0 else "mm")

@@ -21,10 +21,9 @@ from models.vehicle.corner import DoubleWishboneCorner, RigidPart
 from models.vehicle.corner_layout import RIGID_PARTS
 from models.vehicle.flexible_body import csr_from_arrays
 from models.vehicle.mpv_vehicle import MODELS, build, solve
-from models.vehicle.solve import solver_provenance
 from models.vehicle.tyre import TyreOnProfile
+from stages.simulate.load_case import load_case_settings, record_solve
 from stages.simulate.registry import SIMULATORS
-from stages.simulate.simple import load_case_settings
 
 ARMS = ("flexible", "rigid")
 
@@ -118,15 +117,5 @@ def simulate_corner(
         tyre_road = profile_road(event, station, gate)
     built = build(vehicle, model, corner, roads, gate, tyre_road)
     channels, solution = solve(built, step, duration, label=f"{model} {arm} {event.name}")
-    if info is not None:
-        info.update(
-            station=station,
-            step=step,
-            duration=duration,
-            arm=arm,
-            steps=len(solution.time) - 1,
-            static_seconds=solution.static_seconds,
-            dynamic_seconds=solution.dynamic_seconds,
-            solver=solver_provenance(),
-        )
+    record_solve(info, solution, station, step, duration, arm=arm)
     return channels

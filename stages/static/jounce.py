@@ -130,3 +130,21 @@ def jounce_case(vehicle: Params, factor: float = 3.0) -> JounceCase:
         tie_rod=float(x[3]),
         bar_torque=float(x[8]),
     )
+
+
+def jounce_load_cases(
+    vehicle: Params, factor: float
+) -> tuple[list[dict[str, np.ndarray]], dict[str, np.ndarray]]:
+    """The two load cases of ``durability static --jounce``: the arm's jounce loads of
+    ``factor`` W (:func:`jounce_case`), then 1 N up at the ball joint (its stiffness, see
+    :func:`stages.static.artifact.static_arrays`); and the case's ``jounce.*`` arrays (the
+    factor, W in N, the tie rod's force in N and the bar's torque in N m)."""
+    case = jounce_case(vehicle, factor)
+    cases = [case.loads(), {"ball_joint": np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])}]
+    arrays = {
+        "jounce.factor": np.array(factor),
+        "jounce.corner_load": np.array(case.corner_load),
+        "jounce.tie_rod": np.array(case.tie_rod),
+        "jounce.bar_torque": np.array(case.bar_torque),
+    }
+    return cases, arrays
