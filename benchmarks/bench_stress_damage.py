@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_limits
 
 from models.config.params import PACKAGE_DATA, Params
 from models.runtime.progress import set_quiet
-from stages.fatigue import channel_damage, cycle_damage, load_material
+from stages.fatigue import channel_damage, cycle_damage, fatigue_material
 from stages.fatigue.damage import CHUNK_CYCLES
 from stages.rainflow import count_cycles
 from stages.stress import recover_turning_points
@@ -110,7 +110,7 @@ def main() -> None:
     modes = rng.standard_normal((N_NODES, 6, N_MODES)) * (30e6 / np.sqrt(N_MODES))
     q = band_limited(rng, n_t, N_MODES, 40.0)
     surface = np.arange(N_NODES)
-    steel = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+    steel = fatigue_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
     load0 = os.getloadavg()
 
     # compile outside the timing (or load numba's cache)

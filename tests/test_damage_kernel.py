@@ -14,10 +14,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from models.config.params import PACKAGE_DATA, Params
-from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, equivalent_amplitude, load_material
+from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, equivalent_amplitude, fatigue_material
 from stages.fatigue.damage import CHUNK_CYCLES, channel_damage, channel_damage_supported
 
-STEEL = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+STEEL = fatigue_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
 # a fractional slope sends the S-N curve through pow, an integer one through repeated products
 MATERIALS = {
     "k=5": STEEL,

@@ -17,7 +17,7 @@ from stages.fatigue import (
     assess,
     cycle_damage,
     equivalent_amplitude,
-    load_material,
+    fatigue_material,
     load_mission,
 )
 
@@ -125,7 +125,7 @@ def test_fkm_is_continuous_at_its_regime_boundaries():
 
 def test_shipped_steel_has_its_fatigue_data_and_sources():
     params = Params.load(PACKAGE_DATA / "materials.toml")
-    steel = load_material(params, "steel")
+    steel = fatigue_material(params, "steel")
     assert steel.ultimate == 1000 * MPA and steel.yield_strength == 750 * MPA
     assert steel.component_fatigue_strength == pytest.approx(450 * MPA * 0.69, rel=1e-12)
     assert steel.knee_cycles == 1e6 and steel.basquin_slope == 5
@@ -144,7 +144,7 @@ def test_shipped_steel_has_its_fatigue_data_and_sources():
     # the elastic constants the reduce stage reads are still there
     assert params.quantity("steel.E", "Pa") == 210e9
     with pytest.raises(InputError, match="unobtainium"):
-        load_material(params, "unobtainium")
+        fatigue_material(params, "unobtainium")
 
 
 def test_default_mission_holds_the_default_run_events():

@@ -27,7 +27,7 @@ from pipeline.artifacts import read_npz
 from pipeline.cli import main
 from pipeline.plan import Artifacts, default_plan, load_run
 from pipeline.runner import PROJECT_ROOT, is_stale
-from stages.fatigue import load_material
+from stages.fatigue import fatigue_material
 
 EVENTS = PROJECT_ROOT / "models" / "events"
 # Short versions of the mission's events: the same roads, started close to their feature
@@ -150,7 +150,7 @@ def test_damage_equals_miner_sum_of_stored_cycles(chain):
     each node's stored stress gradient; the mission damage = sum of passes x damage per pass."""
     config, a, _ = chain
     materials = PACKAGE_DATA / "materials.toml"
-    material = load_material(Params.load(materials), config.options["fatigue"]["material"])
+    material = fatigue_material(Params.load(materials), config.options["fatigue"]["material"])
     prov = json.loads(a.damage("qvm").with_suffix(".json").read_text())["options"]
     assert prov["method"] == "strain-life" and prov["miner"] == "haibach"
     assert prov["mean_stress"] == "fkm"

@@ -617,7 +617,7 @@ def test_fatigue_refuses_artifacts_of_other_inputs(tmp_path, capsys, case, field
 
 
 def test_report_reads_the_convergence_table_or_says_it_is_missing(tmp_path):
-    from pipeline.commands.report import _convergence
+    from pipeline.report_inputs import convergence_table
     from stages.report.durability import _convergence_section
     from stages.report.page import _section
 
@@ -635,9 +635,9 @@ def test_report_reads_the_convergence_table_or_says_it_is_missing(tmp_path):
             }
         )
     )
-    Data.convergence = _convergence(path)
+    Data.convergence = convergence_table(path)
     html = _section(_convergence_section(Data()), 2)
     assert "<td>731</td>" in html and "three meshes" in html
     path.write_text(json.dumps({"columns": ["a", "b"], "rows": [["only one"]]}))
     with pytest.raises(InputError, match="columns, rows"):
-        _convergence(path)
+        convergence_table(path)

@@ -15,7 +15,7 @@ from fe_meshes import beam_mesh_artifact
 from models.config.params import PACKAGE_DATA, Params
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.cli import main
-from stages.fatigue import channel_damage, load_material
+from stages.fatigue import channel_damage, fatigue_material
 from stages.stress import (
     TurningPointStream,
     equivalent_stress,
@@ -381,7 +381,7 @@ def test_channel_damage_in_chunks_equals_the_whole_array_sum_and_the_arithmetic(
     to 3 chunks of cycles."""
     from stages.fatigue.damage import CHUNK_CYCLES, cycle_damage
 
-    steel = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+    steel = fatigue_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
     rng = np.random.default_rng(13)
     sizes = rng.integers(0, 400, 600)
     sizes[[5, 77, 300]] = [0, 3 * CHUNK_CYCLES + 7, CHUNK_CYCLES]
@@ -483,7 +483,7 @@ def chain(tmp_path_factory):
 def test_chain_damage_equals_damage_recomputed_from_the_stored_cycles(chain):
     d, flex = chain
     dmg = read_npz(d / "mpv-fvm.npz")
-    steel = load_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
+    steel = fatigue_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
     # one pass of pave covers min(62 m, 11.11 m/s x 1.999 s) - 2 m of the pave road
     pave_pass = 40 / 3.6 * 1.999 - 2.0
     passes = {"kerb": 10.0, "pothole": 2.0, "pave": 1000.0 / pave_pass}

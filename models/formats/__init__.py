@@ -1,6 +1,6 @@
-"""File formats of measured data: numeric CSV tables (:mod:`csv_table`), RPC-III time
-histories (:mod:`rpc3`), one channel of any signal file chosen by extension
-(:mod:`signal_file`).
+"""File formats of measured data and of results: numeric CSV tables (:mod:`csv_table`),
+RPC-III time histories (:mod:`rpc3`), one channel of any signal file chosen by extension
+(:mod:`signal_file`), volume meshes with point data for VTK viewers (:mod:`vtu`).
 
 May import: :mod:`models.config`, :mod:`models.runtime`; not :mod:`models.fe` or
 :mod:`models.signal` (independent siblings).

@@ -17,85 +17,22 @@ from pathlib import Path
 
 import numpy as np
 
-from models.config.materials import load_fatigue, load_strain_life
-from models.config.params import PACKAGE_DATA, Params
+from models.config.params import Params
 from models.formats.csv_table import read_csv_table
 from models.formats.signal_file import read_signal
 from models.runtime.errors import InputError
 from models.runtime.progress import say
+from pipeline.arguments import (
+    add_material_arguments,
+    add_strain_life_arguments,
+    chosen_strain_life_model,
+)
 from pipeline.artifacts import write_json
-from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, cycle_damage, life, load_material
-from stages.fatigue.damage_parameter import DAMAGE_PARAMETERS
-from stages.fatigue.notch import NOTCH_RULES
-from stages.fatigue.results import finite_life
-from stages.fatigue.strain_life import signal_damage, strain_life_model
+from stages.fatigue import fatigue_material
+from stages.fatigue.channel_life import cycles_life, signal_life
 
 HELP = "damage and life of one channel: its cycles (stress-life) or its signal (strain-life)"
 ORDER = 65
-
-
-def add_material_arguments(p: argparse.ArgumentParser) -> None:
-    """Options shared with ``durability fatigue``."""
-    p.add_argument(
-        "--material", default="steel", help="material name in the materials file (default steel)"
-    )
-    p.add_argument(
-        "--materials",
-        type=Path,
-        default=PACKAGE_DATA / "materials.toml",
-        help="materials file (default models/materials.toml)",
-    )
-    p.add_argument(
-        "--mean-stress",
-        choices=MEAN_STRESS_METHODS,
-        default="fkm",
-        help="stress-life mean-stress correction (default fkm)",
-    )
-    p.add_argument(
-        "--miner",
-        choices=MINER_VARIANTS,
-        default="haibach",
-        help="S-N curve below the knee: Miner elementary (k2 = k), original "
-        "(no damage), haibach (k2 = 2k - 1, default)",
-    )
-
-
-def add_strain_life_arguments(p: argparse.ArgumentParser) -> None:
-    """The strain-life route's options (shared with ``durability fatigue``)."""
-    p.add_argument(
-        "--parameter",
-        choices=DAMAGE_PARAMETERS,
-        default="swt",
-        help="strain-life damage parameter: swt (default), p-ram (FKM non-linear), morrow, "
-        "p-raj (FKM non-linear crack-opening parameter; the guideline pairs it with "
-        "--notch-rule seeger-beste and --k-p)",
-    )
-    p.add_argument(
-        "--notch-rule",
-        choices=NOTCH_RULES,
-        default="neuber",
-        help="notch rule from elastic to elastic-plastic notch stress: neuber (default), glinka "
-        "or seeger-beste (needs --k-p > 1)",
-    )
-    p.add_argument(
-        "--k-p",
-        type=float,
-        default=0.0,
-        help="plastic notch factor K_p > 1 of the extended Neuber and the Seeger-Beste rules "
-        "(default 0: the classic Neuber rule)",
-    )
-
-
-def check_strain_life_arguments(args: argparse.Namespace) -> None:
-    """--k-p: 0 or > 1, and > 1 for the Seeger-Beste rule (an InputError otherwise)."""
-    if args.k_p != 0.0 and not args.k_p > 1.0:
-        raise InputError(
-            None, "--k-p", "a plastic notch factor > 1 (or 0: classic Neuber)", args.k_p
-        )
-    if args.notch_rule == "seeger-beste" and not args.k_p > 1.0:
-        raise InputError(
-            None, "--k-p", "a plastic notch factor > 1 for --notch-rule seeger-beste", args.k_p
-        )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -138,56 +75,23 @@ def run(args: argparse.Namespace) -> int:
         )
     materials = Params.load(args.materials)
     if method == "stress-life":
-        material = load_material(materials, args.material)
+        material = fatigue_material(materials, args.material)
         rng, mean, count = read_cycles_csv(args.cycles)
-        miner_sum = float(
-            cycle_damage(
-                rng, mean, count, material, miner=args.miner, mean_stress=args.mean_stress
-            ).sum()
+        result = cycles_life(
+            rng, mean, count, material, miner=args.miner, mean_stress=args.mean_stress
         )
-        d = miner_sum / material.allowable_damage_sum
-        result = {
-            "method": method,
-            "material": args.material,
-            "mean_stress": args.mean_stress,
-            "miner": args.miner,
-            "miner_sum": miner_sum,
-            "allowable_damage_sum": material.allowable_damage_sum,
-            "cycles": float(count.sum()),
-            "cycles_file": str(args.cycles),
-        }
+        result["cycles_file"] = str(args.cycles)
         what = f"{count.sum():g} cycles"
     else:
-        check_strain_life_arguments(args)
+        model = chosen_strain_life_model(args, materials)
         sig = read_signal(args.signal)
-        model = strain_life_model(
-            load_strain_life(materials, args.material),
-            load_fatigue(materials, args.material),
-            args.parameter,
-            args.notch_rule,
-            args.k_p,
-        )
-        d, first, hyst = signal_damage(sig.values, model)
-        result = {
-            "method": method,
-            "material": args.material,
-            "parameter": args.parameter,
-            "notch_rule": args.notch_rule,
-            "k_p": args.k_p,
-            "allowable_damage_sum": model.allowable_damage_sum,
-            "cyclic_data": model.source,
-            "damage_first_pass": first,
-            "hystereses_per_pass": int(hyst.shape[0]),
-            "samples": int(sig.values.size),
-            "signal": args.signal,
-        }
-        what = f"{sig.values.size} samples, {hyst.shape[0]} hystereses per pass"
-    lf = finite_life(float(life(d)))
-    result |= {"damage": d, "life": lf["value"], "infinite_life": lf["infinite"]}
+        result = signal_life(sig.values, args.material, model) | {"signal": args.signal}
+        what = f"{sig.values.size} samples, {result['hystereses_per_pass']} hystereses per pass"
     write_json(args.out, result)
+    d, lf = result["damage"], result["life"]
     say(
         f"damage: {what}, D = {d:.4g}, life = "
-        + (f"{lf['value']:.4g} repeats" if lf["value"] is not None else "infinite")
+        + (f"{lf:.4g} repeats" if lf is not None else "infinite")
         + f" -> {args.out}"
     )
     return 0

@@ -15,7 +15,7 @@ from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from pipeline.checks import check_offsets, finite
-from stages.rainflow import RESIDUE_POLICIES, count_cycles, histogram_edges, range_mean_histogram
+from stages.rainflow import RESIDUE_POLICIES, count_cycles, largest_range_matrix
 
 HELP = "rainflow cycles (range, mean, count) of every surface node, or of one CSV channel"
 ORDER = 50
@@ -91,18 +91,13 @@ def run(args: argparse.Namespace) -> int:
     finite(args.stress, "turning_points", stress["turning_points"])
     check_offsets(args.stress, stress["offsets"], stress["turning_points"].size)
     cyc = count_cycles(stress["turning_points"], stress["offsets"], residue=args.residue)
-    # Rainflow matrix of the channel with the largest range (the likeliest critical one).
-    n_ch = stress["offsets"].size - 1
-    owner = np.repeat(np.arange(n_ch), np.diff(cyc.offsets))
-    top = int(owner[np.argmax(cyc.range)]) if cyc.range.size else 0
-    sl = slice(cyc.offsets[top], cyc.offsets[top + 1])
     finite(
         args.stress,
         "turning_points",
         cyc.range,
         "cycle ranges overflow: turning points too large for binary64 differences",
     )
-    r_edges, m_edges = histogram_edges(cyc.range[sl], cyc.mean[sl], args.bins)
+    matrix = largest_range_matrix(cyc, args.bins)
     arrays = {
         "range": cyc.range,
         "mean": cyc.mean,
@@ -115,12 +110,10 @@ def run(args: argparse.Namespace) -> int:
         "event": stress["event"],
         "duration": stress["duration"],
         "residue": np.array(args.residue),
-        "histogram": range_mean_histogram(
-            cyc.range[sl], cyc.mean[sl], cyc.count[sl], r_edges, m_edges
-        ),
-        "histogram_channel": np.array(top, dtype=np.int64),
-        "histogram.range_edges": r_edges,
-        "histogram.mean_edges": m_edges,
+        "histogram": matrix.histogram,
+        "histogram_channel": np.array(matrix.channel, dtype=np.int64),
+        "histogram.range_edges": matrix.range_edges,
+        "histogram.mean_edges": matrix.mean_edges,
     }
     write_npz(
         args.out,
@@ -130,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
         ),
     )
     say(
-        f"rainflow: {n_ch} channels, {cyc.range.size} cycle entries "
+        f"rainflow: {cyc.offsets.size - 1} channels, {cyc.range.size} cycle entries "
         f"({cyc.count.sum():g} cycles) -> {args.out}"
     )
     return 0

@@ -121,21 +121,9 @@ def run(args: argparse.Namespace) -> int:
             getattr(res, key),
             f"stress overflows: the {key} from modal coordinates up to {np.abs(q).max():.3g}",
         )
-    arrays = {
-        "turning_points": res.turning_points,
-        "offsets": res.offsets,
-        "channel_node": res.channel_node,
-        "channel_plane": res.channel_plane,
-        "plane_angles": res.plane_angles,
-        "max_abs_equivalent": res.max_abs_equivalent,
-        "equivalent": np.array(args.equivalent),
-        "sign": np.array(args.sign),
-        "gate": np.array(args.gate),
-        "event": np.array(event),
-        "duration": np.array(float(time[-1] - time[0])),
-        "time_step": np.array(float(time[1] - time[0])),
-        "n_samples": np.array(time.size),
-    }
+    arrays = res.artifact_arrays(
+        time, equivalent=args.equivalent, sign=args.sign, gate=args.gate, event=event
+    )
     options = {
         "equivalent": args.equivalent,
         "sign": args.sign,

@@ -3,13 +3,14 @@
 route (``notch``: cyclic curve and notch rules, ``hcm``: HCM counting with material memory,
 ``damage_parameter``: SWT, P_RAM, Morrow, ``strain_life``: the mission's sequence of passes,
 ``fkm_nonlinear``: the FKM non-linear guideline's P_RAM assessment), support factors from the
-stress gradient (``support``), the assessment of every node over a mission (``assessment``)
-and what the stage writes (``results``), split by concept as pyLife does (materiallaws /
-strength)."""
+stress gradient (``support``), the assessment of every node over a mission (``assessment``),
+what the stage writes (``results``), the stage's computation of one mission from its events'
+cycles (``mission_assessment``) and the damage of one channel (``channel_life``), split by
+concept as pyLife does (materiallaws / strength)."""
 
 from stages.fatigue.assessment import Assessment, EventCycles, assess, assess_strain_life
 from stages.fatigue.damage import channel_damage, cycle_damage, life
-from stages.fatigue.material import FatigueMaterial, load_material
+from stages.fatigue.material import FatigueMaterial, fatigue_material
 from stages.fatigue.mean_stress import MEAN_STRESS_METHODS, equivalent_amplitude
 from stages.fatigue.mission import Mission, MissionEvent, load_mission
 from stages.fatigue.sn_curve import MINER_VARIANTS, SNCurve, second_slope
@@ -23,7 +24,7 @@ __all__ = [
     "cycle_damage",
     "life",
     "FatigueMaterial",
-    "load_material",
+    "fatigue_material",
     "MEAN_STRESS_METHODS",
     "equivalent_amplitude",
     "Mission",

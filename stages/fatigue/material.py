@@ -50,7 +50,7 @@ class FatigueMaterial:
         )
 
 
-def load_material(materials: Params, name: str) -> FatigueMaterial:
+def fatigue_material(materials: Params, name: str) -> FatigueMaterial:
     """The fatigue data of material ``name``; an unknown name or a missing field is an InputError."""
     d = load_fatigue(materials, name)
     f = materials.section(f"{name}.fatigue")

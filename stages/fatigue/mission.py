@@ -68,3 +68,15 @@ def load_mission(p: Params, name: str) -> Mission:
         distance=p.quantity("distance", "m", positive=True),
         events=events,
     )
+
+
+def pass_distance(event: Params, duration: float) -> float:
+    """Road length (m) of the event's profile that one simulated pass of ``duration`` s covers.
+
+    The tyre starts at x = 0 and moves at the traverse speed for ``duration`` s; the event's
+    road (``event``: its event file) runs from its profile's ``position`` to its ``length``.
+    """
+    length = event.quantity("profile.length", "m", positive=True)
+    start = event.quantity("profile.position", "m", nonnegative=True)
+    speed = event.quantity("traverse.speed", "m/s", positive=True)
+    return max(0.0, min(length, speed * duration) - start)

@@ -660,7 +660,8 @@ def _provenance(data: ReportData) -> Section:
 
 def summary_json(data: ReportData) -> dict:
     """``build/damage/summary.json`` (contract): per model the mission's ``damage``,
-    ``life_km`` and ``critical_node``; plus life in missions and the ratios."""
+    ``life_km`` and ``critical_node``; plus life in missions, the ratios and the arm's static
+    checks."""
     out: dict = {}
     for m in data.models:
         s = data.fatigue[m].summary
@@ -680,6 +681,8 @@ def summary_json(data: ReportData) -> dict:
     if _pair(data):
         out["ratio_qvm_fvm"] = damage_ratios(data)
     out["mission"] = data.mission
+    if data.arm_checks is not None:  # the shipped arm's static checks (none for a user's arm)
+        out["arm_checks"] = data.arm_checks
     return _finite(out)
 
 

@@ -43,6 +43,28 @@ class StressTurningPoints:
     plane_angles: np.ndarray  # (n_planes,) rad from the node's first tangent
     max_abs_equivalent: np.ndarray  # (n_channels,) Pa, largest |equivalent| of the history
 
+    def artifact_arrays(
+        self, time: np.ndarray, *, equivalent: str, sign: str, gate: float, event: str
+    ) -> dict[str, np.ndarray]:
+        """The stress artifact's arrays: these turning points with how they were recovered
+        (``equivalent``, ``sign``, ``gate`` Pa), the ``event`` and its history's duration,
+        time step (s) and samples (``time`` (n_t,) s of the simulation)."""
+        return {
+            "turning_points": self.turning_points,
+            "offsets": self.offsets,
+            "channel_node": self.channel_node,
+            "channel_plane": self.channel_plane,
+            "plane_angles": self.plane_angles,
+            "max_abs_equivalent": self.max_abs_equivalent,
+            "equivalent": np.array(equivalent),
+            "sign": np.array(sign),
+            "gate": np.array(gate),
+            "event": np.array(event),
+            "duration": np.array(float(time[-1] - time[0])),
+            "time_step": np.array(float(time[1] - time[0])),
+            "n_samples": np.array(time.size),
+        }
+
 
 def channel_modes(
     stress_modes: np.ndarray,

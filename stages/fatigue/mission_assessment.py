@@ -1,0 +1,135 @@
+"""The fatigue stage's one computation: every surface node over a mission, by both routes.
+
+From the events' rainflow cycles (and turning points, for the strain-life route), the passes
+per mission and, when simulations are given, the peak load states of the events (the related
+stress gradient and the support factors, :mod:`stages.fatigue.support`), it assesses every node
+by the chosen route and the other one (:func:`stages.fatigue.assessment.both_routes`) and
+gathers what the stage writes (:mod:`stages.fatigue.results`): the damage artifact's arrays,
+the summary, the point data of the mesh picture and the critical channel's cycles (for its
+rainflow matrix).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stages.fatigue.assessment import Assessment, EventCycles, both_routes
+from stages.fatigue.material import FatigueMaterial
+from stages.fatigue.mission import Mission
+from stages.fatigue.results import critical_channel, critical_cycles, damage_arrays, summary
+from stages.fatigue.strain_life import StrainLifeModel
+from stages.fatigue.support import peak_state_gradient
+
+
+@dataclass(frozen=True)
+class ArmMesh:
+    """The flex body's mesh (m) and, with simulations, its stress modes (n_nodes, 6, n_modes)."""
+
+    nodes: np.ndarray
+    elements: np.ndarray
+    surface_triangles: np.ndarray
+    stress_modes: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class MissionFatigue:
+    """What the fatigue stage writes of one mission."""
+
+    assessment: Assessment  # the chosen route's
+    arrays: dict[str, np.ndarray]  # the damage artifact's (without the rainflow matrix)
+    summary: dict  # the summary JSON
+    point_data: dict[str, np.ndarray]  # per assessed surface node, for the mesh picture
+    critical_cycles: tuple[np.ndarray, np.ndarray, np.ndarray]  # range, mean, count per mission
+
+
+def assess_mission(
+    events: dict[str, EventCycles],
+    passes: dict[str, float],
+    turning_points: dict[str, tuple[np.ndarray, np.ndarray]],
+    mesh: ArmMesh,
+    peak_histories: dict[str, np.ndarray],
+    material: FatigueMaterial,
+    model: StrainLifeModel | None,
+    mission: Mission,
+    *,
+    method: str,
+    miner: str,
+    mean_stress: str,
+    equivalent: str,
+    residue: str,
+) -> MissionFatigue:
+    """Damage and life of every surface node over ``mission``.
+
+    ``events``: each event's cycles (Pa), in the mission's order; ``passes``: passes of each
+    event per mission; ``turning_points[e]``: (values Pa, CSR offsets) over the same channels
+    (the strain-life route needs them for every event; ``model`` then is not None);
+    ``peak_histories[e]``: the modal coordinates (n_t, n_modes) of event e's simulation, whose
+    peak states give each node's stress gradient (none: support factor 1, ``mesh`` then needs
+    no stress modes); ``method``: the chosen route, ``miner``, ``mean_stress``: the stress-life
+    route's options; ``equivalent``, ``residue``: how the cycles were counted (for the summary).
+    """
+    first = next(iter(events.values()))
+    n_planes = int(first.channel_plane.max()) + 1
+    surface = first.channel_node[::n_planes]
+    G = np.zeros(surface.size)
+    if peak_histories:
+        hot = [
+            int(events[e].channel_node[np.argmax(events[e].max_abs_equivalent)])
+            for e in peak_histories
+        ]
+        G = peak_state_gradient(
+            mesh.nodes,
+            mesh.elements,
+            mesh.surface_triangles,
+            mesh.stress_modes,
+            list(peak_histories.values()),
+            hot,
+            surface,
+        )
+    res, alt, this_method, other_method = both_routes(
+        events,
+        turning_points,
+        passes,
+        material,
+        model,
+        G,
+        method=method,
+        miner=miner,
+        mean_stress=mean_stress,
+    )
+    ch = critical_channel(res, n_planes)
+    crit_tp = {e: tp[off[ch] : off[ch + 1]] for e, (tp, off) in turning_points.items()}
+    arrays = damage_arrays(res, events, passes, mission.distance, n_planes, G, crit_tp, alt)
+    crit_node = int(res.nodes[res.critical])
+    doc = summary(
+        res,
+        method=this_method,
+        options={
+            "material": material.name,
+            "equivalent": equivalent,
+            "residue": residue,
+            "mean_stress": mean_stress,
+            "miner": miner,
+        },
+        mission={
+            "name": mission.name,
+            "description": mission.description,
+            "distance_km": mission.distance / 1000.0,
+        },
+        passes=passes,
+        position=mesh.nodes[crit_node].tolist(),
+        alternative=alt,
+        alternative_method=other_method,
+    )
+    point_data = {
+        "damage": res.damage,
+        "life": res.life_missions,
+        "max_equivalent_stress": res.max_equivalent_stress,
+        "static_safety": res.static_safety,
+        "support_factor": res.support,
+    }
+    return MissionFatigue(
+        res, arrays, doc, point_data, critical_cycles(res, events, passes, n_planes)
+    )
