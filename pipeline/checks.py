@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from models.runtime.errors import InputError
+from models.vehicle.corner_layout import ARM_HARDPOINT_OF
 from pipeline.artifacts import recorded_input
 
 # A suspension part (arm, knuckle, link) is centimetres to a metre across and grams to tens of
@@ -185,13 +186,7 @@ def positive_float(what: str, high: float = float("inf")):
 
 
 # the lower arm's interfaces and the corner's hardpoints they must sit on
-ARM_HARDPOINTS = {
-    "front_bushing": "hardpoints.lower_arm.front_pivot",
-    "rear_bushing": "hardpoints.lower_arm.rear_pivot",
-    "ball_joint": "hardpoints.lower_arm.ball_joint",
-    "damper_mount": "hardpoints.lower_arm.damper_mount",
-    "bumpstop_pad": "hardpoints.lower_arm.bumpstop_pad",
-}
+ARM_HARDPOINTS = {n: f"hardpoints.lower_arm.{hp}" for n, hp in ARM_HARDPOINT_OF.items()}
 # An interface's weighted centre lies on its hardpoint to microns for the shipped arm (the
 # generator builds the arm round them); 2 mm allows a coarse or hand-made mesh of the same arm,
 # a flex of another geometry misses by centimetres.

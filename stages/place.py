@@ -25,16 +25,12 @@ from typing import Mapping
 
 import numpy as np
 
+from models.config.params import Params
 from models.runtime.errors import InputError
+from models.vehicle.corner_layout import ARM_HARDPOINT_OF
 
-# the corner's arm interfaces (models/vehicle/corner_layout.py ARM_INTERFACES) -> [hardpoints.lower_arm]
-HARDPOINT_OF = {
-    "front_bushing": "front_pivot",
-    "rear_bushing": "rear_pivot",
-    "ball_joint": "ball_joint",
-    "damper_mount": "damper_mount",
-    "bumpstop_pad": "bumpstop_pad",
-}
+# the corner's arm interfaces -> their points of [hardpoints.lower_arm]
+HARDPOINT_OF = ARM_HARDPOINT_OF
 TRANSFORMS = ("none", "best-fit")
 
 
@@ -53,6 +49,15 @@ def interface_point(mesh: Mapping[str, np.ndarray], name: str) -> np.ndarray:
     if f"interface_point.{name}" in mesh:
         return np.asarray(mesh[f"interface_point.{name}"], float)
     return np.asarray(mesh["nodes"], float)[np.asarray(mesh[f"interface.{name}"])].mean(axis=0)
+
+
+def lower_arm_hardpoints(vehicle: Params) -> dict[str, np.ndarray]:
+    """The vehicle file's ``[hardpoints.lower_arm]`` points (m) that the arm's interfaces sit
+    on, by hardpoint name (the ``hardpoints`` of :func:`place_part`)."""
+    return {
+        hp: np.asarray(vehicle.quantity(f"hardpoints.lower_arm.{hp}", "m"), float)
+        for hp in HARDPOINT_OF.values()
+    }
 
 
 def place_part(

@@ -18,9 +18,7 @@ import numpy as np
 from exudyn.itemInterface import (
     LoadCoordinate,
     LoadForceVector,
-    LoadMassProportional,
     LoadTorqueVector,
-    MarkerBodyMass,
     MarkerBodyPosition,
     MarkerBodyRigid,
     MarkerNodeCoordinate,
@@ -28,13 +26,12 @@ from exudyn.itemInterface import (
     MarkerNodeRigid,
     MarkerSuperElementPosition,
     MarkerSuperElementRigid,
-    NodeRigidBodyRxyz,
-    ObjectRigidBody,
     SensorNode,
 )
 
 from models.fe.rigid_motion import rigid_properties  # noqa: F401  (the corner's rigid arm)
 from models.vehicle.corner_layout import ARM_INTERFACES
+from models.vehicle.elements import weighted_rigid_body
 from models.vehicle.sensors import stored_sensor
 
 INTERFACES = ARM_INTERFACES
@@ -73,17 +70,7 @@ class RigidArm:
 
     def add(self, mbs: exu.MainSystem, gravity: float) -> ArmHandles:
         c = np.asarray(self.centre_of_mass, float)
-        node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(c) + [0.0, 0.0, 0.0]))
-        J = self.inertia
-        body = mbs.AddObject(
-            ObjectRigidBody(
-                mass=self.mass,
-                nodeNumber=node,
-                inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
-            )
-        )
-        mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
-        mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0.0, 0.0, -gravity]))
+        node, body = weighted_rigid_body(mbs, self.mass, c, self.inertia, gravity)
         markers = {
             n: mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=list(p - c)))
             for n, p in self.points.items()

@@ -27,18 +27,14 @@ import exudyn as exu
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (
-    LoadMassProportional,
-    MarkerBodyMass,
     MarkerBodyPosition,
     MarkerBodyRigid,
-    NodeRigidBodyRxyz,
     ObjectConnectorCartesianSpringDamper,
     ObjectConnectorRigidBodySpringDamper,
     ObjectConnectorSpringDamper,
     ObjectConnectorTorsionalSpringDamper,
     ObjectJointGeneric,
     ObjectJointSpherical,
-    ObjectRigidBody,
     SensorBody,
     SensorNode,
     SensorObject,
@@ -50,6 +46,7 @@ from models.runtime.errors import InputError
 from models.vehicle.arm_body import ArmHandles, ArmModel
 from models.vehicle.corner_layout import RIGID_PARTS
 from models.vehicle.corner_rates import BushingRates, CornerRates, tyre_force
+from models.vehicle.elements import weighted_rigid_body
 from models.vehicle.sensors import stored_sensor
 from models.vehicle.tyre import RadialSpringTyre, TyreOnProfile
 
@@ -192,17 +189,7 @@ def rigid_body(mbs: exu.MainSystem, part: RigidPart, gravity: float) -> Body:
     """A rigid body with its node at the centre of mass (Tait-Bryan node: small rotations) and
     its weight."""
     c = np.asarray(part.centre_of_mass, dtype=float)
-    node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(c) + [0.0, 0.0, 0.0]))
-    J = np.asarray(part.inertia)
-    body = mbs.AddObject(
-        ObjectRigidBody(
-            mass=part.mass,
-            nodeNumber=node,
-            inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
-        )
-    )
-    mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
-    mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0.0, 0.0, -gravity]))
+    _, body = weighted_rigid_body(mbs, part.mass, c, part.inertia, gravity)
     return Body(body, c)
 
 

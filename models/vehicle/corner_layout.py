@@ -1,4 +1,5 @@
-"""The detailed corner's parts and the lower arm's interfaces: the one list of each.
+"""The detailed corner's parts and the lower arm's interfaces (with the hardpoint each sits
+on): the one list of each.
 
 Light on purpose (no Exudyn): the plan, the mesh generator, the simulate stage and the corner
 model all read these names, and the plan must be cheap to build.
@@ -12,3 +13,8 @@ RIGID_PARTS = ("hub", "upper_arm", "tie_rod")
 
 # The lower arm's interfaces in the mesh's order; the first is the flexible body's floating frame.
 ARM_INTERFACES = ("front_bushing", "rear_bushing", "ball_joint", "damper_mount", "bumpstop_pad")
+
+# The point of the vehicle file's [hardpoints.lower_arm] each interface sits on, by its name.
+ARM_HARDPOINT_OF = dict(
+    zip(ARM_INTERFACES, ("front_pivot", "rear_pivot", "ball_joint", "damper_mount", "bumpstop_pad"))
+)

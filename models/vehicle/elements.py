@@ -1,5 +1,6 @@
-"""Exudyn building blocks shared by the vehicle models: vertical masses, the tyre force element
-that carries the road input, the suspension spring-damper, and each wheel station's sensors.
+"""Exudyn building blocks shared by the vehicle models: vertical masses, rigid bodies with their
+weight, the tyre force element that carries the road input, the suspension spring-damper, and
+each wheel station's sensors.
 
 Conventions: vertical displacement positive up; forces reported compression positive (N).
 
@@ -18,18 +19,23 @@ import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
     LoadCoordinate,
+    LoadMassProportional,
+    MarkerBodyMass,
     MarkerBodyPosition,
     MarkerNodeCoordinate,
     Node1D,
     NodePointGround,
+    NodeRigidBodyRxyz,
     ObjectConnectorCoordinateSpringDamper,
     ObjectConnectorSpringDamper,
     ObjectMass1D,
+    ObjectRigidBody,
     SensorBody,
     SensorNode,
     SensorObject,
 )
 
+from models.config.params import Params
 from models.road.events import StationRoad
 from models.vehicle.sensors import stored_sensor
 
@@ -68,6 +74,31 @@ def vertical_mass(
     return VerticalMass(node, body, coordinate, point)
 
 
+def weighted_rigid_body(
+    mbs: exu.MainSystem,
+    mass: float,
+    centre_of_mass: np.ndarray,
+    inertia: np.ndarray,
+    gravity: float,
+) -> tuple[int, int]:
+    """A rigid body of ``mass`` (kg) with its node at ``centre_of_mass`` (m; a Tait-Bryan node:
+    small rotations), ``inertia`` (3, 3) kg m^2 about it, and its weight m g down z (``gravity``
+    m/s^2). Returns its node and object numbers."""
+    c = np.asarray(centre_of_mass, dtype=float)
+    node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(c) + [0.0, 0.0, 0.0]))
+    J = np.asarray(inertia)
+    body = mbs.AddObject(
+        ObjectRigidBody(
+            mass=mass,
+            nodeNumber=node,
+            inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+        )
+    )
+    mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
+    mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0.0, 0.0, -gravity]))
+    return node, body
+
+
 def ground_coordinate(mbs: exu.MainSystem) -> int:
     """A marker on a fixed vertical ground coordinate (the road datum)."""
     ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
@@ -78,13 +109,14 @@ def tyre(
     mbs: exu.MainSystem,
     ground: int,
     wheel: VerticalMass,
-    stiffness: float,
-    damping: float,
+    rates: Params,
     road: StationRoad,
     preload: float,
 ) -> int:
     """Vertical point-contact tyre: force k (u - r(t)) + d (du/dt - dr/dt) - preload (N, tension
-    positive) on the wheel, ``preload`` being its static load at the design position.
+    positive) on the wheel, ``preload`` being its static load at the design position; k and d
+    are the ``tyre_stiffness`` (N/m) and ``tyre_damping`` (N s/m) of the station's table
+    ``rates``.
 
     The road enters here, in a force element, not as a prescribed coordinate: explicit solvers
     ignore a prescribed ground motion (docs/exudyn-notes.md), a force works with every solver. Linear
@@ -97,6 +129,8 @@ def tyre(
     def spring_only(mbs, t, item, u, v, k, d, offset):  # no tyre damping: skip dr/dt (1.4 us)
         return k * (u - road.z(t)) - preload
 
+    stiffness = rates.quantity("tyre_stiffness", "N/m", positive=True)
+    damping = rates.quantity("tyre_damping", "N s/m", nonnegative=True)
     return mbs.AddObject(
         ObjectConnectorCoordinateSpringDamper(
             markerNumbers=[ground, wheel.coordinate],

@@ -119,8 +119,7 @@ def build_fvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
             mbs,
             ground,
             wheel,
-            p.quantity("tyre_stiffness", "N/m", positive=True),
-            p.quantity("tyre_damping", "N s/m", nonnegative=True),
+            p,
             roads[c],
             preload=share + m_w * g,
         )

@@ -45,8 +45,7 @@ def build_qvm(vehicle: Params, roads: dict[str, StationRoad], gate: RoadGate) ->
         mbs,
         ground,
         wheel,
-        q.quantity("tyre_stiffness", "N/m", positive=True),
-        q.quantity("tyre_damping", "N s/m", nonnegative=True),
+        q,
         roads[c],
         preload=(m_b + m_w) * g,
     )

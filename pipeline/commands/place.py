@@ -22,7 +22,7 @@ from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json, write_npz
 from pipeline.vehicle_files import vehicle_file
-from stages.place import HARDPOINT_OF, TRANSFORMS, overlay_text, place_part
+from stages.place import HARDPOINT_OF, TRANSFORMS, lower_arm_hardpoints, overlay_text, place_part
 
 HELP = "place a user's arm mesh in the corner: interfaces -> lower-arm hardpoints (checked)"
 ORDER = 15
@@ -74,10 +74,7 @@ def run(args: argparse.Namespace) -> int:
         mapping[arm.strip()] = name.strip()
     vfile = vehicle_file(args.vehicle)
     vehicle = Params.load(vfile)
-    hardpoints = {
-        hp: np.asarray(vehicle.quantity(f"hardpoints.lower_arm.{hp}", "m"), float)
-        for hp in HARDPOINT_OF.values()
-    }
+    hardpoints = lower_arm_hardpoints(vehicle)
     mesh = read_npz(args.mesh, required=("nodes", "interface_names"))
     try:
         placed, report = place_part(
