@@ -3,7 +3,9 @@
 One entry, :func:`simulate`, dispatches on the vehicle file's ``kind``. Each kind's module
 registers its simulator in :data:`stages.simulate.registry.SIMULATORS` (never importing this
 package) and is imported at the end of this file (one line per kind): ``simple`` is the saloon's
-QVM/FVM (study 1).
+QVM/FVM (study 1), ``corner`` the MPV's detailed corner (study 2). What every kind shares (the
+load case's station, duration and step, the cap on solver steps, the solve's report) is
+:mod:`.load_case`.
 """
 
 from __future__ import annotations

@@ -16,6 +16,9 @@ with r' = -r), so a moment M enters as -M and the rotation reported is -r.
 
 Unit-load stress maps (one load case per column of ``loads``) are what quasi-static durability
 superposes: :func:`solve_static` takes several load cases at once and factorises once.
+
+The lower arm's jounce load case: :mod:`.jounce`; the static artifact's arrays from a solution:
+:mod:`.artifact`.
 """
 
 from __future__ import annotations
