@@ -21,7 +21,7 @@ from models.fe.spd_factor import SOLVERS
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_npz
-from stages.static import parse_load, solve_static
+from stages.static import parse_loads, solve_static
 from stages.static.artifact import static_arrays, surface_peak
 from stages.static.jounce import jounce_load_cases
 
@@ -76,12 +76,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     flex = read_npz(args.flex, required=FLEX_REQUIRED)
-    loads: dict[str, np.ndarray] = {}
-    for text in args.load:
-        name, v = parse_load(text)
-        if name in loads:
-            raise InputError(None, "--load", "each interface loaded once", name)
-        loads[name] = v
+    loads = parse_loads(args.load)
     if len(set(args.fix)) != len(args.fix):
         raise InputError(None, "--fix", "each interface named once", args.fix)
     cases, jounce = [loads], None

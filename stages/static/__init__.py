@@ -195,6 +195,18 @@ def parse_load(text: str) -> tuple[str, np.ndarray]:
     return name, np.concatenate([v, np.zeros(6 - v.size)])
 
 
+def parse_loads(texts: Sequence[str]) -> dict[str, np.ndarray]:
+    """``NAME:FX,FY,FZ[,MX,MY,MZ]`` texts (N, N m; :func:`parse_load`) -> interface name ->
+    (6,) vector; an interface named twice is bad input."""
+    loads: dict[str, np.ndarray] = {}
+    for text in texts:
+        name, v = parse_load(text)
+        if name in loads:
+            raise InputError(None, "--load", "each interface loaded once", name)
+        loads[name] = v
+    return loads
+
+
 def interface_stiffness(
     flex: Mapping[str, np.ndarray],
     fixed: Sequence[str],
