@@ -22,12 +22,13 @@ from models.formats.csv_table import read_csv_table
 from models.formats.signal_file import read_signal
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import (
+from pipeline.arguments import add_required_paths
+from pipeline.artifacts import write_json
+from pipeline.fatigue_options import (
     add_material_arguments,
     add_strain_life_arguments,
     chosen_strain_life_model,
 )
-from pipeline.artifacts import write_json
 from stages.fatigue import fatigue_material
 from stages.fatigue.channel_life import cycles_life, signal_life
 
@@ -45,7 +46,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="stress-life (with --cycles) or strain-life (with --signal)",
     )
-    p.add_argument("--out", type=Path, required=True, help="DAMAGE.json")
+    add_required_paths(p, out="DAMAGE.json")
     add_material_arguments(p)
     add_strain_life_arguments(p)
 

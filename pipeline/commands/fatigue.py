@@ -13,15 +13,16 @@ from pathlib import Path
 
 from models.config.params import PACKAGE_DATA, Params
 from models.runtime.progress import say
-from pipeline.arguments import (
-    add_material_arguments,
-    add_strain_life_arguments,
-    chosen_strain_life_model,
-)
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance
 from pipeline.checks import bounded_int
 from pipeline.fatigue_artifacts import write_fatigue
 from pipeline.fatigue_inputs import read_fatigue_inputs
+from pipeline.fatigue_options import (
+    add_material_arguments,
+    add_strain_life_arguments,
+    chosen_strain_life_model,
+)
 from stages.fatigue import fatigue_material, load_mission
 from stages.fatigue.mission_assessment import assess_mission
 
@@ -55,7 +56,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "each node's related stress gradient and support factor (without them "
         "the support factor is 1)",
     )
-    p.add_argument("--flex", type=Path, required=True, help="flex artifact (mesh for the VTU)")
+    add_required_paths(p, flex="flex artifact (mesh for the VTU)")
     p.add_argument(
         "--mission",
         type=Path,
@@ -68,7 +69,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=PACKAGE_DATA / "events",
         help="event files, for the road length of distance-based mission entries",
     )
-    p.add_argument("--out", type=Path, required=True, help="damage artifact build/damage/<...>.npz")
+    add_required_paths(p, out="damage artifact build/damage/<...>.npz")
     p.add_argument(
         "--method",
         choices=METHODS,

@@ -13,6 +13,7 @@ from models.formats.csv_table import csv_text
 from models.formats.signal_file import read_signal
 from models.runtime.errors import InputError
 from models.runtime.progress import say
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from pipeline.checks import check_offsets, finite
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, largest_range_matrix
@@ -40,12 +41,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="one channel: FILE.csv[:COLUMN] (column name or index) "
         "or FILE.rsp:CHANNEL (RPC-III: name or 1-based number)",
     )
-    p.add_argument(
-        "--out",
-        type=Path,
-        required=True,
-        help="cycles artifact (.npz) for --stress, CYCLES.csv for --signal",
-    )
+    add_required_paths(p, out="cycles artifact (.npz) for --stress, CYCLES.csv for --signal")
     p.add_argument(
         "--residue",
         choices=RESIDUE_POLICIES,

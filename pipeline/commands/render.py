@@ -9,13 +9,13 @@ reruns the picture and the report, never the reduction.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
 
 from models.fe.stress_tensor import von_mises
 from models.runtime.errors import InputError
 from models.runtime.progress import say
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path, read_npz
 from stages.report.render import render_surface_field
 
@@ -32,8 +32,7 @@ FLEX_REQUIRED = (
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--flex", required=True, type=Path, help="flex artifact (durability reduce)")
-    p.add_argument("--out", required=True, type=Path, help="picture to write (.png)")
+    add_required_paths(p, flex="flex artifact (durability reduce)", out="picture to write (.png)")
 
 
 def run(args: argparse.Namespace) -> int:

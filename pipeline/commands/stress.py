@@ -10,6 +10,7 @@ import numpy as np
 
 from models.runtime.errors import InputError
 from models.runtime.progress import say
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import check_mesh_arrays, finite, same_input
 from stages.stress import EQUIVALENTS, SIGNS, recover_turning_points
@@ -19,14 +20,12 @@ ORDER = 40
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--flex", type=Path, required=True, help="flex artifact (build/flex/<part>.npz)")
-    p.add_argument(
-        "--sim",
-        type=Path,
-        required=True,
-        help="simulation artifact with arm.modal_q (build/sim/<vehicle>-<model>-<event>.npz)",
+    add_required_paths(
+        p,
+        flex="flex artifact (build/flex/<part>.npz)",
+        sim="simulation artifact with arm.modal_q (build/sim/<vehicle>-<model>-<event>.npz)",
+        out="stress artifact (build/stress/...npz)",
     )
-    p.add_argument("--out", type=Path, required=True, help="stress artifact (build/stress/...npz)")
     p.add_argument(
         "--equivalent",
         choices=EQUIVALENTS,

@@ -69,14 +69,14 @@ def _layout(ev: EventCycles) -> tuple[np.ndarray, int]:
     return nodes, n_planes
 
 
-def _per_node(
-    nodes, n_planes, per_channel, passes, events, max_eq_channels, yield_strength, support
-) -> Assessment:
+def _per_node(nodes, n_planes, per_channel, passes, events, yield_strength, support) -> Assessment:
+    """Each node's plane of highest mission damage, its damages and static safety."""
     mission = sum(passes[e] * per_channel[e] for e in events).reshape(-1, n_planes)
     plane = np.argmax(mission, axis=1)
     rows = np.arange(nodes.size)
     per_pass = {e: d.reshape(-1, n_planes)[rows, plane] for e, d in per_channel.items()}
     damage = mission[rows, plane]
+    max_eq_channels = [ev.max_abs_equivalent for ev in events.values()]
     max_eq = np.max([m.reshape(-1, n_planes).max(axis=1) for m in max_eq_channels], axis=0)
     with np.errstate(divide="ignore"):
         safety = np.where(max_eq > 0, yield_strength / max_eq, np.inf)
@@ -130,16 +130,7 @@ def assess(
         / material.allowable_damage_sum
         for e, ev in events.items()
     }
-    return _per_node(
-        nodes,
-        n_planes,
-        per_channel,
-        passes,
-        events,
-        [ev.max_abs_equivalent for ev in events.values()],
-        material.yield_strength,
-        sup,
-    )
+    return _per_node(nodes, n_planes, per_channel, passes, events, material.yield_strength, sup)
 
 
 def assess_strain_life(
@@ -161,16 +152,7 @@ def assess_strain_life(
     _, per_channel, _ = mission_damage(
         turning_points, passes, order, model, np.repeat(sup, n_planes)
     )
-    return _per_node(
-        nodes,
-        n_planes,
-        per_channel,
-        passes,
-        events,
-        [ev.max_abs_equivalent for ev in events.values()],
-        yield_strength,
-        sup,
-    )
+    return _per_node(nodes, n_planes, per_channel, passes, events, yield_strength, sup)
 
 
 def both_routes(

@@ -130,26 +130,11 @@ def _integer_powers(s, n, e_above, e_below, n_bits, above, below, base):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _chunk_sums(
-    rng,
-    mean,
-    count,
-    offsets,
-    support,
-    c0,
-    c1,
-    code,
-    m,
-    strength,
-    knee,
-    knee_cycles,
-    k,
-    k2,
-    e_above,
-    e_below,
-    out,
-):
-    """out[c] for channels c0..c1-1: the Miner sum of the channel's entries in index order."""
+def _chunk_sums(rng, mean, count, offsets, support, c0, c1, scalars, out):
+    """out[c] for channels c0..c1-1: the Miner sum of the channel's entries in index order;
+    ``scalars``: the mean-stress method's code and constants and the S-N curve's, as
+    :func:`channel_damage_supported` packs them."""
+    code, m, strength, knee, knee_cycles, k, k2, e_above, e_below = scalars
     s = np.empty(_BLOCK)
     above = np.empty(_BLOCK)
     below = np.empty(_BLOCK)
@@ -192,45 +177,10 @@ def _chunk_sums(
 
 
 @numba.njit(cache=True, nogil=True, parallel=True)
-def _channel_sums(
-    rng,
-    mean,
-    count,
-    offsets,
-    support,
-    bounds,
-    code,
-    m,
-    strength,
-    knee,
-    knee_cycles,
-    k,
-    k2,
-    e_above,
-    e_below,
-    out,
-):
+def _channel_sums(rng, mean, count, offsets, support, bounds, scalars, out):
     """Every chunk of channels [bounds[i], bounds[i+1]) on the thread pool of numba."""
     for i in numba.prange(bounds.size - 1):
-        _chunk_sums(
-            rng,
-            mean,
-            count,
-            offsets,
-            support,
-            bounds[i],
-            bounds[i + 1],
-            code,
-            m,
-            strength,
-            knee,
-            knee_cycles,
-            k,
-            k2,
-            e_above,
-            e_below,
-            out,
-        )
+        _chunk_sums(rng, mean, count, offsets, support, bounds[i], bounds[i + 1], scalars, out)
 
 
 def _integer_slope(k: float) -> int:
@@ -292,13 +242,7 @@ def channel_damage_supported(
     e_below = _integer_slope(curve.k2) if np.isfinite(curve.k2) else 0
     if np.isfinite(curve.k2) and e_below == 0:
         e_above = 0  # a fractional slope below the knee: pow for both
-    _channel_sums(
-        cycle_range,
-        cycle_mean,
-        count,
-        offsets,
-        support,
-        bounds,
+    scalars = (
         code,
         float(material.mean_stress_sensitivity),
         float(strength),
@@ -308,8 +252,8 @@ def channel_damage_supported(
         float(curve.k2),
         e_above,
         e_below,
-        out,
     )
+    _channel_sums(cycle_range, cycle_mean, count, offsets, support, bounds, scalars, out)
     return out
 
 

@@ -101,13 +101,19 @@ def roughness_factor(R_m: float, R_z: float, c: dict | None = None) -> float:
     return (1.0 - c["a_RP"] * math.log10(R_z) * math.log10(2.0 * R_m / c["R_m_N_min"])) ** c["b_RP"]
 
 
-def gamma_M(P_A: float) -> float:
-    """Material safety factor of P_RAM, guideline eq. (2.5-38): max(10^((0.8 beta - 2) 0.08),
-    1.1), beta = -Phi^-1(P_A); 1 for P_A = 0.5 (no statistical assessment)."""
+def _safety_factor(P_A: float, exponent: float, least: float) -> float:
+    """max(10^((0.8 beta - 2) exponent), least), beta = -Phi^-1(P_A); 1 for P_A = 0.5 (no
+    statistical assessment): the guideline's material safety factors."""
     if math.isclose(P_A, 0.5):
         return 1.0
     beta = -float(ndtri(P_A))
-    return max(10.0 ** ((0.8 * beta - 2.0) * 0.08), 1.1)
+    return max(10.0 ** ((0.8 * beta - 2.0) * exponent), least)
+
+
+def gamma_M(P_A: float) -> float:
+    """Material safety factor of P_RAM, guideline eq. (2.5-38): max(10^((0.8 beta - 2) 0.08),
+    1.1), beta = -Phi^-1(P_A); 1 for P_A = 0.5 (no statistical assessment)."""
+    return _safety_factor(P_A, 0.08, 1.1)
 
 
 def component_curve(
@@ -153,10 +159,7 @@ class CurveRAJ:
 def gamma_M_RAJ(P_A: float) -> float:
     """Material safety factor of P_RAJ, guideline eq. (2.8-38): max(10^((0.8 beta - 2) 0.155),
     1.2), beta = -Phi^-1(P_A); 1 for P_A = 0.5."""
-    if math.isclose(P_A, 0.5):
-        return 1.0
-    beta = -float(ndtri(P_A))
-    return max(10.0 ** ((0.8 * beta - 2.0) * 0.155), 1.2)
+    return _safety_factor(P_A, 0.155, 1.2)
 
 
 def component_curve_raj(

@@ -13,7 +13,7 @@ and ``size_factor`` (<= 1, they scale the fatigue strength of the component);
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 from models.config.materials import load_fatigue
 from models.config.params import Params
@@ -51,24 +51,13 @@ class FatigueMaterial:
 
 
 def fatigue_material(materials: Params, name: str) -> FatigueMaterial:
-    """The fatigue data of material ``name``; an unknown name or a missing field is an InputError."""
+    """The fatigue data of material ``name`` in ``materials`` (the S-N route's and the support
+    factor's); an unknown name or a missing field is an InputError."""
     d = load_fatigue(materials, name)
     f = materials.section(f"{name}.fatigue")
     a_g = f.number("support_a_G")
     b_g = f.quantity("support_b_G", "Pa", positive=True)
     if not 0.0 <= a_g <= 1.0:
         raise InputError(f.file, f"{f.prefix}.support_a_G", "a value in [0, 1]", a_g)
-    return FatigueMaterial(
-        name=name,
-        ultimate=d.ultimate,
-        yield_strength=d.yield_strength,
-        fatigue_strength=d.fatigue_strength,
-        knee_cycles=d.knee_cycles,
-        basquin_slope=d.basquin_slope,
-        mean_stress_sensitivity=d.mean_stress_sensitivity,
-        surface_factor=d.surface_factor,
-        size_factor=d.size_factor,
-        allowable_damage_sum=d.allowable_damage_sum,
-        support_a_G=a_g,
-        support_b_G=b_g,
-    )
+    # the materials file's [NAME.fatigue] fields, the same names here, and the support constants
+    return FatigueMaterial(name=name, **asdict(d), support_a_G=a_g, support_b_G=b_g)
