@@ -132,3 +132,26 @@ def test_extractor_refuses_what_the_cli_refuses(capsys):
         "durability nosuch --out x.npz",
     ]
     assert "unrecognized arguments: --no-such-option" in capsys.readouterr().err
+
+
+CITED = re.compile(
+    r"(?<![\w/.-])((?:pipeline|stages|models|meshes|tests|benchmarks|tools|studies)/[\w./<>*-]*[\w>*])"
+)
+
+
+def test_cited_paths_exist():
+    """Every project path the docs cite (`models/fe/tet10.py`, `stages/static/`) exists, so a
+    moved module cannot leave the docs pointing at nothing; paths with placeholders
+    (`build/sim/<vehicle>-...`, `models/runs/*.toml`) are not checked."""
+    assert CITED.findall("`models/fe/tet10.py`, stages/static/. models/nosuch.py") == [
+        "models/fe/tet10.py",
+        "stages/static",
+        "models/nosuch.py",
+    ]
+    missing = [
+        f"{doc.name}: {path}"
+        for doc in DOCS
+        for path in CITED.findall(doc.read_text(encoding="utf-8"))
+        if not (ROOT / path).exists() and not re.search(r"[<*]", path)
+    ]
+    assert not missing, missing
