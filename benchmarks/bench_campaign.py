@@ -11,44 +11,25 @@ cores. The machine may be shared: the load average before and after is printed w
 from __future__ import annotations
 
 import os
-import sys
+import runpy
 import tempfile
 import time
 from pathlib import Path
 
+from pipeline.campaign.driver import executor, prepare, run_graph
+from pipeline.campaign.study import load_study
+
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
-from pipeline.campaign.driver import executor, prepare, run_graph  # noqa: E402
-from pipeline.campaign.study import load_study  # noqa: E402
-
-STUDY = """
-description = "benchmark: saloon, damper level x pothole depth, 8 cases"
-run = "studies/runs/saloon.toml"
-[axes.damper]
-file = "vehicle"
-key = ["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]
-scale = true
-values = [0.8, 1.2]
-unit = "1"
-[axes.depth]
-file = "events/pothole"
-key = "profile.depth"
-values = [35, 40, 45, 50]
-unit = "mm"
-[fixed.kerb]
-file = "events/kerb"
-key = "traverse.duration"
-value = 8
-unit = "s"
-[fixed.pothole]
-file = "events/pothole"
-key = "traverse.duration"
-value = 8
-unit = "s"
-[outputs]
-keys = ["sim.fvm.pothole.rr.body_z.min"]
-"""
+# the tests' saloon study (tests/input_files.py), read as a file: benchmarks are scripts
+saloon_study_text = runpy.run_path(str(ROOT / "tests" / "input_files.py"))["saloon_study_text"]
+STUDY = saloon_study_text(
+    "benchmark: saloon, damper level x pothole depth, 8 cases",
+    kerb=8,
+    pothole=8,
+    outputs=["sim.fvm.pothole.rr.body_z.min"],
+    depth="values = [35, 40, 45, 50]",
+)
 
 
 def _warm() -> int:

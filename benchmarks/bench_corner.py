@@ -20,26 +20,24 @@ import argparse
 import cProfile
 import os
 import pstats
-import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-os.chdir(ROOT)
+from models.config.params import Params
+from models.road.events import STATIONS, Event, RoadGate, station_roads
+from models.runtime.exudyn_module import compiled_module
+from models.runtime.progress import set_quiet
+from models.vehicle.corner import DoubleWishboneCorner
+from models.vehicle.corner_layout import RIGID_PARTS
+from models.vehicle.mpv_vehicle import build
+from models.vehicle.solve import settings
+from pipeline.artifacts import read_npz
+from pipeline.plan import Artifacts, default_plan, load_run
+from pipeline.runner import execute, steps_for
+from stages.simulate.corner import arm_model, profile_road, rigid_parts
 
-from models.config.params import Params  # noqa: E402
-from models.road.events import STATIONS, Event, RoadGate, station_roads  # noqa: E402
-from models.runtime.exudyn_module import compiled_module  # noqa: E402
-from models.runtime.progress import set_quiet  # noqa: E402
-from models.vehicle.corner import DoubleWishboneCorner  # noqa: E402
-from models.vehicle.corner_layout import RIGID_PARTS  # noqa: E402
-from models.vehicle.mpv_vehicle import build  # noqa: E402
-from models.vehicle.solve import settings  # noqa: E402
-from pipeline.artifacts import read_npz  # noqa: E402
-from pipeline.plan import Artifacts, default_plan, load_run  # noqa: E402
-from pipeline.runner import execute, steps_for  # noqa: E402
-from stages.simulate.corner import arm_model, profile_road, rigid_parts  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
+os.chdir(ROOT)  # the default run's relative build paths, as from `make`
 
 DURATION, STEP = 2.0, 1e-3
 REPEAT = 2

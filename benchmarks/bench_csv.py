@@ -22,12 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
 N = int(float(sys.argv[1])) if len(sys.argv) > 1 else 10_000_000
 
 CHILD = r"""
 import json, resource, sys, time
-sys.path.insert(0, {root!r})
 import numpy as np
 from pathlib import Path
 from models.formats.csv_table import read_csv_table, _read_csv_module
@@ -57,7 +55,7 @@ def run(reader: str, path: Path, tiny: Path) -> dict:
         [
             sys.executable,
             "-c",
-            CHILD.format(root=str(ROOT)),
+            CHILD.format(),
             reader,
             str(path),
             str(tiny),

@@ -6,20 +6,21 @@ difference relative to the largest stress.
 
 from __future__ import annotations
 
-import sys
+import runpy
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from models.fe.assembly import Material
+from models.fe.stress_modes import stress_modes
+from models.runtime.progress import set_quiet
+from models.vehicle.flexible_body import fem_from_arrays
+from stages.reduce import reduce_body
 
-from fe_meshes import beam_mesh_artifact  # noqa: E402
-from models.fe.assembly import Material  # noqa: E402
-from models.fe.stress_modes import stress_modes  # noqa: E402
-from models.runtime.progress import set_quiet  # noqa: E402
-from models.vehicle.flexible_body import fem_from_arrays  # noqa: E402
-from stages.reduce import reduce_body  # noqa: E402
+# the tests' structured meshes (tests/fe_meshes.py, numpy only), read as a file: a script
+FE_MESHES = Path(__file__).resolve().parents[1] / "tests" / "fe_meshes.py"
+beam_mesh_artifact = runpy.run_path(str(FE_MESHES))["beam_mesh_artifact"]
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
 

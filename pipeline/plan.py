@@ -21,10 +21,11 @@ from models.config.params import PACKAGE_DATA, Params
 from models.config.schemas import RUN
 from models.road.event_files import event_data_files
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 from models.vehicle.corner_layout import RIGID_PARTS
 from pipeline.checks import build_folder
 from pipeline.options_check import check_run_options
-from pipeline.runner import PROJECT_ROOT, Step, display_path, with_code, with_options
+from pipeline.runner import Step, display_path, with_code, with_options
 from stages import study1, study2
 
 DEFAULT_RUN = PACKAGE_DATA / "runs" / "default.toml"
@@ -158,19 +159,27 @@ class Artifacts:
     build: Path
     run: RunConfig
 
+    def part_file(self, folder: str, suffix: str) -> Path:
+        """``<build>/<folder>/<part><suffix>``: a file of the run's part."""
+        return self.build / folder / f"{self.run.part}{suffix}"
+
+    def case_file(self, folder: str, model: str, event: str) -> Path:
+        """``<build>/<folder>/<vehicle>-<model>-<event>.npz``: an artifact of one run case."""
+        return self.build / folder / f"{self.case(model, event)}.npz"
+
     @property
     def mesh(self) -> Path:
-        return self.build / "mesh" / f"{self.run.part}.npz"
+        return self.part_file("mesh", ".npz")
 
     @property
     def generated_mesh(self) -> Path:
         """The part's mesh when the run generates it (``arm_generator``)."""
-        return self.build / "mesh" / f"{self.run.part}.msh"
+        return self.part_file("mesh", ".msh")
 
     @property
     def file_mesh(self) -> Path:
         """A user's arm as imported, before ``durability place`` puts it in the corner."""
-        return self.build / "mesh" / f"{self.run.part}.file.npz"
+        return self.part_file("mesh", ".file.npz")
 
     @property
     def vehicle_overlay(self) -> Path:
@@ -179,28 +188,29 @@ class Artifacts:
 
     @property
     def flex(self) -> Path:
-        return self.build / "flex" / f"{self.run.part}.npz"
+        return self.part_file("flex", ".npz")
 
     @property
     def flex_render(self) -> Path:
-        return self.build / "flex" / f"{self.run.part}.png"
+        """The picture of the arm's first fixed-interface mode (durability reduce)."""
+        return self.part_file("flex", ".png")
 
     @property
     def arm_jounce(self) -> Path:
         """The arm's 3 g jounce check (durability static --jounce)."""
-        return self.build / "static" / f"{self.run.part}-jounce-3g.npz"
+        return self.part_file("static", "-jounce-3g.npz")
 
     def case(self, model: str, event: str) -> str:
         return f"{self.run.vehicle}-{model}-{event}"
 
     def sim(self, model: str, event: str) -> Path:
-        return self.build / "sim" / f"{self.case(model, event)}.npz"
+        return self.case_file("sim", model, event)
 
     def stress(self, model: str, event: str) -> Path:
-        return self.build / "stress" / f"{self.case(model, event)}.npz"
+        return self.case_file("stress", model, event)
 
     def cycles(self, model: str, event: str) -> Path:
-        return self.build / "cycles" / f"{self.case(model, event)}.npz"
+        return self.case_file("cycles", model, event)
 
     def damage(self, model: str) -> Path:
         return self.build / "damage" / f"{self.run.vehicle}-{model}.npz"
@@ -224,9 +234,6 @@ class Artifacts:
 
     def part_mesh(self, part: str) -> Path:
         return self.build / "mesh" / f"{part}.npz"
-
-    def rigid_sim(self, model: str, event: str) -> Path:
-        return self.build / "sim-rigid" / f"{self.case(model, event)}.npz"
 
     @property
     def study2_dir(self) -> Path:

@@ -132,7 +132,11 @@ def with_code(steps: Sequence[Step]) -> list[Step]:
 
 
 OPTIONS_DIR = ".options"
-RUN_MARK = "run"  # <build>/.options/run: the run file whose options are in place
+
+
+def run_mark(build: Path) -> Path:
+    """``<build>/.options/run``: the file naming the run file whose options are in place."""
+    return build / OPTIONS_DIR / "run"
 
 
 def with_options(steps: Sequence[Step], build: Path) -> list[Step]:
@@ -179,7 +183,7 @@ def write_options(
             write_bytes(s.options, text.encode())
             changed += 1
     if build is not None and run_file is not None:
-        mark = build / OPTIONS_DIR / RUN_MARK
+        mark = run_mark(build)
         text = str(Path(run_file).resolve()) + "\n"
         if not mark.is_file() or mark.read_text() != text:
             write_bytes(mark, text.encode())
@@ -234,6 +238,18 @@ def is_stale(step: Step) -> bool:
     return False
 
 
+def steps_to_run(steps: Sequence[Step], force: bool = False) -> list[Step]:
+    """The steps a run executes, in plan order (what ``durability run --dry-run`` lists): with
+    ``force`` every one, else the stale ones and those reading what such a step writes."""
+    out: list[Step] = []
+    made: set[Path] = set()
+    for s in steps:
+        if force or is_stale(s) or made.intersection(s.inputs):
+            out.append(s)
+            made.update(s.outputs)
+    return out
+
+
 def steps_for(steps: Sequence[Step], targets: Sequence[Path]) -> list[Step]:
     """The steps (in plan order) that ``targets`` need: the steps writing them and, transitively,
     those writing their inputs (what Make would visit for these goals)."""
@@ -257,6 +273,15 @@ class StepResult:
     step: Step
     ran: bool
     seconds: float
+
+
+def stage_seconds(results: Sequence[StepResult]) -> dict[str, float]:
+    """Wall time (s) of the steps that ran, summed per stage, in the order the stages came."""
+    out: dict[str, float] = {}
+    for r in results:
+        if r.ran:
+            out[r.step.stage] = out.get(r.step.stage, 0.0) + r.seconds
+    return out
 
 
 def execute(

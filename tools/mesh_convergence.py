@@ -1,7 +1,9 @@
-"""Mesh convergence of the shipped arm's hot spots: ``python tools/mesh_convergence.py``.
+"""Mesh convergence of the shipped arm's hot spots: ``python -m tools.mesh_convergence``.
 
-(A tool above the floors: it drives the mesh generator, the mesh stage's import, the reduce
-stage's assembly and the static stage, which the layers keep apart inside the package.)
+(A tool above the floors, run from the checkout like ``python -m meshes.generate``, since the
+mesh generator is no installed package: it drives the mesh generator, the mesh stage's import,
+the reduce stage's assembly and the static stage, which the layers keep apart inside the
+package.)
 
 Three meshes of the same geometry (``meshes/lower_arm.toml``) that differ only in the element
 size on the hot spots' fillets (``refinement.size_ratio`` of the global size, times 2, 1 and
@@ -18,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -26,13 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the project root
-
-from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm  # noqa: E402
-from models.config import schemas  # noqa: E402
-from models.config.params import Params  # noqa: E402
-from models.fe.stress_tensor import traction_residual  # noqa: E402
-from models.fe.tet10 import vertex_normals  # noqa: E402
+from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm
+from models.config import schemas
+from models.config.params import Params
+from models.fe.stress_tensor import traction_residual
+from models.fe.tet10 import vertex_normals
 
 HERE = Path(__file__).resolve().parent.parent / "meshes"
 OUT = HERE / "convergence.json"
@@ -171,7 +170,7 @@ def study(out: Path = OUT) -> dict:
         "description": "peak von Mises stress at the arm's hot spots under the 3 g jounce case "
         "(stages/static/jounce.py), both bushing eyes clamped, on three meshes "
         "that differ only in the hot spots' element size; written by "
-        "python tools/mesh_convergence.py",
+        "python -m tools.mesh_convergence",
         "load_case": {
             "ball_joint_N": case.ball_joint.tolist(),
             "bumpstop_pad_N": case.bumpstop_pad.tolist(),
@@ -215,7 +214,7 @@ def study(out: Path = OUT) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
-        prog="python tools/mesh_convergence.py", description=__doc__.splitlines()[0]
+        prog="python -m tools.mesh_convergence", description=__doc__.splitlines()[0]
     )
     p.add_argument(
         "--out", type=Path, default=OUT, help="JSON to write (default meshes/convergence.json)"

@@ -17,7 +17,6 @@ _GRAMMAR = re.compile(
     r"\s*([A-Za-z_][A-Za-z0-9_.\-]*)\s*(>=|<=|>|<)\s*"
     r"([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*"
 )
-OPERATORS = (">=", "<=", ">", "<")
 
 
 @dataclass(frozen=True)

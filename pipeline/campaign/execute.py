@@ -15,10 +15,10 @@ import socket
 import time
 import uuid
 from pathlib import Path
-from typing import Callable, Iterable
+from typing import Callable
 
 from models.runtime.errors import InputError
-from pipeline.artifacts import read_json, write_json
+from pipeline.artifacts import write_json
 from pipeline.campaign.graph import DONE, task_done
 
 PROBE = ".campaign-probe"
@@ -177,13 +177,3 @@ def run_dask(
         for f in futures.values():
             if not f.done():
                 f.cancel()
-
-
-def step_records(store_root: Path, keys: Iterable[str]) -> dict[str, dict]:
-    """``step.json`` of each done step (where it ran, how long it took)."""
-    out = {}
-    for k in keys:
-        p = store_root / k / DONE
-        if p.is_file():
-            out[k] = read_json(p)
-    return out

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from models.config.params import file_sha256
+from pipeline.artifacts import provenance_file
 from pipeline.plan import RunConfig, default_plan, load_run
 from pipeline.runner import Step, display_path
 
@@ -197,10 +198,8 @@ class Graph:
             store = self.store_root / key
             for o in s.outputs:
                 o = Path(o)
-                for src, dst in (
-                    (store / o.name, o),
-                    (store / o.with_suffix(".json").name, o.with_suffix(".json")),
-                ):
+                prov = provenance_file(o)
+                for src, dst in ((store / o.name, o), (store / prov.name, prov)):
                     if src.exists():
                         _link(src, dst)
 

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from models.runtime.errors import InputError
-from pipeline.artifacts import read_json, read_npz, write_bytes, write_json
+from pipeline.artifacts import read_npz, write_bytes, write_json
 from pipeline.campaign.graph import CasePlan
 from pipeline.campaign.study import Study
 from pipeline.plan import Artifacts
@@ -30,7 +30,8 @@ def case_summary(plan: CasePlan) -> dict | None:
     """The case's ``summary.json`` (written into its folder), or None for a run without the
     fatigue chain."""
     from pipeline.fatigue_artifacts import read_fatigue
-    from stages.report.durability import ReportData, summary_json
+    from pipeline.report_data import run_report_data
+    from stages.report.durability import summary_json
 
     run = plan.run
     if not getattr(run, "part", ""):
@@ -42,17 +43,12 @@ def case_summary(plan: CasePlan) -> dict | None:
             if f.summary.get(k) is None:
                 f.summary[k] = math.inf
     mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
-    data = ReportData(
-        title="",
-        description=run.description,
-        vehicle=run.vehicle,
-        part=run.part,
-        events=list(run.events),
-        models=list(run.models),
-        mission=mission,
+    data = run_report_data(
+        run,
+        mission,
+        fatigue,
         nodes=np.zeros((0, 3)),
         surface_triangles=np.zeros((0, 3), dtype=int),
-        fatigue=fatigue,
         loads={},
     )
     summary = summary_json(data)
@@ -214,7 +210,3 @@ def write_results(
         if tmp.exists():
             shutil.rmtree(tmp)
     return folder / "results.csv"
-
-
-def load_meta(folder: Path) -> dict:
-    return read_json(folder / "campaign.json")

@@ -54,8 +54,8 @@ import numpy as np
 from models.config.params import PACKAGE_DATA, did_you_mean
 from models.config.units import UNITS
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 from pipeline.plan import RunConfig, load_run
-from pipeline.runner import PROJECT_ROOT
 
 FILE_KINDS = ("vehicle", "mission", "materials", "arm")
 DESIGNS = ("grid", "lhs")

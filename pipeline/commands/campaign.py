@@ -11,51 +11,12 @@ import argparse
 import os
 from pathlib import Path
 
-from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.campaign.driver import campaign_folder, run_campaign
+from pipeline.campaign.driver import add_cluster_arguments, check_cluster_arguments, run_campaign
 from pipeline.campaign.study import load_study
 
 HELP = "a study of variants of a run (studies/<name>.toml) on Dask: results.csv and index.html"
 ORDER = 95
-
-
-def add_cluster_arguments(p: argparse.ArgumentParser) -> None:
-    """``--study``, ``--scheduler``, ``--workers``, ``--build`` (campaign and optimise)."""
-    p.add_argument("--study", type=Path, required=True, help="study file (studies/<name>.toml)")
-    p.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="a running dask scheduler (tcp://HOST:PORT) whose workers see the build "
-        "folder at the same path; default: a LocalCluster on this machine",
-    )
-    p.add_argument(
-        "--workers",
-        type=int,
-        default=None,
-        metavar="N",
-        help="LocalCluster worker processes, one thread each (default: one per core; "
-        "0: every step in this process, without Dask)",
-    )
-    p.add_argument(
-        "--build",
-        type=Path,
-        default=Path("build"),
-        help="build folder (default: build); the store of steps is DIR/store",
-    )
-
-
-def check_cluster_arguments(args: argparse.Namespace) -> None:
-    if args.workers is not None and args.workers < 0:
-        raise InputError(None, "--workers", "a number of workers >= 0", args.workers)
-    if args.scheduler is not None and args.workers is not None:
-        raise InputError(
-            None,
-            "--workers",
-            "no --workers with --scheduler (the scheduler's workers run the steps)",
-            args.workers,
-        )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -78,6 +39,6 @@ def run(args: argparse.Namespace) -> int:
     say(
         f"campaign {study.name}: {m['cases']} cases, {m['steps_ran']} of {m['steps_total']} "
         f"steps ran ({m['steps_reused']} already done) in {m['wall_seconds']:.1f} s -> "
-        f"{campaign_folder(build, study.name) / 'results.csv'}"
+        f"{out.results}"
     )
     return 0

@@ -16,9 +16,9 @@ from pathlib import Path
 from models.config.params import Params
 from models.config.schemas import LOWER_ARM_GEOMETRY
 from models.runtime.errors import InputError
+from models.runtime.paths import PROJECT_ROOT
 from models.runtime.progress import say
 from pipeline.artifacts import atomic_path
-from pipeline.runner import PROJECT_ROOT
 
 HELP = "generate the lower arm's Tet10 mesh from a geometry file (meshes/lower_arm.toml)"
 ORDER = 8

@@ -10,14 +10,13 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from collections import defaultdict
 from pathlib import Path
 
 from models.runtime.progress import say
+from pipeline import runner
 from pipeline.artifacts import write_bytes, write_json
 from pipeline.checks import bounded_int
 from pipeline.plan import Artifacts, add_run_arguments, default_plan, load_run
-from pipeline.runner import OPTIONS_DIR, RUN_MARK, execute, is_stale, make_rules, write_options
 
 HELP = "the whole durability chain: mesh, reduce, simulate, stress, rainflow, fatigue, report"
 ORDER = 90
@@ -59,32 +58,26 @@ def run(args: argparse.Namespace) -> int:
     steps = default_plan(config, args.build)
     # each step's options file first (only the changed ones are rewritten), and the run file's
     # name in the build folder, so that Make rereads these rules after another run file's
-    write_options(steps, args.build, config.file)
+    runner.write_options(steps, args.build, config.file)
     if args.make_rules is not None:
-        mark = args.build / OPTIONS_DIR / RUN_MARK
+        mark = runner.run_mark(args.build)
         write_bytes(
             args.make_rules,
-            make_rules(
+            runner.make_rules(
                 steps, rules_file=args.make_rules, rules_inputs=(config.file, config.mission, mark)
             ).encode(),
         )
         say(f"run: wrote {len(steps)} rules to {args.make_rules}")
         return 0
     if args.dry_run:
-        made: set[Path] = set()
-        for s in steps:
-            if args.force or is_stale(s) or made.intersection(s.inputs):
-                print(s.command_line())
-                made.update(s.outputs)
+        for s in runner.steps_to_run(steps, args.force):
+            print(s.command_line())
         return 0
     t0 = time.perf_counter()
     jobs = args.jobs if args.jobs is not None else len(os.sched_getaffinity(0))
-    results = execute(steps, force=args.force, jobs=jobs)
+    results = runner.execute(steps, force=args.force, jobs=jobs)
     wall = time.perf_counter() - t0
-    per_stage: dict[str, float] = defaultdict(float)
-    for r in results:
-        if r.ran:
-            per_stage[r.step.stage] += r.seconds
+    per_stage = runner.stage_seconds(results)
     if args.times is not None:
         write_json(
             args.times,

@@ -9,21 +9,12 @@ or ``make simulate``) and writes ``<out-dir>/fig4a.png ... fig5b.png`` (and the 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from models.config.params import Params
 from models.road.events import Event
 from models.runtime.progress import say
-from pipeline.artifacts import (
-    atomic_path,
-    portable_path,
-    portable_provenance,
-    provenance,
-    read_npz,
-    write_bytes,
-    write_json,
-)
-from pipeline.checks import build_folder
+from pipeline.artifacts import read_npz
+from pipeline.paper_study import add_out_dir, add_runs_folder, write_study
 from stages import study1
 
 HELP = "study 1 of the paper: QVM against FVM of the saloon, kerb and pothole (figures, table)"
@@ -32,18 +23,8 @@ MODELS = ("qvm", "fvm")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--sim-dir",
-        type=Path,
-        default=Path("build/sim"),
-        help="folder of the saloon runs (default build/sim)",
-    )
-    p.add_argument(
-        "--out-dir",
-        type=build_folder,
-        default=Path("build/study1"),
-        help="folder for the figures and the table (default build/study1)",
-    )
+    add_runs_folder(p, "--sim-dir", "build/sim", "the saloon runs")
+    add_out_dir(p, "study1")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,16 +43,15 @@ def run(args: argparse.Namespace) -> int:
         depth = profile.quantity("depth", "m") if profile.text("kind") == "pothole" else None
         measures[event] = study1.event_measures(runs[("qvm", event)], runs[("fvm", event)], depth)
         descriptions[event] = params.text("description")
-    args.out_dir.mkdir(parents=True, exist_ok=True)
-    for stem, fig in study1.figures(runs, measures).items():
-        with atomic_path(args.out_dir / f"{stem}.png") as tmp:
-            fig.savefig(tmp, format="png", metadata={"Software": None})
-        fig.clf()
-    write_bytes(args.out_dir / "table.md", study1.markdown_table(measures, descriptions).encode())
-    table = args.out_dir / "table.json"  # its provenance names folders as in any build folder
-    result = provenance("study1", {"sim_dir": portable_path(args.sim_dir, table)}, inputs)
-    result.update(measures=measures)
-    write_json(table, portable_provenance(result, table))
+    write_study(
+        args.out_dir,
+        "study1",
+        study1.figures(runs, measures),
+        study1.markdown_table(measures, descriptions),
+        {"sim_dir": args.sim_dir},
+        inputs,
+        measures,
+    )
     q, f = measures["kerb"]["qvm"], measures["kerb"]["fvm"]["rr"]
     say(
         f"study1: kerb sprung peak QVM {1e3 * q['sprung_peak_m']:.2f} mm, FVM rr "

@@ -16,17 +16,8 @@ from models.config.params import Params
 from models.road.events import Event
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.artifacts import (
-    atomic_path,
-    portable_path,
-    portable_provenance,
-    provenance,
-    read_json,
-    read_npz,
-    write_bytes,
-    write_json,
-)
-from pipeline.checks import build_folder
+from pipeline.artifacts import provenance_file, read_npz, read_provenance
+from pipeline.paper_study import add_out_dir, add_runs_folder, write_study
 from stages import study2
 
 HELP = (
@@ -45,24 +36,9 @@ REQUIRED = (
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--sim-dir",
-        type=Path,
-        default=Path("build/sim"),
-        help="folder of the flexible-arm MPV runs (default build/sim)",
-    )
-    p.add_argument(
-        "--rigid-dir",
-        type=Path,
-        default=Path("build/sim-rigid"),
-        help="folder of the rigid-arm MPV runs (default build/sim-rigid)",
-    )
-    p.add_argument(
-        "--out-dir",
-        type=build_folder,
-        default=Path("build/study2"),
-        help="folder for the figures and the table (default build/study2)",
-    )
+    add_runs_folder(p, "--sim-dir", "build/sim", "the flexible-arm MPV runs")
+    add_runs_folder(p, "--rigid-dir", "build/sim-rigid", "the rigid-arm MPV runs")
+    add_out_dir(p, "study2")
 
 
 def run_label(path: Path, prov: object) -> tuple[str, str, str]:
@@ -70,7 +46,7 @@ def run_label(path: Path, prov: object) -> tuple[str, str, str]:
     opts = prov.get("options", {}) if isinstance(prov, dict) else {}
     if not isinstance(opts, dict) or not all(k in opts for k in ("model", "event")):
         raise InputError(
-            path.with_suffix(".json"),
+            provenance_file(path),
             "options",
             "a simulation's provenance (options model, event, arm)",
         )
@@ -84,8 +60,8 @@ def run(args: argparse.Namespace) -> int:
             for event in study2.EVENTS:
                 path = folder / f"mpv-{model}-{event}.npz"
                 arrays = read_npz(path, required=REQUIRED)
-                prov = read_json(path.with_suffix(".json"))
-                label = run_label(path, prov)  # what the artifact itself says it is
+                # what the artifact itself says it is
+                label = run_label(path, read_provenance(path))
                 if label != (arm, model, event):
                     swapped = " (--sim-dir and --rigid-dir swapped?)" if label[0] != arm else ""
                     raise InputError(
@@ -98,23 +74,15 @@ def run(args: argparse.Namespace) -> int:
                 inputs[f"{arm}-{model}-{event}"] = path
     titles = {e: Params.load(Event.load(e).file).text("description") for e in study2.EVENTS}
     m = study2.measures(runs)
-    args.out_dir.mkdir(parents=True, exist_ok=True)
-    for stem, fig in study2.figures(runs, titles).items():
-        with atomic_path(args.out_dir / f"{stem}.png") as tmp:
-            fig.savefig(tmp, format="png", metadata={"Software": None})
-        fig.clf()
-    write_bytes(args.out_dir / "table.md", study2.markdown_table(m).encode())
-    table = args.out_dir / "table.json"  # its provenance names folders as in any build folder
-    result = provenance(
+    write_study(
+        args.out_dir,
         "study2",
-        {
-            "sim_dir": portable_path(args.sim_dir, table),
-            "rigid_dir": portable_path(args.rigid_dir, table),
-        },
+        study2.figures(runs, titles),
+        study2.markdown_table(m),
+        {"sim_dir": args.sim_dir, "rigid_dir": args.rigid_dir},
         inputs,
+        m,
     )
-    result.update(measures=m)
-    write_json(table, portable_provenance(result, table))
     k = m["kerb"]["flexible"]
     say(
         f"study2: kerb sprung peak QVM {1e3 * k['qvm']['sprung_peak_m']:.2f} mm, FVM "

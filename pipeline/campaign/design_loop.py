@@ -1,0 +1,180 @@
+"""The design loop as a campaign: every evaluation of :func:`pipeline.campaign.optimise.optimise`
+a case of the study (its full chain as Dask tasks, a design met before reused from the store).
+
+:func:`run_design_loop` writes into the campaign's folder ``optimise.json`` (the best design,
+its mesh, mass and life, the constraint's margin, every evaluation), ``history.csv`` (the
+evaluations in the order made) and the campaign's ``results.csv`` and ``index.html``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from models.runtime.progress import say
+from pipeline.artifacts import write_bytes, write_json
+from pipeline.campaign.constraint import Constraint
+from pipeline.campaign.driver import campaign_folder, collect, executor, prepare, run_graph
+from pipeline.campaign.optimise import (
+    Evaluation,
+    Search,
+    Settings,
+    history_csv,
+    optimise,
+    settings_of,
+)
+from pipeline.campaign.results import write_results
+from pipeline.campaign.study import Study
+from pipeline.plan import Artifacts
+
+METHOD = (
+    "seeded Latin-hypercube screen, then a pattern search with the extreme "
+    "barrier (pipeline/campaign/optimise.py)"
+)
+
+
+@dataclass(frozen=True)
+class DesignOutcome:
+    """Where the loop's answer is (``optimise.json``) and that answer in one line."""
+
+    file: Path
+    answer: str
+
+
+def run_design_loop(
+    study: Study,
+    build: Path,
+    minimise: str,
+    constraint: Constraint,
+    scheduler: str | None = None,
+    workers: int | None = None,
+) -> DesignOutcome:
+    """Minimise output ``minimise`` subject to ``constraint`` over every axis of ``study``,
+    each evaluation a campaign case under the build folder ``build`` (absolute), on the dask
+    scheduler at ``scheduler`` or a LocalCluster of ``workers`` (default one per core; 0: in
+    this process). A
+    KeyboardInterrupt passes through; the finished evaluations stay in the store."""
+    settings = settings_of(study, minimise, constraint)
+    if workers is None:
+        workers = os.cpu_count() or 1
+    units = {a.name: a.unit for a in study.axes}
+    folder = campaign_folder(build, study.name)
+    rows: dict[str, dict] = {}
+    counts = {"steps_total": 0, "steps_ran": 0, "steps_reused": 0}
+    t0 = time.perf_counter()
+    (build / "store").mkdir(parents=True, exist_ok=True)
+
+    def described(x: dict[str, float]) -> str:
+        return ", ".join(f"{n} = {x[n]:.6g} {units[n]}" for n in settings.names)
+
+    with executor(scheduler, workers, build / "store") as client:
+
+        def evaluate(points: list[dict[str, float]], phase: str) -> list[Evaluation]:
+            ids = ("_".join(f"{n}-{x[n]:.6g}" for n in settings.names) for x in points)
+            graph = prepare(study, build, [study.case(i, x) for i, x in zip(ids, points)])
+            meta = run_graph(graph, client, study.name)
+            for k in counts:
+                counts[k] += meta[k]
+            out = []
+            for r, plan in zip(collect(study, graph), graph.cases):
+                rows[r["case"]] = r
+                c = r["outputs"][constraint.key]
+                e = Evaluation(
+                    r["case"],
+                    dict(r["values"]),
+                    r["outputs"][minimise],
+                    c,
+                    constraint.holds(c),
+                    str(plan.folder),
+                )
+                out.append(e)
+                say(
+                    f"optimise ({phase}): {described(e.x)}: {minimise} {e.objective:.6g}, "
+                    f"{constraint.key} {c:.6g} ({'meets' if e.feasible else 'fails'} {constraint})"
+                )
+            return out
+
+        search = optimise(evaluate, settings, constraint)
+    wall = time.perf_counter() - t0
+    best = search.best()
+    result = _result(study, minimise, constraint, settings, search, wall)
+    if best is not None:
+        plan = prepare(study, build, [study.case(best.case, best.x)]).cases[0]
+        a = Artifacts(plan.folder, plan.run)
+        mesh = a.generated_mesh if plan.run.arm_generator is not None else plan.run.mesh_file
+        result["best"] = best.__dict__ | {
+            "mesh": str(mesh),
+            "flex": str(a.flex),
+            "margin": constraint.margin(best.constrained),
+        }
+    design = (
+        "no evaluated design meets " + str(constraint)
+        if best is None
+        else f"best design {described(best.x)}: {minimise} {best.objective:.6g}, "
+        f"{constraint.key} {best.constrained:.6g} "
+        f"(margin {constraint.margin(best.constrained):.6g}), case {best.case}"
+    )
+    how = (
+        f"{len(search.evaluations)} evaluations ({settings.screen} screen, {search.rounds} "
+        f"polls), {'converged: step within the tolerances' if search.converged else 'not converged'}"
+        f", {wall:.0f} s"
+    )
+    write_results(
+        study,
+        [rows[e.case] for e in search.evaluations],
+        folder,
+        counts | {"wall_seconds": wall, "cases": len(rows)},
+        notes=(
+            f"Design loop: minimise {minimise} subject to {constraint}: {design}; {how}"
+            " (history.csv: the evaluations in order).",
+            *search.notes,
+        ),
+    )
+    write_bytes(folder / "history.csv", history_csv(search, units).encode())
+    write_json(folder / "optimise.json", result)
+    return DesignOutcome(folder / "optimise.json", f"{design}; {how}")
+
+
+def _result(
+    study: Study,
+    minimise: str,
+    constraint: Constraint,
+    settings: Settings,
+    search: Search,
+    wall: float,
+) -> dict:
+    """``optimise.json`` without its best design: the question, the method and its settings,
+    every evaluation."""
+    return {
+        "study": str(study.file),
+        "minimise": minimise,
+        "subject_to": str(constraint),
+        "axes": [
+            {
+                "name": a.name,
+                "file": a.file,
+                "key": a.key,
+                "unit": a.unit,
+                "range": list(a.bounds),
+                "tolerance": float(t),
+            }
+            for a, t in zip(study.axes, settings.tolerance)
+        ],
+        "method": METHOD,
+        "settings": {
+            "screen": settings.screen,
+            "seed": settings.seed,
+            "step": settings.step,
+            "batch": settings.batch,
+            "max_evaluations": settings.max_evaluations,
+        },
+        "rounds": search.rounds,
+        "final_step": search.step,
+        "converged": search.converged,
+        "wall_seconds": wall,
+        "evaluations": [e.__dict__ for e in search.evaluations],
+        "notes": search.notes,
+        "best": None,
+    }
