@@ -10,14 +10,11 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
-from models.fe.stress_tensor import von_mises
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path, read_npz
-from stages.report.render import render_surface_field
+from stages.report.render import mode_stress_at_1mm, render_surface_field
 
 HELP = "picture of a flex artifact: its first fixed-interface mode's von Mises stress (PNG)"
 ORDER = 75
@@ -42,9 +39,7 @@ def run(args: argparse.Namespace) -> int:
     first = int(flex["n_static_modes"])
     if first >= flex["mode_basis"].shape[1] or len(flex["fixed_interface_hz"]) == 0:
         raise InputError(args.flex, "mode_basis", "at least one fixed-interface mode")
-    # the first fixed-interface mode, scaled to 1 mm peak displacement (readable units)
-    scale = 1e-3 / np.abs(flex["mode_basis"][:, first]).max()
-    vm = von_mises(flex["stress_modes"][:, :, first], axis=1) * scale / 1e6
+    vm = mode_stress_at_1mm(flex["mode_basis"], flex["stress_modes"], first)
     with atomic_path(args.out) as tmp:
         render_surface_field(
             flex["nodes"],

@@ -20,6 +20,7 @@ from matplotlib import colors as mcolors  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
+from models.fe.stress_tensor import von_mises  # noqa: E402
 from models.fe.tet10 import linear_subtriangles  # noqa: E402
 
 _LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
@@ -87,3 +88,11 @@ def render_surface_field(
     fig.savefig(out_png, format="png")
     plt.close(fig)
     return out_png
+
+
+def mode_stress_at_1mm(mode_basis: np.ndarray, stress_modes: np.ndarray, mode: int) -> np.ndarray:
+    """Von Mises stress (MPa) of each node in ``mode`` scaled to 1 mm peak displacement (a
+    readable scale): ``mode_basis`` (n_dof, n_modes) m per unit modal coordinate,
+    ``stress_modes`` (n_nodes, 6, n_modes) Pa per unit modal coordinate."""
+    scale = 1e-3 / np.abs(mode_basis[:, mode]).max()
+    return von_mises(stress_modes[:, :, mode], axis=1) * scale / 1e6
