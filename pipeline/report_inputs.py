@@ -21,6 +21,7 @@ from pipeline.artifacts import (
 )
 from pipeline.fatigue_artifacts import read_fatigue
 from pipeline.plan import Artifacts, RunConfig, default_plan
+from pipeline.report_data import run_report_data
 from stages import study1, study2
 from stages.fatigue import fatigue_material
 from stages.report.durability import (
@@ -150,23 +151,19 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         ("materials", run.materials),
     ]
     inputs += [(f"event {e}", run.event_file(e)) for e in run.events]
-    return ReportData(
-        title="",
-        description=run.description,
-        vehicle=run.vehicle,
-        part=run.part,
-        events=list(run.events),
-        models=list(run.models),
-        mission=mission,
+    yield_strength = _yield_strength(run)
+    return run_report_data(
+        run,
+        mission,
+        fatigue,
         nodes=flex["nodes"],
         surface_triangles=flex["surface_triangles"],
-        fatigue=fatigue,
         loads=loads,
         extra_figures=extra,
         extra_markdown=text,
-        yield_strength=_yield_strength(run),
+        yield_strength=yield_strength,
         convergence=convergence_table(),
-        arm_checks=None if run.placement else _arm_checks(a.arm_jounce, _yield_strength(run)),
+        arm_checks=None if run.placement else _arm_checks(a.arm_jounce, yield_strength),
         inputs=[
             (role, portable_path(p, build / "report" / "index.html"), file_sha256(p))
             for role, p in inputs
