@@ -13,23 +13,22 @@ the same events).
 
 from __future__ import annotations
 
-import sys
+import runpy
 import time
 import warnings
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
+from timing import best  # benchmarks/timing.py (scripts run from benchmarks/)
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from stages.fatigue import fkm_nonlinear
+from stages.fatigue.damage_parameter import P_RAM
+from stages.fatigue.hcm import plan_damage, run_sequence
+from stages.fatigue.strain_life import mission_plan
 
-from timing import best  # noqa: E402
-
-from stages.fatigue import fkm_nonlinear  # noqa: E402
-from stages.fatigue.damage_parameter import P_RAM  # noqa: E402
-from stages.fatigue.hcm import plan_damage, run_sequence  # noqa: E402
-from stages.fatigue.strain_life import mission_plan  # noqa: E402
+# pyLife's chain as the tests run it (tests/pylife_reference.py), read as a file: a script
+PYLIFE = Path(__file__).resolve().parents[1] / "tests" / "pylife_reference.py"
+pylife_p_ram = runpy.run_path(str(PYLIFE))["pylife_p_ram"]
 
 N_NODES = 2000
 EVENT_POINTS = {"kerb": 20, "kerb-3mm": 20, "pothole": 20, "pave": 200, "belgian": 400}
@@ -65,31 +64,13 @@ def main() -> None:
 
     # pyLife: its two FKM runs over one round of the node's events (fewer points than ours)
     warnings.simplefilter("ignore")
-    import pylife.strength.woehler_fkm_nonlinear  # noqa: F401
-    from pylife.materiallaws.notch_approximation_law import ExtendedNeuber
-    from pylife.strength.damage_parameter import P_RAM as PyP_RAM
-    from pylife.strength.fkm_nonlinear.damage_calculator import DamageCalculatorPRAM
-    from pylife.stress.rainflow.fkm_nonlinear import FKMNonlinearDetector
-    from pylife.stress.rainflow.recorders import FKMNonlinearRecorder
-
-    woehler = pd.Series(
-        {"P_RAM_Z": curve.P_RAM_Z, "P_RAM_D": curve.P_RAM_D, "d_1": curve.d_1, "d_2": curve.d_2}
-    ).woehler_P_RAM
-    params = pd.Series({"MatGroupFKM": "Steel", "R_m": 1000.0, "E": curve.E})
+    pylife_p_ram(np.array([0.0, 300.0, -300.0, 0.0]), curve, 1e12, 1000.0)  # imports, untimed
     n_ref = 5
 
     def pylife_nodes() -> None:
         for c in range(n_ref):
             seq = np.concatenate([ev[e][0][ev[e][1][c] : ev[e][1][c + 1]] for e in order]) / 1e6
-            rec = FKMNonlinearRecorder()
-            det = FKMNonlinearDetector(
-                recorder=rec,
-                binner=None,
-                notch_approximation_law=ExtendedNeuber(curve.E, curve.K_prime, curve.n_prime, 1e12),
-            )
-            det.process_hcm_first(pd.Series(seq))
-            det.process_hcm_second(pd.Series(seq))
-            DamageCalculatorPRAM(PyP_RAM(rec.collective, params).collective, woehler)
+            pylife_p_ram(seq, curve, 1e12, 1000.0)
 
     t0 = time.perf_counter()
     pylife_nodes()

@@ -5,11 +5,15 @@ hexahedron into six tetrahedra around its main diagonal (Kuhn's subdivision, con
 neighbours). Tet10 adds one node per unique edge at its midpoint. Element node order follows the
 contract (corners 0-3, then mid-edge 01, 12, 20, 03, 13, 23 = VTK = Exudyn), every element is
 positively oriented, and the outward surface triangles are listed like the mesh artifact.
+
+``rigid_interface_basis`` maps the unknowns of an unreduced FE solve with rigid interfaces to
+nodal displacements: the full-FE references that reduced models are checked against.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from models.fe.tet10 import EDGES  # mid-edge nodes 01, 12, 20, 03, 13, 23
 
@@ -117,3 +121,32 @@ def beam_mesh_artifact(
         "interface.tip": nodes_where(nodes, 0, length).astype(np.int64),
         "volume": np.array(volume),
     }
+
+
+def rigid_interface_basis(flex: dict) -> sp.csc_matrix:
+    """P (3 n x m): nodal displacements u = P x of an unreduced FE model whose interfaces are
+    rigid (RBE2 master-slave) and whose first (frame) interface is held, from the unknowns x:
+    the interior DoFs, then six rigid coordinates (translation, rotation) of each other
+    interface in the flex's order. ``P^T K P x = P^T f`` is the full-FE static solve."""
+    from models.fe.rbe2 import make_interface, rigid_mapping
+
+    nodes = flex["nodes"]
+    n = 3 * len(nodes)
+    names = [str(s) for s in np.atleast_1d(flex["interface_names"])]
+    boundary = np.zeros(n, bool)
+    for name in names:
+        ids = flex[f"interface.{name}"]
+        boundary[(3 * ids[:, None] + np.arange(3)).ravel()] = True
+    interior = np.flatnonzero(~boundary)
+    cols = [
+        sp.csr_matrix(
+            (np.ones(len(interior)), (interior, np.arange(len(interior)))), shape=(n, len(interior))
+        )
+    ]
+    for name in names[1:]:
+        iface = make_interface(name, nodes, flex["surface_triangles"], flex[f"interface.{name}"])
+        dofs = (3 * iface.nodes[:, None] + np.arange(3)).ravel()
+        T = sp.lil_matrix((n, 6))
+        T[dofs, :] = rigid_mapping(nodes, iface)
+        cols.append(T.tocsr())
+    return sp.hstack(cols).tocsc()

@@ -17,23 +17,12 @@ import numpy as np
 import pytest
 
 from fe_meshes import beam_mesh_artifact
+from input_files import STEP_EVENT
 from pipeline.artifacts import npz_bytes, provenance, read_npz, write_json, write_npz
 from pipeline.cli import main
+from pipeline.commands.study2 import REQUIRED as STUDY2_CHANNELS
 
 ROOT = Path(__file__).resolve().parents[1]
-# a valid event of the catalogue's own (the shipped ones change with their studies)
-EVENT = """description = "a 12 mm step"
-[profile]
-kind = "step"
-height = { value = 12, unit = "mm", source = "test" }
-position = { value = 0.5, unit = "m", source = "test" }
-length = { value = 5, unit = "m", source = "test" }
-spacing = { value = 1, unit = "mm", source = "test" }
-[traverse]
-speed = { value = 1, unit = "m/s", source = "test" }
-duration = { value = 4, unit = "s", source = "test" }
-tyre = "point"
-"""
 SALOON = (ROOT / "models" / "saloon.toml").read_text()
 RUN = (ROOT / "models" / "runs" / "default.toml").read_text()
 MATERIALS = """[steel]
@@ -191,18 +180,9 @@ def world(tmp_path_factory) -> Path:
     for arm_kind, folder in (("flexible", "rigid-runs"), ("rigid", "flex-runs")):
         for model in ("qvm", "fvm"):
             for event in ("kerb", "kerb-3mm"):
-                keys = (
-                    "time",
-                    "fr.road_z",
-                    "fr.wheel_z",
-                    "fr.body_z",
-                    "fr.tyre_force",
-                    "fr.bumpstop_force",
-                    "fr.damper_force",
-                )
                 write_npz(
                     w / folder / f"mpv-{model}-{event}.npz",
-                    {k: t for k in keys},
+                    {k: t for k in STUDY2_CHANNELS},  # what study 2 reads of each run
                     provenance("simulate", {"arm": arm_kind, "model": model, "event": event}, {}),
                 )
     return w
@@ -215,927 +195,407 @@ def files_of(folder: Path) -> dict[str, tuple[int, int]]:
     }
 
 
-# (id, files to write into the row's folder {name: text}, argv, exit, words of the message)
-# A text under "files" may use {w}; argv may use {w} (the world) and {o} (the row's folder).
+def row(case: str, command: str, words: list[str], files=None, code: int = 2) -> tuple:
+    """A row of the catalogue: its id, the files to write into the row's folder ({name: text},
+    a text may use {w}), the command line (arguments split at spaces; {w} is the world's
+    folder, {o} the row's), the exit status and the words its one-line message must hold."""
+    return (case, files or {}, command.split(), code, words)
+
+
+# the command lines of several rows: the row's own event, run file or vehicle file
+SIMULATE_EVENT = "simulate --vehicle saloon --model qvm --event {o}/e.toml --out {o}/s.npz"
+DRY_RUN = "run --run {o}/r.toml --build {o}/b --dry-run"
+SIMULATE_VEHICLE = "simulate --vehicle {o}/v.toml --model qvm --event kerb --out {o}/s.npz"
+
 ROWS = [
     # -- parameter files: unknown keys, near misses, wrong types and shapes --------------------
-    (
+    row(
         "event-misspelt-key",
-        {"e.toml": variant(EVENT, "height =", "hieght =")},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["profile.hieght", "did you mean 'height'"],
+        files={"e.toml": variant(STEP_EVENT, "height =", "hieght =")},
     ),
-    (
+    row(
         "event-unknown-table",
-        {"e.toml": variant(EVENT, "[traverse]", "[travers]")},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["travers", "did you mean 'traverse'"],
+        files={"e.toml": variant(STEP_EVENT, "[traverse]", "[travers]")},
     ),
-    (
+    row(
         "event-quoted-number",
-        {"e.toml": variant(EVENT, "speed = { value = 1,", 'speed = { value = "1",')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["traverse.speed.value", "a number", "'1'"],
+        files={"e.toml": variant(STEP_EVENT, "speed = { value = 1,", 'speed = { value = "1",')},
     ),
-    (
+    row(
         "event-boolean-number",
-        {"e.toml": variant(EVENT, "speed = { value = 1,", "speed = { value = true,")},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["traverse.speed.value", "a number", "True"],
+        files={"e.toml": variant(STEP_EVENT, "speed = { value = 1,", "speed = { value = true,")},
     ),
-    (
+    row(
         "event-list-for-scalar",
-        {"e.toml": variant(EVENT, "duration = { value = 4,", "duration = { value = [4, 5],")},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["traverse.duration.value", "a single number"],
+        files={
+            "e.toml": variant(STEP_EVENT, "duration = { value = 4,", "duration = { value = [4, 5],")
+        },
     ),
-    (
+    row(
         "event-misspelt-quantity-key",
-        {"e.toml": variant(EVENT, 'unit = "s", source', 'unit = "s", sorce')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["traverse.duration.sorce", "did you mean 'source'"],
+        files={"e.toml": variant(STEP_EVENT, 'unit = "s", source', 'unit = "s", sorce')},
     ),
-    (
+    row(
         "event-unknown-unit",
-        {"e.toml": variant(EVENT, '12, unit = "mm"', '12, unit = "mmm"')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["profile.height.unit", "a known unit", "did you mean 'mm'"],
+        files={"e.toml": variant(STEP_EVENT, '12, unit = "mm"', '12, unit = "mmm"')},
     ),
-    (
+    row(
         "event-unit-of-wrong-kind",
-        {"e.toml": variant(EVENT, '12, unit = "mm"', '12, unit = "kg"')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["profile.height.unit", "convertible to m"],
+        files={"e.toml": variant(STEP_EVENT, '12, unit = "mm"', '12, unit = "kg"')},
     ),
-    (
+    row(
         "event-misspelt-kind",
-        {"e.toml": variant(EVENT, 'kind = "step"', 'kind = "stpe"')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["profile.kind", "did you mean 'step'"],
+        files={"e.toml": variant(STEP_EVENT, 'kind = "step"', 'kind = "stpe"')},
     ),
-    (
+    row(
         "event-misspelt-tyre",
-        {"e.toml": variant(EVENT, 'tyre = "point"', 'tyre = "piont"')},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_EVENT,
         ["traverse.tyre", "did you mean 'point'"],
+        files={"e.toml": variant(STEP_EVENT, 'tyre = "point"', 'tyre = "piont"')},
     ),
-    (
+    row(
         "vehicle-misspelt-key",
-        {"v.toml": variant(SALOON, "body_mass = { value = 345", "body_mas = { value = 345")},
-        [
-            "simulate",
-            "--vehicle",
-            "{o}/v.toml",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_VEHICLE,
         ["qvm.body_mas", "did you mean 'body_mass'"],
+        files={"v.toml": variant(SALOON, "body_mass = { value = 345", "body_mas = { value = 345")},
     ),
-    (
+    row(
         "vehicle-quoted-number",
-        {
+        SIMULATE_VEHICLE,
+        ["qvm.wheel_mass.value", "'45.5'"],
+        files={
             "v.toml": variant(
                 SALOON, "wheel_mass = { value = 45.5,", 'wheel_mass = { value = "45.5",'
             )
         },
-        [
-            "simulate",
-            "--vehicle",
-            "{o}/v.toml",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
-        ["qvm.wheel_mass.value", "'45.5'"],
     ),
-    (
+    row(
         "vehicle-unknown-table",
-        {"v.toml": SALOON + '\n[qvm_extra]\nmass = { value = 1, unit = "kg" }\n'},
-        [
-            "simulate",
-            "--vehicle",
-            "{o}/v.toml",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        SIMULATE_VEHICLE,
         ["qvm_extra", "a key known at the top level"],
+        files={"v.toml": SALOON + '\n[qvm_extra]\nmass = { value = 1, unit = "kg" }\n'},
     ),
-    (
+    row(
         "materials-misspelt-key",
-        {"m.toml": variant(MATERIALS, "rho = {", "rh0 = {")},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh.npz",
-            "--material",
-            "steel",
-            "--materials",
-            "{o}/m.toml",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh.npz --material steel --materials {o}/m.toml --modes 2 --out {o}/f.npz",
         ["steel.rh0", "did you mean 'rho'"],
+        files={"m.toml": variant(MATERIALS, "rho = {", "rh0 = {")},
     ),
-    (
+    row(
         "parts-misspelt-selector-option",
-        {
+        "mesh --input {w}/garbage.vtu --part beam --parts {o}/parts.toml --out {o}/m.npz",
+        ["beam.selectors.root.tolerence", "did you mean 'tolerance'"],
+        files={
             "parts.toml": '[beam]\ninterfaces = "root"\n[beam.selectors.root]\nshape = "cylinder"\n'
             'centre = { value = [0, 0, 0], unit = "mm" }\naxis = { value = [1, 0, 0], unit = "1" }\n'
             'radius = { value = 20, unit = "mm" }\ntolerence = { value = 1, unit = "mm" }\n'
         },
-        [
-            "mesh",
-            "--input",
-            "{w}/garbage.vtu",
-            "--part",
-            "beam",
-            "--parts",
-            "{o}/parts.toml",
-            "--out",
-            "{o}/m.npz",
-        ],
-        2,
-        ["beam.selectors.root.tolerence", "did you mean 'tolerance'"],
     ),
-    (
+    row(
         "parts-selector-of-other-shape",
-        {
+        "mesh --input {w}/garbage.vtu --part beam --parts {o}/parts.toml --out {o}/m.npz",
+        ["beam.selectors.root.axis", "a key known at"],
+        files={
             "parts.toml": '[beam]\n[beam.selectors.root]\nshape = "sphere"\n'
             'centre = { value = [0, 0, 0], unit = "mm" }\nradius = { value = 20, unit = "mm" }\n'
             'axis = { value = [1, 0, 0], unit = "1" }\n'
         },
-        [
-            "mesh",
-            "--input",
-            "{w}/garbage.vtu",
-            "--part",
-            "beam",
-            "--parts",
-            "{o}/parts.toml",
-            "--out",
-            "{o}/m.npz",
-        ],
-        2,
-        ["beam.selectors.root.axis", "a key known at"],
     ),
     # -- run files: every option checked against its stage's arguments before the first step --
-    (
+    row(
         "run-misspelt-option",
-        {"r.toml": variant(RUN, "modes = 20", "modse = 20")},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["reduce.options.modse", "did you mean 'modes'"],
+        files={"r.toml": variant(RUN, "modes = 20", "modse = 20")},
     ),
-    (
+    row(
         "run-option-wrong-type",
-        {"r.toml": variant(RUN, "modes = 20", 'modes = "many"')},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["reduce.options.modes", "an integer (fixed-interface modes)"],
+        files={"r.toml": variant(RUN, "modes = 20", 'modes = "many"')},
     ),
-    (
+    row(
         "run-option-out-of-range",
-        {"r.toml": variant(RUN, "modes = 20", "modes = 3000")},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["reduce.options.modes"],
+        files={"r.toml": variant(RUN, "modes = 20", "modes = 3000")},
     ),
-    (
+    row(
         "run-option-bad-choice",
-        {
+        DRY_RUN,
+        ["stress.options.equivalent", "did you mean 'signed-von-mises'"],
+        files={
             "r.toml": variant(
                 RUN, "[stress.options]\n", '[stress.options]\nequivalent = "von-mises"\n'
             )
         },
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
-        ["stress.options.equivalent", "did you mean 'signed-von-mises'"],
     ),
-    (
+    row(
         "run-option-newline",
-        {
+        DRY_RUN,
+        ["stress.options.gate"],
+        files={
             "r.toml": variant(
                 RUN,
                 "[stress.options]\n",
                 '[stress.options]\ngate = "1e6\\nDUR = touch INJECTED; true\\nX ="\n',
             )
         },
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
-        ["stress.options.gate"],
     ),
-    (
+    row(
         "run-option-set-by-plan",
-        {"r.toml": variant(RUN, "[stress.options]\n", '[stress.options]\nout = "elsewhere.npz"\n')},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["stress.options.out", "the plan gives --out itself"],
+        files={
+            "r.toml": variant(
+                RUN, "[stress.options]\n", '[stress.options]\nout = "elsewhere.npz"\n'
+            )
+        },
     ),
-    (
+    row(
         "run-misspelt-key",
-        {"r.toml": variant(RUN, 'vehicle = "mpv"', 'vehicel = "mpv"')},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["vehicel", "did you mean 'vehicle'"],
+        files={"r.toml": variant(RUN, 'vehicle = "mpv"', 'vehicel = "mpv"')},
     ),
-    (
+    row(
         "run-options-list",
-        {"r.toml": variant(RUN, "modes = 20", "modes = [20, 30]")},
-        ["run", "--run", "{o}/r.toml", "--build", "{o}/b", "--dry-run"],
-        2,
+        DRY_RUN,
         ["reduce.options.modes"],
+        files={"r.toml": variant(RUN, "modes = 20", "modes = [20, 30]")},
     ),
-    (
-        "build-is-a-file",
-        {},
-        ["run", "--build", "{w}/a-file", "--dry-run"],
-        2,
-        ["--build", "a folder"],
-    ),
+    row("build-is-a-file", "run --build {w}/a-file --dry-run", ["--build", "a folder"]),
     # -- artifacts that are not what they should be ----------------------------------------
-    (
+    row(
         "empty-npz",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/empty.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/empty.npz --material steel --modes 2 --out {o}/f.npz",
         ["empty.npz", "a .npz artifact", "an empty file"],
     ),
-    (
+    row(
         "text-named-npz",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/text.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/text.npz --material steel --modes 2 --out {o}/f.npz",
         ["text.npz", "a .npz artifact", "another format"],
     ),
-    (
+    row(
         "mesh-nan-nodes",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh-nan.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh-nan.npz --material steel --modes 2 --out {o}/f.npz",
         ["nodes", "finite"],
     ),
-    (
+    row(
         "mesh-element-index-out-of-range",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh-index.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh-index.npz --material steel --modes 2 --out {o}/f.npz",
         ["elements", "node indices"],
     ),
-    (
+    row(
         "mesh-overlapping-interfaces",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh-overlap.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh-overlap.npz --material steel --modes 2 --out {o}/f.npz",
         ["interface", "overlap"],
     ),
-    (
+    row(
         "reduce-modes-3000",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "3000",
-            "--out",
-            "{o}/f.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh.npz --material steel --modes 3000 --out {o}/f.npz",
         ["--modes", "1 to 500 fixed-interface modes"],
     ),
-    (
+    row(
         "reduce-out-is-json",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{o}/f.json",
-        ],
-        2,
+        "reduce --mesh {w}/mesh.npz --material steel --modes 2 --out {o}/f.json",
         ["f.json", "ending in .npz"],
     ),
-    (
+    row(
         "reduce-out-is-a-folder",
-        {},
-        [
-            "reduce",
-            "--mesh",
-            "{w}/mesh.npz",
-            "--material",
-            "steel",
-            "--modes",
-            "2",
-            "--out",
-            "{w}/folder.npz",
-        ],
-        2,
+        "reduce --mesh {w}/mesh.npz --material steel --modes 2 --out {w}/folder.npz",
         ["folder.npz", "not a folder"],
     ),
     # -- mesh files ----------------------------------------------------------------------------
-    (
+    row(
         "msh-that-is-nastran",
-        {},
-        ["mesh", "--input", "{w}/nastran.msh", "--out", "{o}/m.npz"],
-        2,
+        "mesh --input {w}/nastran.msh --out {o}/m.npz",
         ["nastran.msh", "$MeshFormat", "Nastran deck"],
     ),
-    (
+    row(
         "vtu-garbage-one-line",
-        {},
-        ["mesh", "--input", "{w}/garbage.vtu", "--out", "{o}/m.npz"],
-        2,
+        "mesh --input {w}/garbage.vtu --out {o}/m.npz",
         ["garbage.vtu", "a readable VTK XML", "Couldn't read file"],
     ),
     # -- simulate: bounds and the flex the corner is given -------------------------------------
-    (
+    row(
         "simulate-duration-inf",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--duration",
-            "inf",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle saloon --model qvm --event kerb --duration inf --out {o}/s.npz",
         ["--duration", "finite positive"],
     ),
-    (
+    row(
         "simulate-duration-1e9",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--duration",
-            "1e9",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle saloon --model qvm --event kerb --duration 1e9 --out {o}/s.npz",
         ["--duration", "solver steps", "--force"],
     ),
-    (
+    row(
         "simulate-seed-negative",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--seed",
-            "-1",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle saloon --model qvm --event kerb --seed -1 --out {o}/s.npz",
         ["--seed"],
     ),
-    (
+    row(
         "simulate-step-zero",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--step",
-            "0",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle saloon --model qvm --event kerb --step 0 --out {o}/s.npz",
         ["--step", "positive"],
     ),
-    (
-        "simulate-corner-without-flex",  # no hidden build: the corner's artifacts are named
-        {},
-        ["simulate", "--vehicle", "mpv", "--model", "qvm", "--event", "kerb", "--out", "{o}/s.npz"],
-        2,
+    row(
+        "simulate-corner-without-flex",
+        "simulate --vehicle mpv --model qvm --event kerb --out {o}/s.npz",
         ["--flex", "flex artifact"],
     ),
-    (
+    row(
         "simulate-corner-rigid-part-missing",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "mpv",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--flex",
-            "{w}/flex.npz",
-            "--rigid",
-            "hub={w}/x.npz",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle mpv --model qvm --event kerb --flex {w}/flex.npz --rigid hub={w}/x.npz --out {o}/s.npz",
         ["--rigid", "none for upper_arm, tie_rod"],
     ),
-    (
+    row(
         "simulate-flex-without-arm-interfaces",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "mpv",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--flex",
-            "{w}/flex.npz",
-            "--rigid",
-            "hub={w}/x.npz",
-            "--rigid",
-            "upper_arm={w}/x.npz",
-            "--rigid",
-            "tie_rod={w}/x.npz",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle mpv --model qvm --event kerb --flex {w}/flex.npz --rigid hub={w}/x.npz --rigid upper_arm={w}/x.npz --rigid tie_rod={w}/x.npz --out {o}/s.npz",
         ["flex.npz", "interface_names", "missing front_bushing"],
     ),
-    (
+    row(
         "simulate-flex-hardpoints-mismatch",
-        {},
-        [
-            "simulate",
-            "--vehicle",
-            "mpv",
-            "--model",
-            "qvm",
-            "--event",
-            "kerb",
-            "--flex",
-            "{w}/flex-arm-elsewhere.npz",
-            "--rigid",
-            "hub={w}/x.npz",
-            "--rigid",
-            "upper_arm={w}/x.npz",
-            "--rigid",
-            "tie_rod={w}/x.npz",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "simulate --vehicle mpv --model qvm --event kerb --flex {w}/flex-arm-elsewhere.npz --rigid hub={w}/x.npz --rigid upper_arm={w}/x.npz --rigid tie_rod={w}/x.npz --out {o}/s.npz",
         ["interface_centre.front_bushing", "hardpoints.lower_arm.front_pivot", "mm away"],
     ),
     # -- stress: the provenance chain, bounds, overflow ------------------------------------------
-    (
+    row(
         "stress-other-flex",
-        {},
-        [
-            "stress",
-            "--flex",
-            "{w}/flex2.npz",
-            "--sim",
-            "{w}/mpv-fvm-kerb.npz",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "stress --flex {w}/flex2.npz --sim {w}/mpv-fvm-kerb.npz --out {o}/s.npz",
         ["flex2.npz", "--flex", "was made from", "another file"],
     ),
-    (
+    row(
         "stress-planes-100000",
-        {},
-        [
-            "stress",
-            "--flex",
-            "{w}/flex.npz",
-            "--sim",
-            "{w}/mpv-fvm-kerb.npz",
-            "--equivalent",
-            "critical-plane",
-            "--planes",
-            "100000",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "stress --flex {w}/flex.npz --sim {w}/mpv-fvm-kerb.npz --equivalent critical-plane --planes 100000 --out {o}/s.npz",
         ["--planes", "1 to 180"],
     ),
-    (
+    row(
         "stress-huge-modal-coordinates",
-        {},
-        ["stress", "--flex", "{w}/flex.npz", "--sim", "{w}/mpv-fvm-huge.npz", "--out", "{o}/s.npz"],
-        2,
+        "stress --flex {w}/flex.npz --sim {w}/mpv-fvm-huge.npz --out {o}/s.npz",
         ["arm.modal_q", "finite", "overflow"],
     ),
-    (
+    row(
         "stress-out-is-json",
-        {},
-        [
-            "stress",
-            "--flex",
-            "{w}/flex.npz",
-            "--sim",
-            "{w}/mpv-fvm-kerb.npz",
-            "--out",
-            "{o}/mpv-fvm-kerb.json",
-        ],
-        2,
+        "stress --flex {w}/flex.npz --sim {w}/mpv-fvm-kerb.npz --out {o}/mpv-fvm-kerb.json",
         ["ending in .npz"],
     ),
     # -- rainflow and damage -------------------------------------------------------------------
-    (
+    row(
         "rainflow-bins-100000",
-        {},
-        ["rainflow", "--stress", "{w}/stress.npz", "--bins", "100000", "--out", "{o}/c.npz"],
-        2,
+        "rainflow --stress {w}/stress.npz --bins 100000 --out {o}/c.npz",
         ["--bins", "1 to 1000"],
     ),
-    (
+    row(
         "rainflow-signal-1e308",
-        {},
-        ["rainflow", "--signal", "{w}/huge.csv", "--out", "{o}/c.csv"],
-        2,
+        "rainflow --signal {w}/huge.csv --out {o}/c.csv",
         ["huge.csv", "finite", "overflow"],
     ),
-    (
+    row(
         "rainflow-signal-nan-cell",
-        {},
-        ["rainflow", "--signal", "{w}/nan.csv", "--out", "{o}/c.csv"],
-        2,
+        "rainflow --signal {w}/nan.csv --out {o}/c.csv",
         ["row 4, column stress", "a finite number", "'nan'"],
     ),
-    (
+    row(
         "rainflow-signal-ragged-row",
-        {},
-        ["rainflow", "--signal", "{w}/ragged.csv:a", "--out", "{o}/c.csv"],
-        2,
+        "rainflow --signal {w}/ragged.csv:a --out {o}/c.csv",
         ["row 3", "2 cells", "got 1"],
     ),
-    (
+    row(
         "rainflow-stress-nan",
-        {},
-        ["rainflow", "--stress", "{w}/stress-nan.npz", "--out", "{o}/c.npz"],
-        2,
+        "rainflow --stress {w}/stress-nan.npz --out {o}/c.npz",
         ["turning_points", "finite"],
     ),
-    (
+    row(
         "rainflow-stress-bad-offsets",
-        {},
-        ["rainflow", "--stress", "{w}/stress-offsets.npz", "--out", "{o}/c.npz"],
-        2,
+        "rainflow --stress {w}/stress-offsets.npz --out {o}/c.npz",
         ["offsets"],
     ),
-    (
+    row(
         "rainflow-out-is-a-folder",
-        {},
-        ["rainflow", "--signal", "{w}/ok.csv", "--out", "{w}/folder.csv"],
-        2,
+        "rainflow --signal {w}/ok.csv --out {w}/folder.csv",
         ["not a folder"],
     ),
-    (
+    row(
         "damage-text-cell",
-        {},
-        ["damage", "--cycles", "{w}/text-cell.csv", "--material", "steel", "--out", "{o}/d.json"],
-        2,
+        "damage --cycles {w}/text-cell.csv --material steel --out {o}/d.json",
         ["row 3, column mean", "'zero'"],
     ),
-    (
+    row(
         "damage-materials-misspelt-key",
-        {},
-        [
-            "damage",
-            "--cycles",
-            "{w}/ok-cycles.csv",
-            "--materials",
-            "{w}/materials-misspelt.toml",
-            "--method",
-            "stress-life",
-            "--out",
-            "{o}/d.json",
-        ],
-        2,
+        "damage --cycles {w}/ok-cycles.csv --materials {w}/materials-misspelt.toml --method stress-life --out {o}/d.json",
         ["steel.fatigue.basquin_slop", "did you mean 'basquin_slope'"],
     ),
-    (
+    row(
         "fatigue-bins-negative",
-        {},
-        [
-            "fatigue",
-            "--cycles",
-            "{w}/c.npz",
-            "--flex",
-            "{w}/flex.npz",
-            "--bins",
-            "-5",
-            "--out",
-            "{o}/d.npz",
-        ],
-        2,
+        "fatigue --cycles {w}/c.npz --flex {w}/flex.npz --bins -5 --out {o}/d.npz",
         ["--bins"],
     ),
     # -- study 2: labels from the artifacts ----------------------------------------------------
-    (
+    row(
         "study2-swapped-folders",
-        {},
-        [
-            "study2",
-            "--sim-dir",
-            "{w}/flex-runs",
-            "--rigid-dir",
-            "{w}/rigid-runs",
-            "--out-dir",
-            "{o}/study2",
-        ],
-        2,
+        "study2 --sim-dir {w}/flex-runs --rigid-dir {w}/rigid-runs --out-dir {o}/study2",
         ["swapped", "provenance of arm rigid"],
     ),
     # -- the mesh stage refuses what reduce would fail on ----------------------------------------
-    (
+    row(
         "mesh-overlapping-selectors",
-        {
+        "mesh --input {w}/beam.vtu --units m --part beam --parts {o}/parts.toml --out {o}/m.npz",
+        ["beam.vtu", "interface.root", "do not overlap", "shared with interface.near"],
+        files={
             "parts.toml": '[beam]\ninterfaces = "root, near"\n'
             '[beam.selectors.root]\nshape = "sphere"\n'
             'centre = { value = [0, 20, 20], unit = "mm" }\nradius = { value = 40, unit = "mm" }\n'
             '[beam.selectors.near]\nshape = "sphere"\n'
             'centre = { value = [10, 20, 20], unit = "mm" }\nradius = { value = 40, unit = "mm" }\n'
         },
-        [
-            "mesh",
-            "--input",
-            "{w}/beam.vtu",
-            "--units",
-            "m",
-            "--part",
-            "beam",
-            "--parts",
-            "{o}/parts.toml",
-            "--out",
-            "{o}/m.npz",
-        ],
-        2,
-        ["beam.vtu", "interface.root", "do not overlap", "shared with interface.near"],
     ),
-    (
+    row(
         "mission-misspelt-key",
-        {
+        "fatigue --cycles {w}/c.npz --flex {w}/flex.npz --mission {o}/m.toml --out {o}/d.npz",
+        ["events.kerb.cuont", "did you mean 'count'"],
+        files={
             "m.toml": 'description = "m"\ndistance = { value = 100, unit = "km" }\n'
             '[events.kerb]\ncuont = { value = 10, unit = "1" }\n'
         },
-        [
-            "fatigue",
-            "--cycles",
-            "{w}/c.npz",
-            "--flex",
-            "{w}/flex.npz",
-            "--mission",
-            "{o}/m.toml",
-            "--out",
-            "{o}/d.npz",
-        ],
-        2,
-        ["events.kerb.cuont", "did you mean 'count'"],
     ),
-    (
+    row(
         "stress-sim-without-provenance",
-        {},
-        [
-            "stress",
-            "--flex",
-            "{w}/flex.npz",
-            "--sim",
-            "{w}/mpv-fvm-noprov.npz",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
+        "stress --flex {w}/flex.npz --sim {w}/mpv-fvm-noprov.npz --out {o}/s.npz",
         ["mpv-fvm-noprov.npz", "provenance beside it"],
     ),
-    (
+    row(
         "study1-out-dir-is-a-file",
-        {},
-        ["study1", "--sim-dir", "{w}", "--out-dir", "{w}/a-file"],
-        2,
+        "study1 --sim-dir {w} --out-dir {w}/a-file",
         ["--out-dir", "a folder, got the file"],
     ),
-    (
+    row(
         "study2-out-dir-is-a-file",
-        {},
-        [
-            "study2",
-            "--sim-dir",
-            "{w}/rigid-runs",
-            "--rigid-dir",
-            "{w}/flex-runs",
-            "--out-dir",
-            "{w}/a-file",
-        ],
-        2,
+        "study2 --sim-dir {w}/rigid-runs --rigid-dir {w}/flex-runs --out-dir {w}/a-file",
         ["--out-dir", "a folder, got the file"],
     ),
-    (
+    row(
         "event-iso8608-unknown-class",
-        {
+        SIMULATE_EVENT,
+        ["classes", "one of the classes", "'Z'"],
+        files={
             "e.toml": '[profile]\nkind = "iso8608"\nclass = "Z"\n'
             'length = { value = 50, unit = "m" }\nspacing = { value = 0.05, unit = "m" }\n'
             'position = { value = 2, unit = "m" }\ntaper = { value = 3, unit = "m" }\n'
@@ -1144,19 +604,6 @@ ROWS = [
             '[traverse]\nspeed = { value = 10, unit = "m/s" }\n'
             'duration = { value = 1, unit = "s" }\ntyre = "disc"\n'
         },
-        [
-            "simulate",
-            "--vehicle",
-            "saloon",
-            "--model",
-            "qvm",
-            "--event",
-            "{o}/e.toml",
-            "--out",
-            "{o}/s.npz",
-        ],
-        2,
-        ["classes", "one of the classes", "'Z'"],
     ),
 ]
 
@@ -1224,20 +671,9 @@ def test_metre_mesh_declared_in_millimetres_warns(world, tmp_path, capfd):
     small = {k: v for k, v in read_npz(world / "mesh.npz").items()}
     small["nodes"] = small["nodes"] * 1e-3
     write_npz(tmp_path / "small.npz", small, provenance("mesh", {}, {}))
+    one_mode = ["--modes", "1", "--out", str(tmp_path / "f.npz")]
     assert (
-        main(
-            [
-                "reduce",
-                "--mesh",
-                str(tmp_path / "small.npz"),
-                "--material",
-                "steel",
-                "--modes",
-                "1",
-                "--out",
-                str(tmp_path / "f.npz"),
-            ]
-        )
+        main(["reduce", "--mesh", str(tmp_path / "small.npz"), "--material", "steel"] + one_mode)
         == 0
     )
     err = capfd.readouterr().err

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from input_files import saloon_four_cases
 from models.runtime.errors import InputError
 from pipeline.campaign.constraint import parse_constraint
 from pipeline.campaign.driver import prepare, run_campaign
@@ -37,42 +38,18 @@ ROOT = Path(__file__).resolve().parent.parent
 DASK = Path(sys.executable).parent / "dask"
 DURABILITY = Path(sys.executable).parent / "durability"
 
-SALOON_STUDY = """
-description = "saloon: damper level x pothole depth (simulations only)"
-run = "studies/runs/saloon.toml"
-[axes.damper]
-file = "vehicle"
-key = ["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]
-scale = true
-values = [0.8, 1.2]
-unit = "1"
-[axes.depth]
-file = "events/pothole"
-key = "profile.depth"
-values = [40, 50]
-unit = "mm"
-[fixed.kerb]
-file = "events/kerb"
-key = "traverse.duration"
-value = {kerb}
-unit = "s"
-[fixed.pothole]
-file = "events/pothole"
-key = "traverse.duration"
-value = {pothole}
-unit = "s"
-[outputs]
-keys = ["sim.qvm.kerb.rr.body_z.max", "sim.fvm.pothole.rr.body_z.min",
-        "sim.fvm.kerb.rr.tyre_force.max"]
-"""
 
-
-def saloon_study(
-    folder: Path, name: str = "saloon4", kerb: float = 1.0, pothole: float = 1.5
-) -> Path:
-    path = folder / f"{name}.toml"
-    path.write_text(SALOON_STUDY.format(kerb=kerb, pothole=pothole))
-    return path
+def campaign_argv(study_file: Path, build: Path, *options: str) -> list[str]:
+    """``durability campaign --study STUDY --build BUILD OPTIONS...`` as a process's argv."""
+    return [
+        str(DURABILITY),
+        "campaign",
+        "--study",
+        str(study_file),
+        "--build",
+        str(build),
+        *options,
+    ]
 
 
 def _npz_bytes(build: Path) -> dict[str, bytes]:
@@ -165,12 +142,12 @@ def cluster(tmp_path_factory):
         log.close()
 
 
-def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, cluster):
+def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, cluster, saloon_study):
     """The same four-case study in this process, on a LocalCluster of two workers and through
     a running scheduler with two workers: the same steps, bit-identical artifacts, the same
     results.csv; every kerb simulation shared by the two pothole depths."""
     address, _ = cluster
-    study = load_study(saloon_study(tmp_path))
+    study = load_study(saloon_study())
     builds = {
         "serial": tmp_path / "serial",
         "local": tmp_path / "local",
@@ -207,23 +184,14 @@ def test_saloon_study_bit_identical_serial_localcluster_scheduler(tmp_path, clus
     )
 
 
-def test_worker_killed_mid_task_is_retried(tmp_path, cluster):
+def test_worker_killed_mid_task_is_retried(tmp_path, cluster, saloon_study):
     """SIGKILL of the worker process that runs a step: Dask reschedules it (the nanny starts a
     new worker) and the campaign completes with every step done."""
     address, _ = cluster
-    study = load_study(saloon_study(tmp_path, "killed", kerb=1.0, pothole=12.0))
+    study = load_study(saloon_study("killed", kerb=1.0, pothole=12.0))
     build = tmp_path / "build"
     client = subprocess.Popen(
-        [
-            str(DURABILITY),
-            "campaign",
-            "--study",
-            str(study.file),
-            "--scheduler",
-            address,
-            "--build",
-            str(build),
-        ],
+        campaign_argv(study.file, build, "--scheduler", address),
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
@@ -254,21 +222,12 @@ def test_worker_killed_mid_task_is_retried(tmp_path, cluster):
     assert meta["steps_ran"] >= 11
 
 
-def test_resume_after_sigkill_runs_only_missing_steps(tmp_path):
+def test_resume_after_sigkill_runs_only_missing_steps(tmp_path, saloon_study):
     """The client (steps in its own process) killed with SIGKILL halfway; the rerun runs only
     the steps that were not done, and no step ran twice over both invocations."""
-    study_file = saloon_study(tmp_path, "resume", kerb=2.0, pothole=3.0)
+    study_file = saloon_study("resume", kerb=2.0, pothole=3.0)
     build = tmp_path / "build"
-    argv = [
-        str(DURABILITY),
-        "campaign",
-        "--study",
-        str(study_file),
-        "--workers",
-        "0",
-        "--build",
-        str(build),
-    ]
+    argv = campaign_argv(study_file, build, "--workers", "0")
     first = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.time() + 120
@@ -298,22 +257,13 @@ def test_resume_after_sigkill_runs_only_missing_steps(tmp_path):
     assert len(counts) == 12 and set(counts.values()) == {1}
 
 
-def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path):
+def test_ctrl_c_stops_cleanly_and_the_rerun_runs_the_rest(tmp_path, saloon_study):
     """SIGINT to the campaign's process group (Ctrl-C in a terminal) on a LocalCluster of two
     workers: exit 130 with one line, no process of the group left; the rerun completes running
     only the steps not done."""
-    study_file = saloon_study(tmp_path, "ctrlc", kerb=3.0, pothole=4.0)
+    study_file = saloon_study("ctrlc", kerb=3.0, pothole=4.0)
     build = tmp_path / "build"
-    argv = [
-        str(DURABILITY),
-        "campaign",
-        "--study",
-        str(study_file),
-        "--workers",
-        "2",
-        "--build",
-        str(build),
-    ]
+    argv = campaign_argv(study_file, build, "--workers", "2")
     log = build / "store" / "executions.log"
     p = subprocess.Popen(
         argv,
@@ -402,7 +352,7 @@ BAD = {  # case: (text replaced, replacement, the field the one line names)
 @pytest.mark.parametrize("case", sorted(BAD))
 def test_bad_study_exits_2_with_one_line(tmp_path, capsys, case):
     old, new, field = BAD[case]
-    text = SALOON_STUDY.format(kerb=1.0, pothole=1.0)
+    text = saloon_four_cases(kerb=1.0, pothole=1.0)
     assert old in text
     study = tmp_path / "bad.toml"
     study.write_text(text.replace(old, new, 1))
@@ -415,7 +365,7 @@ def test_bad_study_exits_2_with_one_line(tmp_path, capsys, case):
 
 
 def test_bad_range_and_unit_dimension(tmp_path):
-    text = SALOON_STUDY.format(kerb=1.0, pothole=1.0)
+    text = saloon_four_cases(kerb=1.0, pothole=1.0)
     for old, new, field in (
         ("values = [40, 50]", "range = [50, 40]\ncount = 2", "axes.depth.range"),
         ('unit = "mm"', 'unit = "kg"', "axes.depth.unit"),
@@ -441,7 +391,7 @@ def test_overlay_toml_round_trips_the_shipped_files():
 
 
 def test_lhs_design_one_sample_per_stratum(tmp_path):
-    text = SALOON_STUDY.format(kerb=1.0, pothole=1.0)
+    text = saloon_four_cases(kerb=1.0, pothole=1.0)
     text = text.replace(
         "[axes.damper]", '[design]\nkind = "lhs"\ncount = 5\nseed = 3\n[axes.damper]'
     )

@@ -15,10 +15,10 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 import pytest
-import scipy.sparse as sp
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
+from fe_meshes import rigid_interface_basis
 from models.config.params import PACKAGE_DATA, Params
 from models.road.events import STATIONS, Event, RoadGate, station_roads
 from models.vehicle.arm_body import FlexibleArm, RigidArm, marker_subset
@@ -316,36 +316,17 @@ def full_fe_solve(flex, loads: dict[str, np.ndarray], body_force: np.ndarray) ->
     """Unreduced FE displacement with every interface rigid (RBE2 master-slave), the frame
     interface held, forces ``loads`` (N, arm axes) at the other interfaces' weighted centres and
     the body force density ``body_force`` (m/s^2, gravity in arm axes)."""
-    from models.fe.rbe2 import make_interface, rigid_mapping
     from models.fe.spd_factor import SPDFactor
 
     nodes = flex["nodes"]
     n = 3 * len(nodes)
     K = csr_from_arrays(flex, "stiffness_matrix", n)
     M = csr_from_arrays(flex, "mass_matrix", n)
-    names = interface_names(flex)
-    boundary = np.zeros(n, bool)
-    for name in names:
-        ids = flex[f"interface.{name}"]
-        boundary[(3 * ids[:, None] + np.arange(3)).ravel()] = True
-    interior = np.flatnonzero(~boundary)
-    cols = [
-        sp.csr_matrix(
-            (np.ones(len(interior)), (interior, np.arange(len(interior)))), shape=(n, len(interior))
-        )
-    ]
-    rhs_master = []
-    for name in names[1:]:
-        iface = make_interface(name, nodes, flex["surface_triangles"], flex[f"interface.{name}"])
-        dofs = (3 * iface.nodes[:, None] + np.arange(3)).ravel()
-        T = sp.lil_matrix((n, 6))
-        T[dofs, :] = rigid_mapping(nodes, iface)
-        cols.append(T.tocsr())
-        rhs_master.append(np.concatenate([loads.get(name, np.zeros(3)), np.zeros(3)]))
-    P = sp.hstack(cols).tocsc()
-    g = np.tile(body_force, len(nodes))
-    f_body = P.T @ (M @ g)
-    rhs = f_body + np.concatenate([np.zeros(len(interior))] + rhs_master)
+    P = rigid_interface_basis(flex)
+    others = interface_names(flex)[1:]
+    rhs_master = [np.concatenate([loads.get(name, np.zeros(3)), np.zeros(3)]) for name in others]
+    f_body = P.T @ (M @ np.tile(body_force, len(nodes)))
+    rhs = f_body + np.concatenate([np.zeros(P.shape[1] - 6 * len(others))] + rhs_master)
     x = SPDFactor((P.T @ K @ P).tocsc()).solve(rhs)
     return P @ x
 
@@ -445,12 +426,10 @@ def test_3g_static_jounce_through_the_corner_equals_durability_static(realistic,
     surf = flex["surface_nodes"]
     crit = surf[np.argmax(vm_fe[surf])]
     err = vm_ffrf[crit] / vm_fe[crit] - 1.0
-    print(
-        f"3 g jounce: tyre {3 * W:.0f} N, pad {np.linalg.norm(F['bumpstop_pad']):.0f} N, "
+    assert abs(err) < 0.01, (
         f"critical von Mises {vm_fe[crit] / 1e6:.1f} MPa (FE) / {vm_ffrf[crit] / 1e6:.1f} MPa "
         f"(corner), error {100 * err:.2f} %"
     )
-    assert abs(err) < 0.01
 
 
 def von_mises_of(sigma: np.ndarray) -> np.ndarray:
@@ -522,7 +501,6 @@ def test_qvm_body_free_decay_damping_ratio(realistic):
     assert len(a) >= 4 and a[0] > 5e-3  # about 12 mm first swing
     delta = np.log(a[:2] / a[2:4])  # two decrements (up-up, down-down)
     zeta = delta / np.sqrt(4 * np.pi**2 + delta**2)
-    print("QVM body free decay: damping ratio", zeta)
     assert np.all((zeta >= 0.2) & (zeta <= 0.4)), zeta
 
 
@@ -592,13 +570,10 @@ def test_pave_bump_stop_rarely_in_contact_and_stops_within_their_ranges(realisti
     contact = ch["fr.bumpstop_force"] > 0.0
     share = contact.mean()
     travel = 1e3 * ch["fr.suspension_travel"]
-    print(
+    assert share < 0.02, (
         f"{model}: bump stop in contact {100 * share:.2f} % of {event.duration:g} s on pave; "
-        f"peak {ch['fr.bumpstop_force'].max():.0f} N, rebound stop peak "
-        f"{ch['fr.reboundstop_force'].max():.0f} N, travel {travel.min():.1f} to "
-        f"{travel.max():.1f} mm"
+        f"travel {travel.min():.1f} to {travel.max():.1f} mm"
     )
-    assert share < 0.02
     L_bump = BUMP_LINE - bump.gap
     stored = m.mbs.GetSensorStoredData
     compression = L_bump - np.asarray(stored(m.corner.sensors["bumpstop_length"]))[:, 1]

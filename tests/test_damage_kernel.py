@@ -1,7 +1,8 @@
-"""The compiled Miner sum (``channel_damage``, ``channel_damage_supported``) against the
-documented per-cycle formulas in numpy (``equivalent_amplitude``, ``SNCurve.damage_per_cycle``,
-summed per channel by ``np.bincount``), over every mean-stress rule and Miner variant, integer
-and fractional slopes, with and without support factors; plus a worked example by hand."""
+"""The compiled Miner sum (``channel_damage``, ``channel_damage_supported``) against a reference
+of its own: the mean-stress rules, the S-N curve's Miner variants and the Miner sum written out
+in numpy from their sources (not the stage's ``equivalent_amplitude`` or ``SNCurve``), over every
+rule and variant, integer and fractional slopes, with and without support factors; plus a
+worked example by hand."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from models.config.params import PACKAGE_DATA, Params
-from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, equivalent_amplitude, fatigue_material
+from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS, fatigue_material
 from stages.fatigue.damage import CHUNK_CYCLES, channel_damage, channel_damage_supported
 
 STEEL = fatigue_material(Params.load(PACKAGE_DATA / "materials.toml"), "steel")
@@ -26,25 +27,95 @@ MATERIALS = {
 }
 
 
+# -- the reference: each rule written out from its source, not the stage's own numpy -----------
+def reference_amplitude(sa, sm, rule, material):
+    """S_a,eq (Pa), the fully reversed amplitude equivalent to cycles of amplitude ``sa`` and
+    mean ``sm`` (Pa), from the rules' sources:
+
+    - Goodman (1899): S_a / (1 - S_m / R_m); Gerber (1874): S_a / (1 - (S_m / R_m)^2);
+      Soderberg (1939): S_a / (1 - S_m / R_e). A compressive mean takes no credit (S_a), a
+      mean at or beyond the static strength (denominator <= 0) is an infinite amplitude.
+    - Smith, Watson, Topper (1970): P_SWT = sqrt(S_max S_a), S_max = S_m + S_a; 0 (no damage)
+      where S_max <= 0.
+    - FKM guideline (6th ed. 2012, 4.4.2.2, overload case F2, sensitivity M) by the stress ratio
+      R = (S_m - S_a) / (S_m + S_a): range I, R > 1 (S_m < -S_a): S_a (1 - M); range II,
+      R <= 0 (|S_m| <= S_a): S_a + M S_m; range III, 0 < R < 0.5 (S_a < S_m < 3 S_a):
+      (1 + M) / (1 + M / 3) (S_a + M S_m / 3); range IV, R >= 0.5: 3 S_a (1 + M)^2 / (3 + M).
+    """
+    if rule == "none":
+        return sa.copy()
+    if rule in ("goodman", "gerber", "soderberg"):
+        strength = material.yield_strength if rule == "soderberg" else material.ultimate
+        power = 2 if rule == "gerber" else 1
+        eq = sa.copy()
+        tensile = sm > 0.0
+        denominator = 1.0 - (sm[tensile] / strength) ** power
+        with np.errstate(divide="ignore"):
+            eq[tensile] = np.where(denominator > 0.0, sa[tensile] / denominator, np.inf)
+        return eq
+    if rule == "swt":
+        s_max = sm + sa
+        eq = np.zeros_like(sa)
+        live = s_max > 0.0
+        eq[live] = np.sqrt(s_max[live] * sa[live])
+        return eq
+    assert rule == "fkm", rule
+    m = material.mean_stress_sensitivity
+    eq = 3.0 * sa * (1.0 + m) ** 2 / (3.0 + m)  # range IV, then the others over it
+    iii = sm < 3.0 * sa
+    eq[iii] = (1.0 + m) * (sa[iii] + m * sm[iii] / 3.0) / (1.0 + m / 3.0)
+    ii = sm <= sa
+    eq[ii] = sa[ii] + m * sm[ii]
+    i = sm < -sa
+    eq[i] = sa[i] * (1.0 - m)
+    return eq
+
+
+def reference_damage_per_cycle(amplitude, material, miner):
+    """1 / N of each amplitude (Pa) on the component's S-N curve: Basquin's line
+    N = N_D (S_a / S_D)^-k at and above the knee S_D; below it the slope of the Miner variant
+    (Haibach, "Betriebsfestigkeit", 3rd ed. 2006, 6.2): elementary k, modified after Haibach
+    2 k - 1, original none (no damage below the knee)."""
+    k = material.basquin_slope
+    s = amplitude / material.component_fatigue_strength
+    d = np.zeros_like(s)
+    above = s >= 1.0
+    with np.errstate(over="ignore"):
+        d[above] = s[above] ** k / material.knee_cycles
+        below = ~above
+        if miner == "elementary":
+            d[below] = s[below] ** k / material.knee_cycles
+        elif miner == "haibach":
+            d[below] = s[below] ** (2.0 * k - 1.0) / material.knee_cycles
+        else:
+            assert miner == "original", miner
+    return d
+
+
 def numpy_miner(r, mean, count, offsets, material, support, miner, mean_stress):
-    """Per channel: sum of count / N(S_a,eq / n) over its entries, in numpy (the documented
-    formulas), np.bincount over the owners."""
-    offsets = np.asarray(offsets)
-    n_ch = offsets.size - 1
-    owner = np.repeat(np.arange(n_ch), np.diff(offsets))
-    sl = slice(offsets[0], offsets[-1])
-    amp = equivalent_amplitude(
-        0.5 * r[sl],
-        mean[sl],
-        mean_stress,
-        ultimate=material.ultimate,
-        yield_strength=material.yield_strength,
-        sensitivity=material.mean_stress_sensitivity,
+    """Per channel: the Miner sum D = sum of n_i / N_i over its entries (Palmgren 1924, Miner
+    1945), S_a = range / 2, the support factor dividing the equivalent amplitude (it raises the
+    component's strength by that factor, FKM guideline);
+    a zero count adds nothing, even beyond the static strength."""
+    damage = np.zeros(offsets.size - 1)
+    for c, (start, stop) in enumerate(zip(offsets[:-1], offsets[1:])):
+        n = count[start:stop]
+        eq = reference_amplitude(0.5 * r[start:stop], mean[start:stop], mean_stress, material)
+        per_cycle = reference_damage_per_cycle(eq / support[c], material, miner)
+        damage[c] = np.sum(n[n > 0.0] * per_cycle[n > 0.0])
+    return damage
+
+
+def assert_kernel_equals_reference(r, mean, count, offsets, material, support, miner, rule, msg):
+    """The compiled sums against :func:`numpy_miner`: 1e-12 per channel (the order of the sums
+    and of a few products differ), inf at the same channels."""
+    got = channel_damage_supported(
+        r, mean, count, offsets, material, support, miner=miner, mean_stress=rule
     )
-    with np.errstate(invalid="ignore"):  # 0 x inf where a zero count is beyond the strength
-        per_cycle = material.sn_curve(miner).damage_per_cycle(amp / support[owner])
-        d = np.where(count[sl] > 0.0, count[sl] * per_cycle, 0.0)
-    return np.bincount(owner, weights=d, minlength=n_ch)
+    want = numpy_miner(r, mean, count, offsets, material, support, miner, rule)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0, err_msg=msg)
+    assert np.array_equal(np.isinf(got), np.isinf(want)), msg
+    return got
 
 
 def edge_cycles(material):
@@ -110,13 +181,10 @@ def test_kernel_equals_the_numpy_formulas_over_every_rule_and_variant(label):
     for mean_stress in MEAN_STRESS_METHODS:
         for miner in MINER_VARIANTS:
             for sup in (ones, support):
-                got = channel_damage_supported(
-                    r, mean, count, offsets, material, sup, miner=miner, mean_stress=mean_stress
-                )
-                want = numpy_miner(r, mean, count, offsets, material, sup, miner, mean_stress)
                 case = f"{mean_stress}/{miner}/{'ones' if sup is ones else 'support'}"
-                np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0, err_msg=case)
-                assert np.array_equal(np.isinf(got), np.isinf(want)), case
+                got = assert_kernel_equals_reference(
+                    r, mean, count, offsets, material, sup, miner, mean_stress, case
+                )
                 assert got[0] == got[7] == got[-3] == 0.0, case
             plain = channel_damage(
                 r, mean, count, offsets, material, miner=miner, mean_stress=mean_stress
@@ -141,25 +209,16 @@ def test_edge_entries_one_by_one():
             support = np.full(er.size, sup)
             for mean_stress in MEAN_STRESS_METHODS:
                 for miner in MINER_VARIANTS:
-                    got = channel_damage_supported(
+                    assert_kernel_equals_reference(
                         er,
                         em,
                         np.ones(er.size),
                         offsets,
                         material,
                         support,
-                        miner=miner,
-                        mean_stress=mean_stress,
-                    )
-                    want = numpy_miner(
-                        er, em, np.ones(er.size), offsets, material, support, miner, mean_stress
-                    )
-                    np.testing.assert_allclose(
-                        got,
-                        want,
-                        rtol=1e-12,
-                        atol=0.0,
-                        err_msg=f"{label}/{mean_stress}/{miner}/{sup}",
+                        miner,
+                        mean_stress,
+                        f"{label}/{mean_stress}/{miner}/{sup}",
                     )
 
 
@@ -248,20 +307,9 @@ def test_kernel_equals_the_numpy_formulas_on_any_cycles(data, cuts, mean_stress,
     arr = np.array(data, dtype=float).reshape(-1, 3)
     offsets = np.unique(np.clip([0, *cuts, arr.shape[0]], 0, arr.shape[0])).astype(np.int64)
     support = np.full(offsets.size - 1, sup)
-    got = channel_damage_supported(
-        arr[:, 0],
-        arr[:, 1],
-        arr[:, 2],
-        offsets,
-        material,
-        support,
-        miner=miner,
-        mean_stress=mean_stress,
+    assert_kernel_equals_reference(
+        arr[:, 0], arr[:, 1], arr[:, 2], offsets, material, support, miner, mean_stress, ""
     )
-    want = numpy_miner(
-        arr[:, 0], arr[:, 1], arr[:, 2], offsets, material, support, miner, mean_stress
-    )
-    np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
 
 
 def test_bad_arguments_are_refused():

@@ -13,20 +13,13 @@ import sys
 
 from models.runtime.paths import PROJECT_ROOT
 
-DUR = PROJECT_ROOT / ".venv" / "bin" / "durability"
 MANIFEST = PROJECT_ROOT / "tests" / "data" / "default-run.sha256"
 TOOL = PROJECT_ROOT / "tools" / "artifact_manifest.py"
 
 
-def test_default_run_writes_the_recorded_bytes(tmp_path):
+def test_default_run_writes_the_recorded_bytes(tmp_path, durability_process):
     build = tmp_path / "build"
-    run = subprocess.run(
-        [str(DUR), "--quiet", "run", "--jobs", "2", "--build", str(build)],
-        cwd=PROJECT_ROOT,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    run = durability_process("--quiet", "run", "--jobs", "2", "--build", str(build), timeout=900)
     assert run.returncode == 0, run.stderr
     check = subprocess.run(
         [sys.executable, str(TOOL), str(build), "--check", str(MANIFEST)],

@@ -188,29 +188,19 @@ def _cycles_csv(path, rows):
     return path
 
 
-def test_damage_contract_gives_damage_and_life(tmp_path):
-    cyc = _cycles_csv(tmp_path / "c.csv", [(800e6, 0.0, 10), (600e6, 0.0, 100), (200e6, 0, 0.5)])
+def _damage_json(tmp_path, rows, *options: str) -> str:
+    """The JSON text ``durability damage`` writes for the cycles ``rows`` (range, mean, count)
+    with ``options``; the command must succeed."""
+    cyc = _cycles_csv(tmp_path / "c.csv", rows)
     out = tmp_path / "d.json"
-    assert (
-        main(
-            [
-                "--quiet",
-                "damage",
-                "--cycles",
-                str(cyc),
-                "--material",
-                "steel",
-                "--mean-stress",
-                "none",
-                "--miner",
-                "elementary",
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
-    res = json.loads(out.read_text())
+    assert main(["--quiet", "damage", "--cycles", str(cyc), *options, "--out", str(out)]) == 0
+    return out.read_text()
+
+
+def test_damage_contract_gives_damage_and_life(tmp_path):
+    rows = [(800e6, 0.0, 10), (600e6, 0.0, 100), (200e6, 0, 0.5)]
+    options = ["--material", "steel", "--mean-stress", "none", "--miner", "elementary"]
+    res = json.loads(_damage_json(tmp_path, rows, *options))
     s_d = 450e6 * 0.69
     miner = sum(n * (a / s_d) ** 5 / 1e6 for a, n in ((400e6, 10), (300e6, 100), (100e6, 0.5)))
     assert res["miner_sum"] == pytest.approx(miner, rel=1e-12)
@@ -221,26 +211,7 @@ def test_damage_contract_gives_damage_and_life(tmp_path):
 
 
 def test_damage_contract_writes_no_infinity_for_no_damage(tmp_path):
-    cyc = _cycles_csv(tmp_path / "c.csv", [(1e6, 0.0, 10)])
-    out = tmp_path / "d.json"
-    assert (
-        main(
-            [
-                "--quiet",
-                "damage",
-                "--cycles",
-                str(cyc),
-                "--material",
-                "steel",
-                "--miner",
-                "original",
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
-    text = out.read_text()
+    text = _damage_json(tmp_path, [(1e6, 0.0, 10)], "--material", "steel", "--miner", "original")
     assert "Infinity" not in text and "NaN" not in text
     res = json.loads(text)
     assert res["damage"] == 0.0 and res["life"] is None and res["infinite_life"] is True

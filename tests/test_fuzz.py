@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
 
 from fe_meshes import beam_mesh_artifact
+from input_files import STEP_EVENT
 from models.formats.csv_table import _read_csv_module, read_csv_table
 from models.runtime.errors import InputError
 from pipeline.artifacts import provenance, write_npz
@@ -34,18 +35,6 @@ FUZZ = settings(
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
     derandomize=True,  # the same examples on every run: a failure is reproducible
 )
-EVENT = """description = "step"
-[profile]
-kind = "step"
-height = { value = 12, unit = "mm", source = "s" }
-position = { value = 0.5, unit = "m", source = "s" }
-length = { value = 5, unit = "m", source = "s" }
-spacing = { value = 1, unit = "mm", source = "s" }
-[traverse]
-speed = { value = 1, unit = "m/s", source = "s" }
-duration = { value = 4, unit = "s", source = "s" }
-tyre = "point"
-"""
 
 
 def one_line_refusal(exc: InputError) -> None:
@@ -189,7 +178,7 @@ def test_fuzz_event_text_mutations(edits):
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "e.toml"
-        path.write_text(_mutate(EVENT, edits))
+        path.write_text(_mutate(STEP_EVENT, edits))
         try:
             Event.load(path)
         except InputError as exc:
@@ -329,17 +318,8 @@ def test_fuzz_mesh_artifacts_through_reduce(how, where, beam, tmp_path, capfd):
     elif how == "type":
         m["element_type"] = np.array("hex8")
     write_npz(tmp_path / "m.npz", m, provenance("mesh", {}, {}))
-    code = cli(
-        "reduce",
-        "--mesh",
-        str(tmp_path / "m.npz"),
-        "--material",
-        "steel",
-        "--modes",
-        "1",
-        "--out",
-        str(tmp_path / "f.npz"),
-    )
+    mesh, flex = str(tmp_path / "m.npz"), str(tmp_path / "f.npz")
+    code = cli("reduce", "--mesh", mesh, "--material", "steel", "--modes", "1", "--out", flex)
     assert_clean(code, capfd.readouterr().err)
 
 

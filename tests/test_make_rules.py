@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
+from models.runtime.paths import PROJECT_ROOT
 from pipeline.plan import DEFAULT_RUN
-from pipeline.runner import PROJECT_ROOT
 
 pytestmark = pytest.mark.skipif(shutil.which("make") is None, reason="GNU make not installed")
 DUR = PROJECT_ROOT / ".venv" / "bin" / "durability"
@@ -41,7 +41,10 @@ def project(tmp_path):
     return tmp_path, run
 
 
-def make(tmp: Path, run: Path, *flags: str) -> subprocess.CompletedProcess:
+def make_goals(
+    tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
+) -> subprocess.CompletedProcess:
+    """Make on the plan's rules of ``run`` into ``tmp``/build: ``goals`` with ``flags``."""
     cmd = [
         "make",
         "-C",
@@ -52,9 +55,13 @@ def make(tmp: Path, run: Path, *flags: str) -> subprocess.CompletedProcess:
         f"DUR={DUR}",
         "STAMP=",
         *flags,
-        "durability",
+        *goals,
     ]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+
+
+def make(tmp: Path, run: Path, *flags: str) -> subprocess.CompletedProcess:
+    return make_goals(tmp, run, "durability", flags=flags)
 
 
 def commands(out: str) -> list[str]:
@@ -142,24 +149,6 @@ def test_rerun_is_noop_and_edit_reruns_dependents(project):
     assert sorted(commands(make(tmp, run, "-n").stdout)) == sorted(
         ["fatigue mpv-qvm.npz", "fatigue mpv-fvm.npz", "report report"]
     )
-
-
-def make_goals(
-    tmp: Path, run: Path, *goals: str, flags: tuple[str, ...] = ()
-) -> subprocess.CompletedProcess:
-    cmd = [
-        "make",
-        "-C",
-        str(PROJECT_ROOT),
-        "--no-print-directory",
-        f"BUILD={tmp / 'build'}",
-        f"RUN={run}",
-        f"DUR={DUR}",
-        "STAMP=",
-        *flags,
-        *goals,
-    ]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
 
 
 def _make_folders(tmp: Path, run: Path) -> None:

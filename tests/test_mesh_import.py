@@ -234,19 +234,8 @@ def test_stl_box_mass_properties(tmp_path):
     box = trimesh.creation.box(extents=[a * 1e3, b * 1e3, c * 1e3])  # in mm
     box.apply_translation([100.0, -50.0, 20.0])
     box.export(tmp_path / "box.stl")
-    assert (
-        run_mesh(
-            "--input",
-            tmp_path / "box.stl",
-            "--units",
-            "mm",
-            "--density",
-            STEEL,
-            "--out",
-            tmp_path / "box.npz",
-        )
-        == 0
-    )
+    stl = ["--input", tmp_path / "box.stl", "--units", "mm"]
+    assert run_mesh(*stl, "--density", STEEL, "--out", tmp_path / "box.npz") == 0
     art = read_npz(tmp_path / "box.npz")
     m = STEEL * a * b * c
     assert float(art["mass"]) == pytest.approx(m, rel=1e-12)
@@ -420,20 +409,8 @@ def test_two_piece_stl_refused(tmp_path, capsys):
 def test_flexible_stl_is_tetrahedralised(tmp_path):
     box = trimesh.creation.box(extents=[60.0, 40.0, 20.0])  # mm
     box.export(tmp_path / "box.stl")
-    assert (
-        run_mesh(
-            "--input",
-            tmp_path / "box.stl",
-            "--units",
-            "mm",
-            "--flexible",
-            "--size",
-            10,
-            "--out",
-            tmp_path / "m.npz",
-        )
-        == 0
-    )
+    stl = ["--input", tmp_path / "box.stl", "--units", "mm"]
+    assert run_mesh(*stl, "--flexible", "--size", 10, "--out", tmp_path / "m.npz") == 0
     art = read_npz(tmp_path / "m.npz")
     assert str(art["element_type"]) == "tet10"
     assert float(art["volume"]) == pytest.approx(60e-3 * 40e-3 * 20e-3, rel=1e-9)

@@ -16,9 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from input_files import saloon_study_text
 from models.runtime.errors import InputError
 from pipeline.campaign.constraint import parse_constraint
-from pipeline.campaign.optimise import Evaluation, Settings, optimise, settings_of
+from pipeline.campaign.optimise import DEFAULTS, Evaluation, Settings, optimise, settings_of
 from pipeline.campaign.study import load_study
 from pipeline.cli import main
 
@@ -48,10 +49,19 @@ def test_two_axes_reach_the_lagrange_optimum_on_a_curved_boundary():
     r = optimise(_evaluator(lambda x: x["a"] + 2 * x["b"], lambda x: x["a"] * x["b"], c), s, c)
     best = r.best()
     assert r.converged and best.feasible
-    assert best.objective == pytest.approx(8.0, rel=5e-3)  # measured 8.019 (0.23 %)
-    assert best.x["a"] == pytest.approx(4.0, abs=0.1) and best.x["b"] == pytest.approx(
-        2.0, abs=0.05
-    )
+    a, b = best.x["a"], best.x["b"]
+    assert abs(a - 4.0) <= 0.05 and abs(b - 2.0) <= 0.05  # within the tolerance of each axis
+    # the last poll's step (axis units): the step halves from a quarter of the range until it
+    # is below the tolerance, so the last poll was at the last step not below it (7.5 / 128)
+    delta = s.step * 7.5
+    while delta / 2 >= 0.05:
+        delta /= 2
+    # that poll's move a -> a - delta left the feasible region: a b < 8 + delta b; hence, as
+    # a + 2 b = 2 sqrt(2 a b) + (sqrt(a) - sqrt(2 b))^2 and sqrt(16 + 2 e) <= 4 + e / 4 (and
+    # sqrt(a) + sqrt(2 b) > sqrt(15) near the optimum), the objective exceeds 8 by at most
+    # delta b / 2 + (a - 2 b)^2 / 15; no feasible design does better than 8 (Lagrange)
+    assert 8.0 <= a * b < 8.0 + delta * b
+    assert 8.0 <= best.objective <= 8.0 + delta * b / 2 + (a - 2 * b) ** 2 / 15
     assert len(r.evaluations) <= s.max_evaluations
     assert r.evaluations[:4] and all(e.phase == "screen" for e in r.evaluations[:4])
 
@@ -69,7 +79,11 @@ def test_a_steep_life_bound_ends_on_the_box_corner_it_should():
     assert r.converged
     assert best.x["t"] == 38.0 and best.x["w"] == pytest.approx(5 * (34 / 38) ** 4, abs=0.25)
     assert best.constrained >= 3e5
-    assert len(r.evaluations) <= 20  # measured 13: the search is affordable at 16 mm arms
+    # each poll evaluates at most the models' step and the 2 d + d (d - 1) directions (d = 2);
+    # the whole search fits in a third of the default budget (60 evaluations, about an hour of
+    # 16 mm arms on two workers)
+    assert len(r.evaluations) <= s.screen + r.rounds * (1 + 4 + 2)
+    assert len(r.evaluations) <= DEFAULTS["max_evaluations"] // 3
 
 
 def test_one_axis_and_an_upper_bound():
@@ -111,40 +125,16 @@ def test_nan_outputs_are_never_feasible_nor_best():
     assert r.best() is None and not any(e.feasible for e in r.evaluations)
 
 
-SALOON_OPT = """
-description = "saloon: the softest damper whose kerb bounce stays under a bound"
-run = "studies/runs/saloon.toml"
-[design]
-kind = "lhs"
-count = 2
-seed = 1
-[axes.damper]
-file = "vehicle"
-key = ["qvm.suspension_damping", "fvm.front.suspension_damping", "fvm.rear.suspension_damping"]
-scale = true
-range = [0.6, 1.4]
-unit = "1"
-[axes.depth]
-file = "events/pothole"
-key = "profile.depth"
-range = [40, 50]
-unit = "mm"
-[fixed.kerb]
-file = "events/kerb"
-key = "traverse.duration"
-value = 0.6
-unit = "s"
-[fixed.pothole]
-file = "events/pothole"
-key = "traverse.duration"
-value = 0.6
-unit = "s"
-[outputs]
-keys = ["sim.fvm.kerb.rr.tyre_force.max", "sim.fvm.kerb.rr.body_z.max"]
-[optimise]
-tolerance = { damper = 0.1, depth = 2.5 }
-max_evaluations = 5
-"""
+SALOON_OPT = saloon_study_text(
+    "saloon: the softest damper whose kerb bounce stays under a bound",
+    kerb=0.6,
+    pothole=0.6,
+    outputs=["sim.fvm.kerb.rr.tyre_force.max", "sim.fvm.kerb.rr.body_z.max"],
+    damper="range = [0.6, 1.4]",
+    depth="range = [40, 50]",
+    design='[design]\nkind = "lhs"\ncount = 2\nseed = 1\n',
+    optimise="[optimise]\ntolerance = { damper = 0.1, depth = 2.5 }\nmax_evaluations = 5\n",
+)
 
 
 def test_study_settings_and_their_refusals(tmp_path):

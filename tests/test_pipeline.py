@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 import rainflow as rainflow_ref
 
+from fe_meshes import box_tet10, surface_triangles
 from models.config.params import PACKAGE_DATA, Params
 from pipeline.artifacts import read_npz
 from pipeline.cli import main
@@ -234,10 +235,6 @@ def test_report_page(chain):
 def test_view_towards_faces_the_node():
     """The damage map's camera looks at the critical node from outside: from above for a node
     in the middle of a box's top face, from below for the bottom, along +x for the +x face."""
-    import sys
-
-    sys.path.insert(0, str(PROJECT_ROOT / "tests"))
-    from fe_meshes import box_tet10, surface_triangles
     from stages.report.durability import view_towards
 
     nodes, elements = box_tet10(0.4, 0.2, 0.1, 4, 2, 2)

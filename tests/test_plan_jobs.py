@@ -11,8 +11,9 @@ from pathlib import Path
 
 import pytest
 
+from models.runtime.paths import PROJECT_ROOT
 from pipeline.plan import default_plan, load_run
-from pipeline.runner import PROJECT_ROOT, step_graph
+from pipeline.runner import step_graph
 
 DUR = PROJECT_ROOT / ".venv" / "bin" / "durability"
 SALOON_RUN = PROJECT_ROOT / "studies" / "runs" / "saloon.toml"
@@ -29,15 +30,9 @@ def _artifacts(build: Path) -> dict[str, bytes]:
 
 
 @pytest.mark.skipif(shutil.which("make") is None, reason="GNU make not installed")
-def test_jobs_run_and_make_write_the_same_bytes(tmp_path):
-    jobs = subprocess.run(
-        [str(DUR), "--quiet", "run", "--run", str(SALOON_RUN), "--build", str(tmp_path / "j")]
-        + ["--jobs", "2"],
-        cwd=PROJECT_ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+def test_jobs_run_and_make_write_the_same_bytes(tmp_path, durability_process):
+    saloon = ["--run", str(SALOON_RUN), "--build", str(tmp_path / "j")]
+    jobs = durability_process("--quiet", "run", *saloon, "--jobs", "2")
     assert jobs.returncode == 0, jobs.stderr
     make = subprocess.run(
         ["make", "-C", str(PROJECT_ROOT), "--no-print-directory", f"BUILD={tmp_path / 'm'}"]
@@ -51,13 +46,7 @@ def test_jobs_run_and_make_write_the_same_bytes(tmp_path):
     assert len(a) == 8 and sorted(a) == sorted(b)  # 4 simulations, each npz + json
     assert [k for k in a if a[k] != b[k]] == []
     # and a second run with jobs finds everything up to date
-    again = subprocess.run(
-        [str(DUR), "run", "--run", str(SALOON_RUN), "--build", str(tmp_path / "j")],
-        cwd=PROJECT_ROOT,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    again = durability_process("run", *saloon, timeout=120)
     assert again.returncode == 0 and "0 of 4 steps ran" in again.stderr, again.stderr
 
 

@@ -11,15 +11,14 @@ import sys
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
-from fe_meshes import beam_mesh_artifact
+from fe_meshes import beam_mesh_artifact, rigid_interface_basis
 from models.fe.assembly import Material
-from models.fe.rbe2 import interface_weights, make_interface, rigid_mapping
+from models.fe.rbe2 import interface_weights, make_interface
 from models.fe.spd_factor import pardiso_available
 from models.fe.stress_modes import stress_modes
-from models.vehicle.flexible_body import fem_from_arrays, interface_centres
+from models.vehicle.flexible_body import csr_from_arrays, fem_from_arrays, interface_centres
 from pipeline.artifacts import read_npz
 from stages.reduce import reduce_body
 from stages.reduce.craig_bampton import hcb_modes, hcb_modes_exudyn
@@ -51,39 +50,14 @@ def flex10():
 def _full_static_solve(flex, load_iface: str, load6: np.ndarray) -> np.ndarray:
     """Unreduced FE solution with every interface rigid (RBE2 master-slave), the frame interface
     held, and the generalized force ``load6`` on the rigid coordinates of ``load_iface``."""
-    nodes = flex["nodes"]
-    n = 3 * len(nodes)
-    K = sp.csr_matrix(
-        (
-            flex["stiffness_matrix.data"],
-            flex["stiffness_matrix.indices"],
-            flex["stiffness_matrix.indptr"],
-        ),
-        shape=(n, n),
-    )
-    names = [str(s) for s in flex["interface_names"]]
-    # map the unknowns (interior DoFs, then 6 rigid coordinates per non-frame interface) to u
-    boundary = np.zeros(n, bool)
-    for name in names:
-        ids = flex[f"interface.{name}"]
-        boundary[(3 * ids[:, None] + np.arange(3)).ravel()] = True
-    interior = np.flatnonzero(~boundary)
-    rows = [
-        sp.csr_matrix(
-            (np.ones(len(interior)), (interior, np.arange(len(interior)))), shape=(n, len(interior))
-        )
-    ]
-    rhs = [np.zeros(len(interior))]
-    for name in names[1:]:
-        iface = make_interface(name, nodes, flex["surface_triangles"], flex[f"interface.{name}"])
-        dofs = (3 * iface.nodes[:, None] + np.arange(3)).ravel()
-        T = sp.lil_matrix((n, 6))
-        T[dofs, :] = rigid_mapping(nodes, iface)
-        rows.append(T.tocsr())
-        rhs.append(load6 if name == load_iface else np.zeros(6))
-    P = sp.hstack(rows).tocsc()
+    n = 3 * len(flex["nodes"])
+    K = csr_from_arrays(flex, "stiffness_matrix", n)
+    P = rigid_interface_basis(flex)
+    others = [str(s) for s in flex["interface_names"]][1:]
     # load6 is the generalized force on the interface's six rigid coordinates (T^T f): a force F
     # spread as w_i F over its nodes gives (F, 0), the rotation slots are (minus) a moment.
+    rhs = [np.zeros(P.shape[1] - 6 * len(others))]
+    rhs += [load6 if name == load_iface else np.zeros(6) for name in others]
     x = sla.spsolve((P.T @ K @ P).tocsc(), np.concatenate(rhs))
     return P @ x
 
@@ -130,14 +104,7 @@ def test_reduced_body_exact_for_interface_loads(flex10, load):
     u_full = _full_static_solve(flex10, "tip", load6)
     psi = flex10["mode_basis"]
     n = 3 * len(flex10["nodes"])
-    K = sp.csr_matrix(
-        (
-            flex10["stiffness_matrix.data"],
-            flex10["stiffness_matrix.indices"],
-            flex10["stiffness_matrix.indptr"],
-        ),
-        shape=(n, n),
-    )
+    K = csr_from_arrays(flex10, "stiffness_matrix", n)
     tip_cols = slice(0, 6)  # tip is the second interface: static columns 0-5
     f_modal = np.zeros(psi.shape[1])
     f_modal[tip_cols] = load6

@@ -39,22 +39,28 @@ def _welch(z: np.ndarray, dx: float, nperseg: int = 8192):
     return signal.welch(z, fs=1.0 / dx, nperseg=nperseg)  # one-sided, m^2/(cycles/m)
 
 
-@pytest.fixture(scope="module")
-def class_c_road():
-    cls = iso8608_class("C")
-    dx = 0.05
-    x, z = iso8608_tracks(
-        6000.0,
+def class_tracks(cls, length: float, dx: float, seed: int):
+    """Two tracks (``SPACING`` apart) of ``length`` m at ``dx`` of an ISO 8608 class over ISO's
+    band 0.011-10 cycles/m, untapered: (x, z) as ``iso8608_tracks`` returns them."""
+    return iso8608_tracks(
+        length,
         dx,
         cls.gd_n0,
         n_min=0.011,
         n_max=10.0,
         spacing=SPACING,
         taper=0.0,
-        seed=8608,
+        seed=seed,
         n0=cls.n0,
         w=cls.w,
     )
+
+
+@pytest.fixture(scope="module")
+def class_c_road():
+    cls = iso8608_class("C")
+    dx = 0.05
+    x, z = class_tracks(cls, 6000.0, dx, seed=8608)
     return cls, dx, x, z
 
 
@@ -64,18 +70,7 @@ def test_generated_psd_falls_in_its_class(name):
     class's limits, and within 10 % of the class's geometric mean."""
     cls = iso8608_class(name)
     dx = 0.05
-    _, z = iso8608_tracks(
-        4000.0,
-        dx,
-        cls.gd_n0,
-        n_min=0.011,
-        n_max=10.0,
-        spacing=SPACING,
-        taper=0.0,
-        seed=7 + ord(name),
-        n0=cls.n0,
-        w=cls.w,
-    )
+    _, z = class_tracks(cls, 4000.0, dx, seed=7 + ord(name))
     for track in z:
         n, g = _welch(track, dx)
         band = (n >= 0.02) & (n <= cls.n_high)

@@ -166,27 +166,19 @@ def _sim(tmp_path) -> Path:
     return path
 
 
+def _export(sim, channels: str, fmt: str, out) -> int:
+    """The exit status of ``durability export`` of the ``channels`` of ``sim`` as ``fmt``."""
+    return main(
+        ["--quiet", "export", "--sim", str(sim), "--channels", channels]
+        + ["--format", fmt, "--out", str(out)]
+    )
+
+
 @pytest.mark.parametrize("fmt", ["rpc3", "csv"])
 def test_export_interface_forces(tmp_path, fmt):
     sim = _sim(tmp_path)
     out = tmp_path / ("f.rsp" if fmt == "rpc3" else "f.csv")
-    assert (
-        main(
-            [
-                "--quiet",
-                "export",
-                "--sim",
-                str(sim),
-                "--channels",
-                "arm.*.force.*",
-                "--format",
-                fmt,
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
+    assert _export(sim, "arm.*.force.*", fmt, out) == 0
     arrays = np.load(sim)
     names = [f"arm.{i}.force.{a}" for i in ("ball_joint", "front_bushing") for a in "xyz"]
     expected = np.array([arrays[n.rsplit(".", 1)[0]][:, "xyz".index(n[-1])] for n in names])
@@ -209,23 +201,7 @@ def test_export_interface_forces(tmp_path, fmt):
 def test_export_unknown_pattern_exit_2(tmp_path, capsys):
     sim = _sim(tmp_path)
     out = tmp_path / "x.rsp"
-    assert (
-        main(
-            [
-                "--quiet",
-                "export",
-                "--sim",
-                str(sim),
-                "--channels",
-                "arm.*.moment",
-                "--format",
-                "rpc3",
-                "--out",
-                str(out),
-            ]
-        )
-        == 2
-    )
+    assert _export(sim, "arm.*.moment", "rpc3", out) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "sim.npz" in err and "arm.*.moment" in err
     assert not out.exists()
@@ -265,23 +241,8 @@ def test_rpc3_event_drives_the_simulation_with_the_channel(tmp_path):
     # through the simulate stage: the road input under the wheel is the channel, delayed by the
     # lead-in (0.5 m at 10 km/h = 0.18 s)
     out = tmp_path / "sim.npz"
-    assert (
-        main(
-            [
-                "--quiet",
-                "simulate",
-                "--vehicle",
-                "saloon",
-                "--model",
-                "qvm",
-                "--event",
-                str(ev),
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
+    run = ["--vehicle", "saloon", "--model", "qvm", "--event", str(ev)]
+    assert main(["--quiet", "simulate", *run, "--out", str(out)]) == 0
     sim = np.load(out)
     station = next(k.split(".")[0] for k in sim.files if k.endswith(".road_z"))
     road = sim[f"{station}.road_z"]

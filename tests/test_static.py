@@ -87,27 +87,20 @@ def test_interface_stiffness_is_the_inverse_compliance(beam):
     assert k == pytest.approx(1 / compliance, rel=0.01)
 
 
+def _static(flex, load: str, out) -> int:
+    """The exit status of ``durability static`` on ``flex`` clamped at its root, ``load`` (the
+    --load option) applied, the result written to ``out``."""
+    return main(
+        ["--quiet", "static", "--flex", str(flex), "--fix", "root", "--load", load]
+        + ["--out", str(out)]
+    )
+
+
 def test_cli_writes_the_contract_keys(tmp_path, beam):
     flex = tmp_path / "beam.npz"
     write_npz(flex, beam, {"stage": "test"})
     out = tmp_path / "static.npz"
-    assert (
-        main(
-            [
-                "--quiet",
-                "static",
-                "--flex",
-                str(flex),
-                "--fix",
-                "root",
-                "--load",
-                "tip:0,0,1000",
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
-    )
+    assert _static(flex, "tip:0,0,1000", out) == 0
     art = read_npz(out)
     n = len(beam["nodes"])
     assert art["displacement"].shape == (n, 3) and art["stress"].shape == (n, 6)
@@ -176,23 +169,7 @@ def test_plate_with_hole_kt_matches_heywood(tmp_path):
         == 0
     )
     force = 10e3
-    assert (
-        main(
-            [
-                "--quiet",
-                "static",
-                "--flex",
-                str(flex),
-                "--fix",
-                "root",
-                "--load",
-                f"tip:{force},0,0",
-                "--out",
-                str(static),
-            ]
-        )
-        == 0
-    )
+    assert _static(flex, f"tip:{force},0,0", static) == 0
     art = read_npz(static)
     nodes = art["nodes"]
     wall = np.flatnonzero(np.abs(np.hypot(nodes[:, 0], nodes[:, 1]) - D / 2) < 1e-6)

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import warnings
 
 import numpy as np
@@ -14,10 +13,12 @@ import pandas as pd
 import pytest
 from scipy.optimize import brentq
 
+from fe_meshes import beam_mesh_artifact, box_tet10, surface_triangles
 from models.config.materials import load_strain_life, uniform_material_law
 from models.config.params import PACKAGE_DATA, Params
 from models.runtime.errors import InputError
 from pipeline.cli import main
+from pylife_reference import pylife_p_ram
 from stages.fatigue import fkm_nonlinear
 from stages.fatigue.damage_parameter import SWT
 from stages.fatigue.hcm import run_sequence
@@ -199,40 +200,21 @@ def _random_history(n: int, seed: int, peak: float) -> np.ndarray:
 def test_hcm_and_p_ram_against_pylife_on_a_long_random_sequence():
     """2000 samples, two HCM runs, extended Neuber: pyLife's detector without its load binning
     (exact notch solutions), its P_RAM and its damage calculator, against ours."""
-    import pylife.strength.woehler_fkm_nonlinear  # noqa: F401 (registers the accessor)
-    from pylife.materiallaws.notch_approximation_law import ExtendedNeuber
-    from pylife.strength.damage_parameter import P_RAM
-    from pylife.strength.fkm_nonlinear.damage_calculator import DamageCalculatorPRAM
-    from pylife.stress.rainflow.fkm_nonlinear import FKMNonlinearDetector
-    from pylife.stress.rainflow.recorders import FKMNonlinearRecorder
-
     loads = _random_history(2000, 7, 400.0)
     curve = fkm_nonlinear.component_curve(600, P_A=7.2e-5, n_P=1.013, K_RP=0.8531)
-    rec = FKMNonlinearRecorder()
-    det = FKMNonlinearDetector(
-        recorder=rec,
-        binner=None,
-        notch_approximation_law=ExtendedNeuber(curve.E, curve.K_prime, curve.n_prime, 3.5),
-    )
-    det.process_hcm_first(pd.Series(loads))
-    det.process_hcm_second(pd.Series(loads))
-    dp = P_RAM(rec.collective, pd.Series({"MatGroupFKM": "Steel", "R_m": 600, "E": curve.E}))
-    woehler = pd.Series(
-        {"P_RAM_Z": curve.P_RAM_Z, "P_RAM_D": curve.P_RAM_D, "d_1": curve.d_1, "d_2": curve.d_2}
-    ).woehler_P_RAM
-    ref = DamageCalculatorPRAM(dp.collective, woehler)
+    collective, ref = pylife_p_ram(loads, curve, 3.5, 600.0)
     samples = np.concatenate([[0.0], loads, loads])
     seg = np.concatenate([[0], np.zeros(loads.size, np.int64), np.ones(loads.size, np.int64)])
     d, hyst = run_sequence(samples, seg, 2, True, 1, curve.vector(0, 3.5), 1.0, True)
-    assert hyst.shape[0] == len(rec.collective)
+    assert hyst.shape[0] == len(collective)
     n2 = int((hyst[:, 5] == 1).sum())
     life = (1.0 + (1.0 - d[0]) / d[1]) * n2
     assert life == pytest.approx(float(ref.lifetime_n_cycles), rel=1e-6)
     np.testing.assert_allclose(
-        np.sort(hyst[:, 0]), np.sort(rec.collective["S_max"]), rtol=1e-6, atol=1e-5
+        np.sort(hyst[:, 0]), np.sort(collective["S_max"]), rtol=1e-6, atol=1e-5
     )  # MPa; pyLife's Newton stops at 1e-4
     np.testing.assert_allclose(
-        np.sort(hyst[:, 3]), np.sort(rec.collective["epsilon_min"]), rtol=1e-6, atol=1e-9
+        np.sort(hyst[:, 3]), np.sort(collective["epsilon_min"]), rtol=1e-6, atol=1e-9
     )
 
 
@@ -478,8 +460,6 @@ def test_fkm_support_factor_is_continuous_and_one_without_gradient():
 
 
 def test_related_gradient_of_a_linear_field_on_a_box():
-    sys.path.insert(0, str(PACKAGE_DATA.parent / "tests"))
-    from fe_meshes import box_tet10, surface_triangles
 
     nodes, elements = box_tet10(0.2, 0.1, 0.05, 4, 2, 2)
     tris = surface_triangles(elements)
@@ -506,8 +486,6 @@ def test_related_gradient_of_a_linear_field_on_a_box():
 def _tiny_chain(d, *, stress_flex=None, models=("fvm", "fvm")):
     """Hand-made artifacts of two events on a small beam: flex, sims' provenance, stress
     turning points (CSR) and rainflow cycles of each surface node."""
-    sys.path.insert(0, str(PACKAGE_DATA.parent / "tests"))
-    from fe_meshes import beam_mesh_artifact
     from pipeline.artifacts import provenance, write_npz
 
     flex = beam_mesh_artifact(0.2, 0.04, 0.03, 3, 1, 1, element_type="tet10")

@@ -430,34 +430,10 @@ def chain(tmp_path_factory):
         '[events.pave]\ndistance = { value = 1, unit = "km", source = "test" }\n'
     )
     for event in ("kerb", "pothole", "pave"):
-        assert (
-            main(
-                [
-                    "--quiet",
-                    "stress",
-                    "--flex",
-                    str(d / "flex.npz"),
-                    "--sim",
-                    str(d / f"mpv-fvm-{event}.npz"),
-                    "--out",
-                    str(d / f"stress-{event}.npz"),
-                ]
-            )
-            == 0
-        )
-        assert (
-            main(
-                [
-                    "--quiet",
-                    "rainflow",
-                    "--stress",
-                    str(d / f"stress-{event}.npz"),
-                    "--out",
-                    str(d / f"cycles-{event}.npz"),
-                ]
-            )
-            == 0
-        )
+        stress, cycles = d / f"stress-{event}.npz", d / f"cycles-{event}.npz"
+        sim = ["--flex", str(d / "flex.npz"), "--sim", str(d / f"mpv-fvm-{event}.npz")]
+        assert main(["--quiet", "stress", *sim, "--out", str(stress)]) == 0
+        assert main(["--quiet", "rainflow", "--stress", str(stress), "--out", str(cycles)]) == 0
     assert (
         main(
             ["--quiet", "fatigue", "--cycles"]
@@ -723,12 +699,8 @@ def test_recovered_stress_equals_a_full_fe_solve_of_a_simulated_static_state():
     ours = np.stack([stress_history(flex["stress_modes"], q[None, :], int(n))[0] for n in surf])
     scale = np.abs(ref[surf]).max()
     err = np.abs(ours - ref[surf]).max() / scale
-    print(
-        f"full-FE check: {surf.size} surface nodes, peak {scale / 1e6:.1f} MPa, "
-        f"largest difference {err:.1e} of it"
-    )
     assert scale > 50e6  # bending: tens of MPa, not round-off
-    assert err < 1e-9  # measured 2.7e-11
+    assert err < 1e-9, f"largest difference {err:.1e} of the peak"  # measured 2.7e-11
     # and the blocked recovery's equivalent stress of that state is the reference's
     res = recover_turning_points(
         flex["stress_modes"],

@@ -93,27 +93,10 @@ def test_study1_command_writes_figures_and_table(tmp_path, capsys):
     assert "saloon-qvm-kerb.npz" in capsys.readouterr().err and not out.exists()
     for model in ("qvm", "fvm"):
         for event in EVENTS:
-            assert (
-                main(
-                    [
-                        "--quiet",
-                        "simulate",
-                        "--vehicle",
-                        "saloon",
-                        "--model",
-                        model,
-                        "--event",
-                        event,
-                        "--duration",
-                        "2",
-                        "--step",
-                        "0.002",
-                        "--out",
-                        str(sims / f"saloon-{model}-{event}.npz"),
-                    ]
-                )
-                == 0
-            )
+            run = ["--vehicle", "saloon", "--model", model, "--event", event]
+            run += ["--duration", "2", "--step", "0.002"]
+            out_sim = sims / f"saloon-{model}-{event}.npz"
+            assert main(["--quiet", "simulate", *run, "--out", str(out_sim)]) == 0
     assert main(["--quiet", "study1", "--sim-dir", str(sims), "--out-dir", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted(
         [f"{stem}.png" for stem in FIGURES] + ["table.json", "table.md"]

@@ -167,22 +167,10 @@ def quasi_static_run(kind: str, speed: float = 0.1, duration: float = 8.0):
             springForceUserFunction=tyre,
         )
     )
-    f_sensor = mbs.AddSensor(
-        SensorObject(
-            objectNumber=obj,
-            storeInternal=True,
-            writeToFile=False,
-            outputVariableType=exu.OutputVariableType.Force,
-        )
-    )
-    p_sensor = mbs.AddSensor(
-        SensorNode(
-            nodeNumber=node,
-            storeInternal=True,
-            writeToFile=False,
-            outputVariableType=exu.OutputVariableType.Position,
-        )
-    )
+    kept = {"storeInternal": True, "writeToFile": False}  # in memory, no file
+    out = exu.OutputVariableType
+    f_sensor = mbs.AddSensor(SensorObject(objectNumber=obj, outputVariableType=out.Force, **kept))
+    p_sensor = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=out.Position, **kept))
     mbs.Assemble()
     s = settings(1e-3, duration)
     mbs.SolveStatic(s, updateInitialValues=True)
@@ -203,5 +191,4 @@ def test_quasi_static_force_over_step_and_cleat_equals_integration(kind, climbs,
     ref = np.array([reference(s[i], zc[i], x, z) for i in rows])
     peak = np.abs(ref).max()
     err = np.abs(np.column_stack([fx[rows], fz[rows]]) - ref).max()
-    print(kind, "largest |F - reference| / peak:", err / peak)
     assert err < 0.01 * peak, (err, peak)
