@@ -82,6 +82,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.write:
         args.write.write_text(manifest_text(digests))
         return 0
+    if not args.check.is_file():
+        print(f"{args.check}: error: no manifest file", file=sys.stderr)
+        return 2
     bad = mismatches(read_manifest(args.check), digests)
     for line in bad:
         print(line)
