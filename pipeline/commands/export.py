@@ -9,11 +9,11 @@ beside the file, with the provenance).
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from models.formats.rpc3 import DATA_TYPES
 from models.runtime.errors import InputError
 from models.runtime.progress import say
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json
 from stages.export import export
 
@@ -22,7 +22,7 @@ ORDER = 35
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--sim", required=True, type=Path, help="simulation artifact (.npz)")
+    add_required_paths(p, sim="simulation artifact (.npz)")
     p.add_argument(
         "--channels",
         default=None,
@@ -36,7 +36,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="RPC-III numbers: floating_point (float32, default) or short_integer "
         "(int16 x per-channel scale)",
     )
-    p.add_argument("--out", required=True, type=Path, help="file to write (.rsp or .csv)")
+    add_required_paths(p, out="file to write (.rsp or .csv)")
 
 
 def run(args: argparse.Namespace) -> int:

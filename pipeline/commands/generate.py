@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from models.config.params import Params
 from models.config.schemas import LOWER_ARM_GEOMETRY
 from models.runtime.errors import InputError
 from models.runtime.paths import PROJECT_ROOT
 from models.runtime.progress import say
+from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path
 
 HELP = "generate the lower arm's Tet10 mesh from a geometry file (meshes/lower_arm.toml)"
@@ -25,17 +25,10 @@ ORDER = 8
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--config",
-        type=Path,
-        required=True,
-        help="the generator's geometry file (as meshes/lower_arm.toml)",
-    )
-    p.add_argument(
-        "--hardpoints",
-        type=Path,
-        required=True,
-        help="vehicle file whose [hardpoints.lower_arm] the arm is built round",
+    add_required_paths(
+        p,
+        config="the generator's geometry file (as meshes/lower_arm.toml)",
+        hardpoints="vehicle file whose [hardpoints.lower_arm] the arm is built round",
     )
     p.add_argument(
         "--size",
@@ -43,7 +36,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="mesh size, mm (default: the geometry file's mesh.size)",
     )
-    p.add_argument("--out", type=Path, required=True, help="mesh to write (.msh, Gmsh 4.1)")
+    add_required_paths(p, out="mesh to write (.msh, Gmsh 4.1)")
 
 
 def run(args: argparse.Namespace) -> int:
