@@ -47,7 +47,6 @@ class ArmHandles:
     rear_frame: int
     rotation_sensor: int
     modal_sensor: int | None = None
-    rear_frame_rotation: np.ndarray | None = None
     extra: dict[str, int] = field(default_factory=dict)
     front_frame: int | None = None  # rigid marker at the front eye (compliant bushings)
 

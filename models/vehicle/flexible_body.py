@@ -24,23 +24,6 @@ import scipy.sparse as sp
 
 from models.fe.rigid_motion import skew, skew_columns
 
-FLEX_KEYS = (
-    "nodes",
-    "elements",
-    "element_type",
-    "surface_triangles",
-    "mode_basis",
-    "eigenvalues",
-    "stress_modes",
-    "interface_names",
-    "mass_matrix.data",
-    "mass_matrix.indices",
-    "mass_matrix.indptr",
-    "stiffness_matrix.data",
-    "stiffness_matrix.indices",
-    "stiffness_matrix.indptr",
-)
-
 
 def csr_from_arrays(arrays: Mapping[str, np.ndarray], name: str, n_dof: int) -> sp.csr_matrix:
     """The CSR matrix stored as ``<name>.data/.indices/.indptr``."""

@@ -29,18 +29,15 @@ from typing import Mapping, Sequence
 import numpy as np
 import scipy.sparse as sp
 
+# The FE kernels this stage shares with reduce (RBE2 columns, one SPD factorisation, nodal
+# stress recovery of a displacement field) live in models, one implementation each.
 from models.fe.assembly import Material
 from models.fe.rbe2 import Interface, rigid_mapping
 from models.fe.spd_factor import SPDFactor
 from models.fe.stress_modes import stress_modes
 from models.fe.stress_tensor import von_mises
-
-# The FE kernels this stage shares with reduce (RBE2 columns, one SPD factorisation, nodal
-# stress recovery of a displacement field) live in models, one implementation each.
 from models.runtime.errors import InputError
 from models.vehicle.flexible_body import csr_from_arrays, interface_names
-
-STRESS_ORDER = ("xx", "yy", "zz", "yz", "xz", "xy")
 
 
 @dataclass(frozen=True)
