@@ -10,12 +10,10 @@ run file with ``arm_generator`` (a campaign varying the arm's sections).
 from __future__ import annotations
 
 import argparse
-import sys
 
 from models.config.params import Params
 from models.config.schemas import LOWER_ARM_GEOMETRY
 from models.runtime.errors import InputError
-from models.runtime.paths import PROJECT_ROOT
 from models.runtime.progress import say
 from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path
@@ -45,10 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if args.size is not None and not args.size > 0:
         raise InputError(None, "--size", "a positive mesh size in mm", args.size)
     Params.load(args.config, LOWER_ARM_GEOMETRY)  # every key, before gmsh starts
-    # the generator lives beside the shipped meshes, outside the installed packages
-    if str(PROJECT_ROOT) not in sys.path:
-        sys.path.insert(0, str(PROJECT_ROOT))
-    from meshes.generate import generate_arm
+    from meshes.generate import generate_arm  # gmsh's import: only when an arm is generated
 
     with atomic_path(args.out) as tmp:
         tmp_msh = tmp.with_suffix(".msh")  # gmsh picks the format by the extension
