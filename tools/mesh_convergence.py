@@ -32,8 +32,9 @@ from models.config import schemas
 from models.config.params import Params
 from models.fe.stress_tensor import traction_residual
 from models.fe.tet10 import vertex_normals
+from models.runtime.paths import PROJECT_ROOT
 
-HERE = Path(__file__).resolve().parent.parent / "meshes"
+HERE = PROJECT_ROOT / "meshes"
 OUT = HERE / "convergence.json"
 LEVELS = (("coarse", 2.0), ("shipped", 1.0), ("fine", 0.7))  # x refinement.size_ratio
 TOP_NODES = 5  # surface nodes per hot spot at which the traction residual is reported
