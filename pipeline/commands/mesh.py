@@ -18,12 +18,8 @@ from pathlib import Path
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, write_npz
 from pipeline.checks import check_mesh_arrays, size_warnings
-from stages.mesh_import import prepare, read_volume, rigid_part
-from stages.mesh_import.interface_names import load_names, rename
-from stages.mesh_import.quality import SLIVER_QUALITY, sliver_count
-from stages.mesh_import.rigid import part_density
+from stages.mesh_import import import_part
 from stages.mesh_import.selectors import part_table
-from stages.mesh_import.tetralise import tetralise_stl_mm
 
 HELP = "import a part: FE volume mesh (Gmsh, Abaqus, Nastran, VTK) or STL -> mesh artifact"
 ORDER = 10
@@ -85,56 +81,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     part = None if args.part is None else part_table(args.parts, args.part)
     inputs = {"input": args.input} | ({"parts": args.parts} if part is not None else {})
-    options = {"units": args.units, "part": args.part}
-    is_stl = args.input.suffix.lower() == ".stl"
-    if is_stl and not args.flexible:
-        density = part_density(args.input, args.density, part)
-        arrays, summary = rigid_part(args.input, density, args.units)
-        options["density"] = density
-        write_npz(args.out, arrays, provenance("mesh", options, inputs))
-        say(
-            f"mesh: rigid part {args.input.name}: {float(arrays['mass']):.4g} kg, centre of mass "
-            f"{arrays['centre_of_mass'].round(4).tolist()} m -> {args.out}"
-        )
-        for warning in size_warnings(arrays["vertices"], args.units, float(arrays["mass"])):
-            say(f"mesh: warning: {args.input.name}: {warning}")
-        return 0
-    if is_stl:
-        raw, units = tetralise_stl_mm(args.input, args.size, args.order, args.units)
-        options |= {"flexible": True, "size_mm": args.size, "order": args.order}
-    else:
-        raw = read_volume(args.input)
-        units = args.units
-    if args.names is not None:
-        raw = rename(raw, load_names(args.names), args.names)
-        inputs["names"] = args.names
-    arrays, summary = prepare(raw, args.input, units, part)
-    check_mesh_arrays(arrays, args.input)  # e.g. overlapping interface sets: refused here
+    imported = import_part(
+        args.input,
+        args.units,
+        part,
+        args.names,
+        args.density,
+        args.flexible,
+        args.size,
+        args.order,
+    )
+    arrays = imported.arrays
+    if not imported.rigid:
+        check_mesh_arrays(arrays, args.input)  # e.g. overlapping interface sets: refused here
+        inputs |= {"names": args.names} if args.names is not None else {}
+    options = {"units": args.units, "part": args.part} | imported.options
     write_npz(args.out, arrays, provenance("mesh", options, inputs))
-    sets = ", ".join(f"{n} {len(arrays['interface.' + n])}" for n in arrays["interface_names"])
-    scale_note = " (converted from mm)" if summary["length_scale"] != 1.0 else ""
-    flip_note = f", {summary['flipped']} inside-out elements flipped" if summary["flipped"] else ""
-    say(
-        f"mesh: {summary['element_type']} {summary['nodes']} nodes, {summary['elements']} "
-        f"elements, volume {float(arrays['volume']) * 1e6:.1f} cm^3{scale_note}{flip_note}; "
-        f"interfaces (nodes): {sets or 'none'} -> {args.out}"
-    )
-    mass = (
-        float(arrays["volume"]) * float(arrays["material.rho"])
-        if "material.rho" in arrays
-        else None
-    )
-    for warning in [*summary["warnings"], *size_warnings(arrays["nodes"], units, mass)]:
+    say(f"mesh: {imported.summary} -> {args.out}")
+    nodes = arrays["vertices"] if imported.rigid else arrays["nodes"]
+    for warning in [*imported.warnings, *size_warnings(nodes, imported.units, imported.mass)]:
         say(f"mesh: warning: {args.input.name}: {warning}")
-    if "material.E" in arrays:
-        say(
-            f"mesh: the file's material: E {float(arrays['material.E']) / 1e9:.4g} GPa, nu "
-            f"{float(arrays['material.nu']):.4g}, rho {float(arrays['material.rho']):.5g} kg/m^3"
-        )
-    slivers = sliver_count(arrays["nodes"], arrays["elements"])
-    if slivers:
-        say(
-            f"mesh: warning: {slivers} elements of shape quality below {SLIVER_QUALITY} "
-            "(slivers: their nodes may show false stress hot spots)"
-        )
+    for note in imported.notes:
+        say(f"mesh: {note}")
     return 0
