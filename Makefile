@@ -83,7 +83,7 @@ RUN_ID := $(notdir $(basename $(RUN)))-$(shell printf '%s' '$(abspath $(RUN))' |
 DURABILITY_RULES := $(BUILD)/.rules/$(RUN_ID).mk
 RUN_MARK := $(BUILD)/.options/run
 
-$(DURABILITY_RULES): $(RUN) $(wildcard pipeline/*.py pipeline/commands/*.py stages/*.py stages/*/*.py \
+$(DURABILITY_RULES): $(RUN) $(wildcard pipeline/*.py pipeline/*/*.py stages/*.py stages/*/*.py \
                      models/*.py models/*/*.py) | $(STAMP)
 	$(DUR) --quiet run --run $(RUN) --build $(BUILD) --make-rules $@
 

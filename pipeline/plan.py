@@ -24,7 +24,7 @@ from models.runtime.errors import InputError
 from models.runtime.paths import PROJECT_ROOT
 from models.vehicle.corner_layout import RIGID_PARTS
 from pipeline.checks import build_folder
-from pipeline.options_check import check_run_options
+from pipeline.options.run_file import check_run_options
 from pipeline.runner import Step, display_path, with_code, with_options
 from stages import study1, study2
 

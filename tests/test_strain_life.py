@@ -595,7 +595,7 @@ def test_fatigue_refuses_artifacts_of_other_inputs(tmp_path, capsys, case, field
 
 
 def test_report_reads_the_convergence_table_or_says_it_is_missing(tmp_path):
-    from pipeline.report_inputs import convergence_table
+    from pipeline.stage_artifacts.report_inputs import convergence_table
     from stages.report.durability import _convergence_section
     from stages.report.page import _section
 

@@ -124,7 +124,7 @@ MATERIALS = {
 
 # -- run files (models/runs/*.toml; pipeline/plan.py load_run) ---------------------------------
 # each [<stage>.options] key is a command-line option of that stage, checked against the
-# stage's own arguments (pipeline/options_check.py)
+# stage's own arguments (pipeline/options/run_file.py)
 RUN_STAGES = ("mesh", "reduce", "simulate", "stress", "rainflow", "fatigue")
 RUN = {
     "vehicle": "str",

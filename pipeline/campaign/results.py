@@ -29,8 +29,8 @@ from pipeline.plan import Artifacts
 def case_summary(plan: CasePlan) -> dict | None:
     """The case's ``summary.json`` (written into its folder), or None for a run without the
     fatigue chain."""
-    from pipeline.fatigue_artifacts import read_fatigue
-    from pipeline.report_data import run_report_data
+    from pipeline.stage_artifacts.fatigue import read_fatigue
+    from pipeline.stage_artifacts.report_data import run_report_data
     from stages.report.durability import summary_json
 
     run = plan.run

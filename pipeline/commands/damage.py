@@ -22,9 +22,9 @@ from models.formats.csv_table import read_csv_table
 from models.formats.signal_file import read_signal
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import write_json
-from pipeline.fatigue_options import (
+from pipeline.options.arguments import add_required_paths
+from pipeline.options.fatigue import (
     add_material_arguments,
     add_strain_life_arguments,
     chosen_strain_life_model,

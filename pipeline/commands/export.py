@@ -13,8 +13,8 @@ import argparse
 from models.formats.rpc3 import DATA_TYPES
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json
+from pipeline.options.arguments import add_required_paths
 from stages.export import export
 
 HELP = "export a simulation's channels (interface forces, ...) as RPC-III or CSV"

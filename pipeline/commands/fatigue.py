@@ -13,16 +13,16 @@ from pathlib import Path
 
 from models.config.params import PACKAGE_DATA, Params
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance
 from pipeline.checks import bounded_int
-from pipeline.fatigue_artifacts import write_fatigue
-from pipeline.fatigue_inputs import read_fatigue_inputs
-from pipeline.fatigue_options import (
+from pipeline.options.arguments import add_required_paths
+from pipeline.options.fatigue import (
     add_material_arguments,
     add_strain_life_arguments,
     chosen_strain_life_model,
 )
+from pipeline.stage_artifacts.fatigue import write_fatigue
+from pipeline.stage_artifacts.fatigue_inputs import read_fatigue_inputs
 from stages.fatigue import fatigue_material, load_mission
 from stages.fatigue.mission_assessment import assess_mission
 

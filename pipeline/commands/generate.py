@@ -15,8 +15,8 @@ from models.config.params import Params
 from models.config.schemas import LOWER_ARM_GEOMETRY
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path
+from pipeline.options.arguments import add_required_paths
 
 HELP = "generate the lower arm's Tet10 mesh from a geometry file (meshes/lower_arm.toml)"
 ORDER = 8

@@ -21,7 +21,7 @@ from models.config.params import Params
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_json, write_npz
-from pipeline.vehicle_files import vehicle_file
+from pipeline.options.vehicle_file import vehicle_file
 from stages.place import HARDPOINT_OF, TRANSFORMS, lower_arm_hardpoints, overlay_text, place_part
 
 HELP = "place a user's arm mesh in the corner: interfaces -> lower-arm hardpoints (checked)"

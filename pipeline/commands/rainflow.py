@@ -13,9 +13,9 @@ from models.formats.csv_table import csv_text
 from models.formats.signal_file import read_signal
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_bytes, write_npz
 from pipeline.checks import check_offsets, finite
+from pipeline.options.arguments import add_required_paths
 from stages.rainflow import RESIDUE_POLICIES, count_cycles, largest_range_matrix
 
 HELP = "rainflow cycles (range, mean, count) of every surface node, or of one CSV channel"

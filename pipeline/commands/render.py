@@ -12,8 +12,8 @@ import argparse
 
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import atomic_path, read_npz
+from pipeline.options.arguments import add_required_paths
 from stages.report.render import mode_stress_at_1mm, render_surface_field
 
 HELP = "picture of a flex artifact: its first fixed-interface mode's von Mises stress (PNG)"

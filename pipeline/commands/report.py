@@ -20,7 +20,7 @@ from pathlib import Path
 from models.runtime.progress import say
 from pipeline.artifacts import write_bytes, write_json
 from pipeline.plan import Artifacts, add_run_arguments, load_run
-from pipeline.report_inputs import gather
+from pipeline.stage_artifacts.report_inputs import gather
 from stages.report.durability import damage_ratios, summary_json, write_report
 
 HELP = "the durability report (HTML + figures) and build/damage/summary.json"

@@ -17,8 +17,8 @@ from models.runtime.progress import say
 from models.vehicle.corner_layout import RIGID_PARTS
 from pipeline.artifacts import provenance, write_npz
 from pipeline.checks import bounded_int, finite, positive_float
-from pipeline.corner_artifacts import corner_inputs
-from pipeline.vehicle_files import vehicle_file
+from pipeline.options.vehicle_file import vehicle_file
+from pipeline.stage_artifacts.corner import corner_inputs
 from stages.simulate import simulate
 from stages.simulate.load_case import MAX_STEPS, check_cost
 

@@ -10,9 +10,9 @@ import numpy as np
 
 from models.runtime.errors import InputError
 from models.runtime.progress import say
-from pipeline.arguments import add_required_paths
 from pipeline.artifacts import provenance, read_npz, write_npz
 from pipeline.checks import check_mesh_arrays, finite, same_input
+from pipeline.options.arguments import add_required_paths
 from stages.stress import EQUIVALENTS, SIGNS, recover_turning_points
 
 HELP = "equivalent-stress turning points at the arm's surface nodes (stress modes x modal_q)"

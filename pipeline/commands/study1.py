@@ -14,7 +14,7 @@ from models.config.params import Params
 from models.road.events import Event
 from models.runtime.progress import say
 from pipeline.artifacts import read_npz
-from pipeline.paper_study import add_out_dir, add_runs_folder, write_study
+from pipeline.stage_artifacts.paper_study import add_out_dir, add_runs_folder, write_study
 from stages import study1
 
 HELP = "study 1 of the paper: QVM against FVM of the saloon, kerb and pothole (figures, table)"

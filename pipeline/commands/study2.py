@@ -17,7 +17,7 @@ from models.road.events import Event
 from models.runtime.errors import InputError
 from models.runtime.progress import say
 from pipeline.artifacts import provenance_file, read_npz, read_provenance
-from pipeline.paper_study import add_out_dir, add_runs_folder, write_study
+from pipeline.stage_artifacts.paper_study import add_out_dir, add_runs_folder, write_study
 from stages import study2
 
 HELP = (

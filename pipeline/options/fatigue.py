@@ -9,7 +9,7 @@ import argparse
 from models.config.materials import load_fatigue, load_strain_life
 from models.config.params import Params
 from models.runtime.errors import InputError
-from pipeline.arguments import add_materials_argument
+from pipeline.options.arguments import add_materials_argument
 from stages.fatigue import MEAN_STRESS_METHODS, MINER_VARIANTS
 from stages.fatigue.damage_parameter import DAMAGE_PARAMETERS
 from stages.fatigue.notch import NOTCH_RULES

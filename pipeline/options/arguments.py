@@ -1,6 +1,6 @@
 """Command-line options that more than one command takes, defined once: required file paths
 (``--flex``, ``--sim``, ``--out``, ...) and the materials file. The fatigue routes' options
-are in :mod:`pipeline.fatigue_options`."""
+are in :mod:`pipeline.options.fatigue`."""
 
 from __future__ import annotations
 

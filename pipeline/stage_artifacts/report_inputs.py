@@ -19,9 +19,9 @@ from pipeline.artifacts import (
     read_npz,
     read_provenance,
 )
-from pipeline.fatigue_artifacts import read_fatigue
 from pipeline.plan import Artifacts, RunConfig, default_plan
-from pipeline.report_data import run_report_data
+from pipeline.stage_artifacts.fatigue import read_fatigue
+from pipeline.stage_artifacts.report_data import run_report_data
 from stages import study1, study2
 from stages.fatigue import fatigue_material
 from stages.report.durability import (
