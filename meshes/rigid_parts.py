@@ -15,7 +15,6 @@ import numpy as np
 
 from models.config.params import Params
 
-STEEL = "steel"
 STL_PER_TWO_PI = 36  # facets round a full circle (a volume's tessellation deficit ~ 0.5 %)
 
 
