@@ -4,7 +4,7 @@
 A simulation artifact holds ``time`` and channels of one value per sample (``fr.damper_force``)
 or of several (``arm.<interface>.force`` (t, 3) in the arm's frame -> ``.x .y .z``;
 ``arm.modal_q`` (t, m) -> ``.1`` ... ``.m``). Every channel gets its unit from its name (the
-simulate stage's contract, README "Channels"); a channel the rules do not know is refused rather
+simulate stage's contract, docs/design.md "Simulation channels"); a channel the rules do not know is refused rather
 than exported without a unit.
 """
 

@@ -431,7 +431,7 @@ def arm(tmp_path_factory):
 def test_shipped_arm_imports(arm):
     """One Tet10 body of 30k-45k nodes (refined at its hot spots only: the default run's node
     budget) weighing 12.4 kg +- 2 % in steel (the redesign that carries the 3 g jounce below
-    yield and is 3 kN/mm stiff at the ball joint; paper Table 2: 5.5 kg, README), its interfaces
+    yield and is 3 kN/mm stiff at the ball joint; paper Table 2: 5.5 kg, docs/validation.md), its interfaces
     in the contract's order with the front bushing (the floating frame) first."""
     assert str(arm["element_type"]) == "tet10"
     assert 30_000 <= len(arm["nodes"]) <= 45_000
@@ -481,7 +481,7 @@ def test_shipped_arm_has_no_bad_slivers(arm):
     """The generator's mesh (MeshAdapt surfaces + Netgen optimisation) keeps every corner tet's
     shape quality at 0.004 or more and at most 0.5 % of its elements below the sliver threshold
     0.05. (The 5.66 kg arm reached 0.029 and 3 elements; the redesigned arm's 89, min 0.0044,
-    sit on the micro-faces where the damper boss's pedestal meets its end faces: README, not
+    sit on the micro-faces where the damper boss's pedestal meets its end faces: docs/validation.md, not
     yet repaired.)"""
     q = quality.shape_quality(arm["nodes"], arm["elements"])
     assert q.min() >= 0.004, q.min()

@@ -3,7 +3,7 @@
 On arms regenerated with other sections, curved Tet10 spanning a 4 mm web-rib fillet can be
 nearly folded: det J at a corner a few per cent of the straight element's. The stress recovered
 at that node (det J divides the gradients) is then a spike of one node, 20-25 times its
-neighbours' (measured, README). Here a hand-made element: one mid node pushed towards the
+neighbours' (measured, docs/validation.md). Here a hand-made element: one mid node pushed towards the
 opposite corner until det J at corner 0 is small; checked against the analytic det J of the
 quadratic map, straightened with ``min_ratio`` and left alone without it.
 """

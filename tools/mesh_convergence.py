@@ -11,7 +11,7 @@ size on the hot spots' fillets (``refinement.size_ratio`` of the global size, ti
 3 g jounce case with both bushing eyes clamped (:mod:`stages.static.jounce`). Per hot spot
 (``refinement.spots``) it records the peak von Mises stress on the surface within the spot's
 radius and the traction residual |sigma n| / max |sigma_i| at the spot's highest-stressed
-surface nodes (0 on an exact free surface), and writes ``meshes/convergence.json`` (the README
+surface nodes (0 on an exact free surface), and writes ``meshes/convergence.json`` (docs/validation.md
 and the report show it). The middle mesh is the shipped ``meshes/lower_arm.msh`` itself (the
 generator is deterministic). About 15 minutes on 2 cores.
 """

@@ -1,7 +1,7 @@
 """The flexible lower arm on the Exudyn side: rebuild the prepared FEMinterface from the flex
 artifact's arrays (no recomputation of modes), and place its interface markers correctly.
 
-Flex-artifact keys used here (written by ``durability reduce``, see README "reduce"):
+Flex-artifact keys used here (written by ``durability reduce``, see docs/user-guide.md "Reduce"):
   ``nodes`` (n, 3) m; ``elements`` (ne, 4|10); ``element_type`` "tet4"|"tet10";
   ``surface_triangles`` (nt, 3|6); ``mass_matrix.{data,indices,indptr}``,
   ``stiffness_matrix.{data,indices,indptr}`` CSR 3n x 3n node-interleaved (kg, N/m);

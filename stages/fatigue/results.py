@@ -34,7 +34,7 @@ def damage_arrays(
     turning_points: dict[str, np.ndarray],
     alternative: Assessment | None = None,
 ) -> dict[str, np.ndarray]:
-    """The damage artifact's arrays (README, fatigue artifact): per surface node damage, life,
+    """The damage artifact's arrays (docs/user-guide.md, Artifacts): per surface node damage, life,
     per-event damage per pass, static safety, support factor and gradient; the critical
     channel's cycles and turning points; ``alternative`` (the other route) as
     ``alternative.damage`` and ``alternative.damage.<event>``."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 # A hot-spot node whose recovered stress leaves more than this traction on its free surface is
-# not converged (chosen: 10 %, twice the 5 % aim of the shipped arm's convergence study, README).
+# not converged (chosen: 10 %, twice the 5 % aim of the shipped arm's convergence study, docs/validation.md).
 TRACTION_WARNING = 0.10
 HOT_SPOT_SHARE = 0.9  # a mode's hot-spot nodes: surface von Mises within 10 % of its peak
 
