@@ -15,6 +15,8 @@ Seven packages, each a room with one kind of content, stacked so imports run one
 The parameter files themselves (``*.toml``, ``events/``, ``missions/``, ``runs/``, ``data/``)
 live in this folder, beside the packages. Importing ``models`` installs the two first-import
 hooks (Exudyn's fast build, numba's cache key) before any of them is loaded.
+
+May import: third-party libraries only; nothing in pipeline, stages or meshes.
 """
 
 import models.runtime.exudyn_module  # noqa: E402,F401  (Exudyn's fast build, chosen before its import)

@@ -11,6 +11,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL_PACKAGES = sorted(p.parent.name for p in (ROOT / "models").glob("*/__init__.py"))
+PACKAGES = sorted(
+    p.parent.relative_to(ROOT).as_posix()
+    for top in ("models", "stages", "pipeline", "meshes")
+    for p in [ROOT / top / "__init__.py", *(ROOT / top).glob("*/__init__.py")]
+)
 
 
 def test_models_holds_packages_not_flat_modules():
@@ -21,9 +26,9 @@ def test_models_holds_packages_not_flat_modules():
     )
 
 
-@pytest.mark.parametrize("package", MODEL_PACKAGES)
-def test_each_models_package_says_what_it_holds_and_may_import(package):
-    init = ROOT / "models" / package / "__init__.py"
+@pytest.mark.parametrize("package", PACKAGES)
+def test_each_package_says_what_it_holds_and_may_import(package):
+    init = ROOT / package / "__init__.py"
     doc = ast.get_docstring(ast.parse(init.read_text()))
     assert doc and "May import" in doc, f"{init}: docstring with a 'May import' line"
 

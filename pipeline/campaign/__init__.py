@@ -9,4 +9,6 @@
   or in this process, resumable;
 - :mod:`pipeline.campaign.results`: the outputs of each case, ``results.csv`` and ``index.html``;
 - :mod:`pipeline.campaign.constraint`: the optimiser's ``'name >= value'`` grammar.
+
+May import: the rest of pipeline but its commands, stages, models.
 """

@@ -5,6 +5,9 @@ Discovery imports nothing: a step of the chain (one process per step under Make)
 imports of its own command only, and ``durability --help`` none (measured: importing every
 command module took 2.0 s, matplotlib, Dask, Exudyn and numba among them). The listing reads
 each module's HELP and ORDER from its source; they must be literals (a string and an int).
+
+May import (a command module): pipeline's non-command modules, stages, models; never
+another command (import-linter's independence contract).
 """
 
 from __future__ import annotations

@@ -6,7 +6,10 @@ route (``notch``: cyclic curve and notch rules, ``hcm``: HCM counting with mater
 stress gradient (``support``), the assessment of every node over a mission (``assessment``),
 what the stage writes (``results``), the stage's computation of one mission from its events'
 cycles (``mission_assessment``) and the damage of one channel (``channel_life``), split by
-concept as pyLife does (materiallaws / strength)."""
+concept as pyLife does (materiallaws / strength).
+
+May import: models; not pipeline or another stage.
+"""
 
 from stages.fatigue.assessment import Assessment, EventCycles, assess, assess_strain_life
 from stages.fatigue.damage import channel_damage, cycle_damage, life

@@ -7,6 +7,8 @@ gmsh as a flexible part (:mod:`.tetralise`). :func:`.volume_part.prepare` valida
 normalises a volume mesh (units, orientation, mid-edge node order, one body, closed surface,
 interfaces) and returns the artifact's arrays; :func:`.part_import.import_part` chooses among
 the three ways a part comes in.
+
+May import: models; not pipeline or another stage.
 """
 
 from __future__ import annotations

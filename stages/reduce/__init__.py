@@ -6,6 +6,8 @@ artifact's arrays (keys documented in :mod:`models.vehicle.flexible_body`): FE m
 with area weights (first = floating frame, :mod:`models.fe.rbe2`), the Craig-Bampton basis
 (:mod:`.craig_bampton`), the fixed-interface frequencies, and the nodal stress modes
 (:mod:`models.fe.stress_modes`; their unconverged hot spots, :mod:`.hot_spots`).
+
+May import: models; not pipeline or another stage.
 """
 
 from __future__ import annotations

@@ -6,6 +6,8 @@ package) and is imported at the end of this file (one line per kind): ``simple``
 QVM/FVM (study 1), ``corner`` the MPV's detailed corner (study 2). What every kind shares (the
 load case's station, duration and step, the cap on solver steps, the solve's report) is
 :mod:`.load_case`.
+
+May import: models; not pipeline or another stage.
 """
 
 from __future__ import annotations

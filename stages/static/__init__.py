@@ -19,6 +19,8 @@ superposes: :func:`solve_static` takes several load cases at once and factorises
 
 The lower arm's jounce load case: :mod:`.jounce`; the static artifact's arrays from a solution:
 :mod:`.artifact`.
+
+May import: models; not pipeline or another stage.
 """
 
 from __future__ import annotations

@@ -1,6 +1,9 @@
 """Stress: recovery at the surface nodes from stress modes and modal coordinates
 (``recovery``), equivalent stresses (``equivalent``), critical planes (``planes``) and
-streamed turning points (``turning_points``)."""
+streamed turning points (``turning_points``).
+
+May import: models; not pipeline or another stage.
+"""
 
 from stages.stress.equivalent import (
     EQUIVALENTS,
