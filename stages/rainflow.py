@@ -30,6 +30,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from models.signal.rainflow_matrix import histogram_edges, range_mean_histogram
 from models.signal.turning_points import turning_points
 
 RESIDUE_POLICIES = ("half", "repeated")
@@ -235,42 +236,9 @@ def count_cycles(
     return Cycles(r, m, c, off)
 
 
-def range_mean_histogram(
-    cycle_range: np.ndarray,
-    cycle_mean: np.ndarray,
-    count: np.ndarray,
-    range_edges: np.ndarray,
-    mean_edges: np.ndarray,
-) -> np.ndarray:
-    """Rainflow matrix: cycle counts binned by range (rows) and mean (columns).
-
-    Counts are summed (a half cycle adds 0.5); cycles outside the edges are left out, so pass
-    edges that cover the data (e.g. from :func:`histogram_edges`).
-    """
-    hist, _, _ = np.histogram2d(
-        cycle_range, cycle_mean, bins=(range_edges, mean_edges), weights=count
-    )
-    return hist
-
-
-def histogram_edges(
-    cycle_range: np.ndarray, cycle_mean: np.ndarray, bins: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """Bin edges covering all cycles: ranges from 0, means symmetric to the data's extent."""
-    rmax = float(cycle_range.max()) if cycle_range.size else 1.0
-    mlo = float(cycle_mean.min()) if cycle_mean.size else -1.0
-    mhi = float(cycle_mean.max()) if cycle_mean.size else 1.0
-    rmax = rmax if rmax > 0 else 1.0
-    if mhi <= mlo:
-        mlo, mhi = mlo - 0.5 * rmax, mhi + 0.5 * rmax
-    return (
-        np.linspace(0.0, rmax * (1 + 1e-12), bins + 1),
-        np.linspace(mlo, mhi + (mhi - mlo) * 1e-12, bins + 1),
-    )
-
-
 class ChannelMatrix(NamedTuple):
-    """The rainflow matrix of one channel (:func:`range_mean_histogram`) and its edges."""
+    """The rainflow matrix of one channel (:func:`~models.signal.rainflow_matrix.range_mean_histogram`)
+    and its edges."""
 
     channel: int
     histogram: np.ndarray  # (bins, bins) counts by range (rows) and mean (columns)

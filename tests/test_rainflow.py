@@ -9,8 +9,9 @@ import pytest
 import rainflow
 
 from models.formats.csv_table import read_csv_table
+from models.signal.rainflow_matrix import histogram_edges, range_mean_histogram
 from pipeline.cli import main
-from stages.rainflow import count_cycles, histogram_edges, range_mean_histogram
+from stages.rainflow import count_cycles
 
 
 def _multiset(r, m, c):

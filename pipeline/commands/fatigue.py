@@ -116,6 +116,7 @@ def run(args: argparse.Namespace) -> int:
         mean_stress=args.mean_stress,
         equivalent=inp.equivalent,
         residue=inp.residue,
+        bins=args.bins,
     )
     inputs = {f"cycles.{e}": p for e, p in inp.cycles.items()}
     inputs |= {f"stress.{e}": p for e, p in inp.stress.items()}
@@ -132,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
         "bins",
     )
     options = {k: getattr(args, k) for k in chosen}
-    write_fatigue(args.out, res, inp.mesh, args.bins, provenance("fatigue", options, inputs))
+    write_fatigue(args.out, res, inp.mesh, provenance("fatigue", options, inputs))
     doc, life = res.summary, res.summary["life_km"]
     say(
         f"fatigue ({args.method}): mission D = {doc['damage']:.4g} at node "

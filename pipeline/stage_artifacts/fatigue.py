@@ -1,7 +1,6 @@
-"""The fatigue stage's artifacts: written (the damage artifact with the critical channel's
-rainflow matrix and its provenance, the summary JSON, the mesh picture as VTU) and read back
-for what comes after it (the report and a campaign's results both read one model's damage and
-summary here)."""
+"""The fatigue stage's artifacts: written (the damage artifact and its provenance, the summary
+JSON, the mesh picture as VTU) and read back for what comes after it (the report and a
+campaign's results both read one model's damage and summary here)."""
 
 from __future__ import annotations
 
@@ -12,28 +11,20 @@ from models.formats.vtu import write_vtu
 from models.runtime.errors import InputError
 from pipeline.artifacts import atomic_path, read_json, read_npz, write_json, write_npz
 from stages.fatigue.mission_assessment import ArmMesh, MissionFatigue
-from stages.rainflow import histogram_edges, range_mean_histogram
 
 if TYPE_CHECKING:  # the report's types, imported where read (the fatigue step needs none)
     from pipeline.plan import Artifacts
     from stages.report.durability import ModelFatigue
 
 
-def write_fatigue(out: Path, res: MissionFatigue, mesh: ArmMesh, bins: int, prov: dict) -> None:
-    """``out`` (.npz: ``res.arrays`` and the critical channel's rainflow matrix over the
-    mission, ``bins`` per axis, with ``prov`` beside it), ``<out>.summary.json`` and
+def write_fatigue(out: Path, res: MissionFatigue, mesh: ArmMesh, prov: dict) -> None:
+    """``out`` (.npz: ``res.arrays``, with ``prov`` beside it), ``<out>.summary.json`` and
     ``<out>.vtu`` (the mesh with ``res.point_data``; NaN at the nodes not assessed). The npz,
     the file the plan looks at, is written last."""
-    r_all, m_all, w_all = res.critical_cycles
-    r_edges, m_edges = histogram_edges(r_all, m_all, bins)
-    arrays = dict(res.arrays)
-    arrays["critical.histogram"] = range_mean_histogram(r_all, m_all, w_all, r_edges, m_edges)
-    arrays["critical.histogram.range_edges"] = r_edges
-    arrays["critical.histogram.mean_edges"] = m_edges
     with atomic_path(out.with_suffix(".vtu")) as tmp:
         write_vtu(tmp, mesh.nodes, mesh.elements, res.assessment.nodes, res.point_data)
     write_json(out.with_suffix(".summary.json"), res.summary)
-    write_npz(out, arrays, prov)
+    write_npz(out, res.arrays, prov)
 
 
 def read_fatigue(a: Artifacts, model: str, events: tuple[str, ...]) -> ModelFatigue:

@@ -4,9 +4,9 @@ From the events' rainflow cycles (and turning points, for the strain-life route)
 per mission and, when simulations are given, the peak load states of the events (the related
 stress gradient and the support factors, :mod:`stages.fatigue.support`), it assesses every node
 by the chosen route and the other one (:func:`stages.fatigue.assessment.both_routes`) and
-gathers what the stage writes (:mod:`stages.fatigue.results`): the damage artifact's arrays,
-the summary, the point data of the mesh picture and the critical channel's cycles (for its
-rainflow matrix).
+gathers what the stage writes (:mod:`stages.fatigue.results`): the damage artifact's arrays
+(with the critical channel's rainflow matrix), the summary and the point data of the mesh
+picture.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from models.signal.rainflow_matrix import histogram_edges, range_mean_histogram
 from stages.fatigue.assessment import Assessment, EventCycles, both_routes
 from stages.fatigue.material import FatigueMaterial
 from stages.fatigue.mission import Mission
@@ -38,10 +39,9 @@ class MissionFatigue:
     """What the fatigue stage writes of one mission."""
 
     assessment: Assessment  # the chosen route's
-    arrays: dict[str, np.ndarray]  # the damage artifact's (without the rainflow matrix)
+    arrays: dict[str, np.ndarray]  # the damage artifact's, the critical node's rainflow matrix too
     summary: dict  # the summary JSON
     point_data: dict[str, np.ndarray]  # per assessed surface node, for the mesh picture
-    critical_cycles: tuple[np.ndarray, np.ndarray, np.ndarray]  # range, mean, count per mission
 
 
 def assess_mission(
@@ -59,6 +59,7 @@ def assess_mission(
     mean_stress: str,
     equivalent: str,
     residue: str,
+    bins: int,
 ) -> MissionFatigue:
     """Damage and life of every surface node over ``mission``.
 
@@ -68,7 +69,8 @@ def assess_mission(
     ``peak_histories[e]``: the modal coordinates (n_t, n_modes) of event e's simulation, whose
     peak states give each node's stress gradient (none: support factor 1, ``mesh`` then needs
     no stress modes); ``method``: the chosen route, ``miner``, ``mean_stress``: the stress-life
-    route's options; ``equivalent``, ``residue``: how the cycles were counted (for the summary).
+    route's options; ``equivalent``, ``residue``: how the cycles were counted (for the summary);
+    ``bins``: per axis of the critical channel's rainflow matrix over the mission.
     """
     first = next(iter(events.values()))
     n_planes = int(first.channel_plane.max()) + 1
@@ -102,6 +104,11 @@ def assess_mission(
     ch = critical_channel(res, n_planes)
     crit_tp = {e: tp[off[ch] : off[ch + 1]] for e, (tp, off) in turning_points.items()}
     arrays = damage_arrays(res, events, passes, mission.distance, n_planes, G, crit_tp, alt)
+    r_all, m_all, w_all = critical_cycles(res, events, passes, n_planes)
+    r_edges, m_edges = histogram_edges(r_all, m_all, bins)
+    arrays["critical.histogram"] = range_mean_histogram(r_all, m_all, w_all, r_edges, m_edges)
+    arrays["critical.histogram.range_edges"] = r_edges
+    arrays["critical.histogram.mean_edges"] = m_edges
     crit_node = int(res.nodes[res.critical])
     doc = summary(
         res,
@@ -130,6 +137,4 @@ def assess_mission(
         "static_safety": res.static_safety,
         "support_factor": res.support,
     }
-    return MissionFatigue(
-        res, arrays, doc, point_data, critical_cycles(res, events, passes, n_planes)
-    )
+    return MissionFatigue(res, arrays, doc, point_data)

@@ -77,7 +77,7 @@ def rainflow_matrix_figure(
     title: str,
 ) -> None:
     """A rainflow matrix (cycles binned by stress range in rows and mean in columns, edges in
-    Pa, as ``stages.rainflow.range_mean_histogram`` makes it) as a log-coloured map in MPa;
+    Pa, as ``models.signal.rainflow_matrix.range_mean_histogram`` makes it) as a log-coloured map in MPa;
     empty bins are left blank."""
     hist = np.asarray(histogram, dtype=float)
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
