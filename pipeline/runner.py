@@ -238,13 +238,18 @@ def is_stale(step: Step) -> bool:
     return False
 
 
+def needs_run(step: Step, force: bool, rewritten: set[Path]) -> bool:
+    """Whether a run executes ``step``: with ``force`` always, else when it is stale or reads a
+    file that an earlier step of this run (re)writes (``rewritten``)."""
+    return force or is_stale(step) or not rewritten.isdisjoint(step.inputs)
+
+
 def steps_to_run(steps: Sequence[Step], force: bool = False) -> list[Step]:
-    """The steps a run executes, in plan order (what ``durability run --dry-run`` lists): with
-    ``force`` every one, else the stale ones and those reading what such a step writes."""
+    """The steps a run executes, in plan order (what ``durability run --dry-run`` lists)."""
     out: list[Step] = []
     made: set[Path] = set()
     for s in steps:
-        if force or is_stale(s) or made.intersection(s.inputs):
+        if needs_run(s, force, made):
             out.append(s)
             made.update(s.outputs)
     return out
@@ -308,7 +313,7 @@ def execute(
     results = []
     dirty: set[Path] = set()
     for i, s in enumerate(steps, 1):
-        rerun = force or is_stale(s) or any(p in dirty for p in s.inputs)
+        rerun = needs_run(s, force, dirty)
         t0 = time.perf_counter()
         if rerun:
             say(f"[{i}/{len(steps)}] {s.name}")
@@ -415,7 +420,7 @@ def _execute_jobs(
             while ready and len(running) < jobs:
                 _, i = heapq.heappop(ready)
                 s = steps[i]
-                if not (force or is_stale(s) or any(p in dirty for p in s.inputs)):
+                if not needs_run(s, force, dirty):
                     finish(i, False, 0.0)
                     continue
                 say(f"[{i + 1}/{len(steps)}] {s.name}")
