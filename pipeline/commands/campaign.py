@@ -12,8 +12,9 @@ import os
 from pathlib import Path
 
 from models.runtime.progress import say
-from pipeline.campaign.driver import add_cluster_arguments, check_cluster_arguments, run_campaign
+from pipeline.campaign.driver import run_campaign
 from pipeline.campaign.study import load_study
+from pipeline.options.cluster import add_cluster_arguments, check_cluster_arguments
 
 HELP = "a study of variants of a run (studies/<name>.toml) on Dask: results.csv and index.html"
 ORDER = 95

@@ -18,8 +18,8 @@ from pathlib import Path
 from models.runtime.progress import say
 from pipeline.campaign.constraint import parse_constraint
 from pipeline.campaign.design_loop import run_design_loop
-from pipeline.campaign.driver import add_cluster_arguments, check_cluster_arguments
 from pipeline.campaign.study import check_output, load_study
+from pipeline.options.cluster import add_cluster_arguments, check_cluster_arguments
 
 HELP = "the lightest design meeting a bound (every axis of a study, evaluations on Dask)"
 ORDER = 96

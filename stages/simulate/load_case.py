@@ -9,8 +9,8 @@ from models.road.events import STATIONS, Event
 from models.runtime.errors import InputError
 from models.vehicle.solve import Solution, solver_provenance
 
-# About 3 ms a step for the corner with the flexible arm (docs/benchmarks.md, bench_corner): 2e6 steps are
-# about 2 hours; a mistyped duration (1e9 s) would run for years without a word.
+# About 3 ms a step for the corner with the flexible arm (docs/benchmarks.md, bench_corner):
+# 2e6 steps are about 2 hours; a mistyped duration (1e9 s) would run for years without a word.
 MAX_STEPS = 2_000_000
 
 
