@@ -46,7 +46,23 @@ NEWTON_ITERATIONS_PER_JACOBIAN = 2
 # and 47 (4: 3832 and 88), best CPU 0.93 s against 1.12 s (4: 0.99 s; six runs each,
 # interleaved, load 2.5-3, 24 Dec 22:25 UTC). The small models (QVM, the corner on its rig)
 # keep the above.
-FULL_VEHICLE_ITERATIONS_PER_JACOBIAN = 5
+# Exudyn's Newton starts every step from zero accelerations and zero Lagrange multipliers
+# (CSolverBase::Newton, CSolverImplicitSecondOrderTimeInt::ComputeNewtonUpdate), so the "relative"
+# tolerance is relative to about 2.2e4 N on the full vehicle whatever the step does: 1e-6 asks
+# 0.022 N of residual, 1e-5 0.22 N. A Newton tolerance is meant to sit well below the step's own
+# local error (Hairer & Wanner, Solving ODEs II, 2nd ed., Springer 1996, sec. IV.8: kappa = 1e-2
+# to 1e-1 of it): measured 2026-12-25, 1e-5 with a Jacobian kept for 4 iterations against 1e-6
+# with 5 moves the arm's surface von Mises by at most 1.8e-4 of its peak node's range (Belgian
+# block 1 s, pothole-braking 3 s, cornering 5 s) and its damage (S-N slope 5) at the ten nodes of
+# largest range by 4e-5; every channel's peak by at most 0.2 % (the arm's normal-mode coordinates;
+# the others 0.04 %), while halving the step (0.5 ms against 1 ms, Belgian block) moves that von
+# Mises by 2.4e-2 of range, its damage by 0.5 %, and the modal coordinates by up to half their
+# range. Newton iterations a simulated second 4058 -> 3295 (Belgian block), 12 610 -> 10 103
+# (pothole-braking 3 s), 23 341 -> 19 553 (cornering 5 s); Jacobians 63 -> 59, 54 -> 44, 232 -> 197
+# (3, 5, 6 iterations a Jacobian at 1e-5: 85, 41, 35 Jacobians and 3030, 3856, 4016 iterations on
+# the Belgian block, each more instructions than 4). docs/benchmarks.md.
+FULL_VEHICLE_NEWTON_RELATIVE_TOLERANCE = 1e-5
+FULL_VEHICLE_ITERATIONS_PER_JACOBIAN = 4
 
 
 def solver_provenance() -> dict[str, object]:
@@ -62,6 +78,7 @@ def solver_provenance() -> dict[str, object]:
         "newton_relative_tolerance": NEWTON_RELATIVE_TOLERANCE,
         "newton_iterations_per_jacobian": NEWTON_ITERATIONS_PER_JACOBIAN,
         "full_vehicle_linear_solver": "EigenSparse",
+        "full_vehicle_newton_relative_tolerance": FULL_VEHICLE_NEWTON_RELATIVE_TOLERANCE,
         "full_vehicle_iterations_per_jacobian": FULL_VEHICLE_ITERATIONS_PER_JACOBIAN,
     }
 
@@ -78,8 +95,9 @@ class Solution:
 
 def settings(step: float, duration: float, large: bool = False) -> exu.SimulationSettings:
     """Generalized-alpha (Exudyn's default, spectral radius 0.9) at a fixed ``step`` (s), Newton
-    to :data:`NEWTON_RELATIVE_TOLERANCE`; ``large``: the full vehicle's Jacobian policy (sparse
-    LU, :data:`FULL_VEHICLE_ITERATIONS_PER_JACOBIAN`)."""
+    to :data:`NEWTON_RELATIVE_TOLERANCE`; ``large``: the full vehicle's policy (sparse LU,
+    Newton to :data:`FULL_VEHICLE_NEWTON_RELATIVE_TOLERANCE`, a Jacobian kept for
+    :data:`FULL_VEHICLE_ITERATIONS_PER_JACOBIAN` iterations)."""
     n = int(round(duration / step))
     if n < 1 or abs(n * step - duration) > 1e-9 * duration:
         raise ValueError(f"duration {duration} s is not a whole number of steps of {step} s")
@@ -89,7 +107,9 @@ def settings(step: float, duration: float, large: bool = False) -> exu.Simulatio
     s.timeIntegration.endTime = duration
     s.timeIntegration.numberOfSteps = n
     s.timeIntegration.verboseMode = 0
-    s.timeIntegration.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
+    s.timeIntegration.newton.relativeTolerance = (
+        FULL_VEHICLE_NEWTON_RELATIVE_TOLERANCE if large else NEWTON_RELATIVE_TOLERANCE
+    )
     s.timeIntegration.newton.maxModifiedNewtonIterations = (
         FULL_VEHICLE_ITERATIONS_PER_JACOBIAN if large else NEWTON_ITERATIONS_PER_JACOBIAN
     )
