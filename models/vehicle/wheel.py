@@ -443,8 +443,9 @@ class SlipTyre:
         # slip states' update, so the force sensor, asked after the step at its converged
         # state, records the force the step applied (a re-evaluation with the updated states
         # differed by the relaxation lengths' change with the load); the next step's state,
-        # at a later time, is another key
-        key = (t, gate, *d[:3], *v[:3], *w[:3], *rot[:3])
+        # at a later time, is another key. Exudyn hands each as a list of 3 (not sliced: about
+        # 0.5 us a call)
+        key = (t, gate, *d, *v, *w, *rot)
         if key == self._key:
             return self._out
         self._key = key
@@ -472,7 +473,7 @@ class SlipTyre:
     def wrench(self, t: float, d, v, w, rot) -> list[float]:
         out = self._evaluate(t, d, v, w, rot)
         if self._applied is None:  # once an evaluation (a third of the calls ask again)
-            self._applied = (-out[:6]).tolist()
+            self._applied = [-f for f in out[:6].tolist()]  # as -out[:6], 0.5 us less
         return self._applied
 
     def step_done(self, t: float, d, v, w, rot) -> None:
@@ -481,7 +482,7 @@ class SlipTyre:
         row (row 0 while gated shut: the static state). Its evaluation at the converged state,
         with the step's slip states, stays the answer for that state (:meth:`_evaluate`)."""
         o = self._evaluate(t, d, v, w, rot)
-        fz, vx, vy, omega = o[6], o[7], o[8], o[9]
+        fz, vx, vy, omega = o[6:10].tolist()  # floats: the same arithmetic as numpy's scalars
         kappa = alpha = 0.0
         states = self._step_states
         if fz > 0.0:
