@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from models.config.params import Params
 from models.config.schemas import LOWER_ARM_GEOMETRY
 from models.runtime.errors import InputError
@@ -32,7 +34,7 @@ _OPTIONAL = (
 # the bosses' optional lengths: the damper bore's run past the boss's ends (meshes/i_section.py;
 # 10 mm if absent), the damper mount's land round the boss
 # (section.boss_clearance if absent)
-_OPTIONAL_BOSS = ("damper_mount.overrun", "damper_mount.land_margin")
+_OPTIONAL_BOSS = ("damper_mount.overrun", "damper_mount.land_margin", "damper_mount.relief")
 # every length each family's solid is built from (meshes/arm.py, meshes/i_section.py)
 _SOLID = {
     "h_plate": [f"section.{k}" for k in LOWER_ARM_GEOMETRY["section"]],
@@ -149,4 +151,67 @@ def check_arm_geometry(arm: Params, size: float | None = None) -> tuple[float, f
                     None,
                     f"a flange's element size (x i_section.{key})",
                 )
+    if arm.has("damper_mount.relief") and arm.has("damper_mount.overrun"):
+        raise InputError(
+            arm.file, "damper_mount.relief", "no damper_mount.overrun beside it (one or the other)"
+        )
+    if arm.has("damper_mount.relief"):  # a sphere round the bore's end, inside the boss's wall
+        r_bore, r_out = (arm.quantity(f"damper_mount.{k}", "m") / 2 for k in ("bore", "outer"))
+        if not r_bore < arm.quantity("damper_mount.relief", "m") < r_out:
+            raise InputError(
+                arm.file,
+                "damper_mount.relief",
+                f"a radius between the bore's {r_bore * 1e3:g} and the boss's {r_out * 1e3:g} mm",
+                f"{arm.quantity('damper_mount.relief', 'm') * 1e3:g} mm",
+            )
+    n_spots = len(np.atleast_2d(arm.quantity("refinement.spots", "m")))
+    spot_sizes(arm, h, n_spots)
+    spot_balls(arm, n_spots)
     return h, h_spot
+
+
+def _per_spot(arm, field: str, unit: str, n_spots: int, **sign) -> np.ndarray:
+    """The list ``field`` of one value per hot spot (SI), else an InputError."""
+    values = np.atleast_1d(arm.quantity(field, unit, **sign))
+    if values.shape != (n_spots,):
+        raise InputError(
+            arm.file, field, f"one value per spot of refinement.spots ({n_spots})", values.size
+        )
+    return values
+
+
+def spot_balls(arm, n_spots: int) -> np.ndarray | None:
+    """Each hot spot's ball meshed at its size throughout (m; 0: none), from the optional
+    ``refinement.spot_ball_radii`` (meshes/refine.py), None without it; a radius beyond
+    ``refinement.radius`` is an InputError."""
+    field = "refinement.spot_ball_radii"
+    if not arm.has(field):
+        return None
+    radii = _per_spot(arm, field, "m", n_spots, nonnegative=True)
+    reach = arm.quantity("refinement.radius", "m", positive=True)
+    if not np.all(radii <= reach):
+        raise InputError(
+            arm.file, field, f"radii of at most refinement.radius ({reach * 1e3:g} mm)", radii.max()
+        )
+    return radii
+
+
+def spot_sizes(arm, h: float, n_spots: int) -> np.ndarray:
+    """Each hot spot's element size (m) at the bulk size ``h``: ``refinement.spot_size_ratios``
+    (optional, one fraction of the bulk per spot, so that the spots that need it are finer
+    without refining the others) or ``refinement.size_ratio`` for every spot. A list of another
+    length than ``refinement.spots``, or a size below the hot spots' bound
+    (``meshes/size_bounds.toml``), is an InputError."""
+    if not arm.has("refinement.spot_size_ratios"):
+        return np.full(n_spots, h * arm.number("refinement.size_ratio", positive=True))
+    field = "refinement.spot_size_ratios"
+    ratios = _per_spot(arm, field, "1", n_spots, positive=True)
+    low = Params.load(SIZE_BOUNDS).quantity("hot_spot.min", "m", positive=True)
+    if not np.all(h * ratios >= low):
+        raise InputError(
+            arm.file,
+            field,
+            f"hot-spot sizes (x mesh.size) of >= {low * 1e3:g} mm (bounds in {SIZE_BOUNDS.name})",
+            f"{h * ratios.min() * 1e3:g} mm",
+        )
+    return h * ratios

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from meshes.arm import build_arm, interface_surfaces
-from meshes.arm_checks import check_arm_geometry, family
+from meshes.arm_checks import check_arm_geometry, family, spot_balls, spot_sizes
 from meshes.fillets import SKIPPED_SEAMS
 from meshes.i_section import build_i_section_arm
 from meshes.refine import set_hot_spot_field, thin_walls
@@ -55,7 +55,8 @@ def generate_arm(
 
     vehicle = Params.load(vehicle_file, schemas.VEHICLE)
     arm = Params.load(arm_file, schemas.LOWER_ARM_GEOMETRY)
-    h, h_fine = check_arm_geometry(arm, size)  # the sizes within their bounds, before gmsh
+    h, _ = check_arm_geometry(arm, size)  # the sizes within their bounds, before gmsh
+    spots = np.atleast_2d(arm.quantity("refinement.spots", "m"))
     start_gmsh(gmsh)  # not interruptible, SIGPIPE kept ignored (models/runtime/gmsh_start)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
@@ -68,9 +69,10 @@ def generate_arm(
             gmsh.model.addPhysicalGroup(2, faces[name], name=name)
         gmsh.model.addPhysicalGroup(3, [body], name="lower_arm")
         mass_props = {"volume": gmsh.model.occ.getMass(3, body)}
-        h_spot = h_fine if refine else h
+        # each spot's size (refinement.spot_size_ratios, else the one size_ratio)
+        h_spot = spot_sizes(arm, h, len(spots)) if refine else h
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
-        gmsh.option.setNumber("Mesh.MeshSizeMin", min(h / 4, h_spot))
+        gmsh.option.setNumber("Mesh.MeshSizeMin", min(h / 4, float(np.min(h_spot))))
         gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
         # the curves' node spacing integrates the size field to a relative 1e-6 (gmsh's default
         # 1e-9 took 25 of the shipped arm's 48 s of generation: the hot spots' field, a distance
@@ -83,13 +85,14 @@ def generate_arm(
                 set_hot_spot_field(
                     gmsh,
                     body,
-                    np.atleast_2d(arm.quantity("refinement.spots", "m")),
+                    spots,
                     arm.quantity("refinement.radius", "m", positive=True),
                     h_spot,
                     h,
                     arm.quantity("refinement.grow", "m", positive=True),
                     interface_faces,
                     thin_walls(gmsh, body, arm, frame, features, faces, h),
+                    spot_balls(arm, len(spots)),
                 )
             )
         # MeshAdapt surfaces (1), not Frontal-Delaunay (6): on the narrow fillet strips (5 mm wide,

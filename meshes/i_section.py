@@ -235,7 +235,26 @@ def build_i_section_arm(gmsh, vehicle: Params, arm: Params) -> tuple[int, ArmFra
     # the bore runs past the boss's ends (10 mm unless damper_mount.overrun says): on a land
     # taller than twice the bore's bottom it cuts a channel there, whose end is a notch
     run = q("damper_mount.overrun") if arm.has("damper_mount.overrun") else 0.01
-    bores["damper_mount"] = (c - run * ex, (2 * half_dm + 2 * run) * ex, q("damper_mount.bore") / 2)
+    r_bore = q("damper_mount.bore") / 2
+    # or (damper_mount.relief) the bore is cut along the boss alone, and at each end a sphere of
+    # that radius, larger than the bore's, centred on the axis in the end face, relieves the
+    # land: the bore dips below the land's face (the axis is the clearance, 3.9 mm, above it:
+    # meshes/arm_checks.py), and a channel cut square there ends in a re-entrant edge across it
+    # with the damper interface's (rigid) rim along it, whose corners on the foot fillet were
+    # the FVM's critical spot and did not converge; a channel with a ball end left the rim on
+    # the smooth channel, no better (docs/validation.md). The sphere meets the bore, the end
+    # face, the foot fillet and the land each in a convex edge, the rim inside the bore, clear
+    # of the land by the sphere's radius
+    reliefs = []
+    if arm.has("damper_mount.relief"):  # not with overrun (meshes/arm_checks.py)
+        run = 0.0
+        for end in (c, c + 2 * half_dm * ex):
+            ball = occ.addSphere(*end, q("damper_mount.relief"))
+            # its poles on the bore's axis, in the bore and in the air (a pole on the land's
+            # cut, the relief's floor, left gmsh a 1D mesh that was no closed loop)
+            occ.rotate([(3, ball)], *end, 0, 1, 0, math.pi / 2)
+            reliefs.append(ball)
+    bores["damper_mount"] = (c - run * ex, (2 * half_dm + 2 * run) * ex, r_bore)
     lands.append((d_l[:2], math.hypot(half_dm, r_dm) + margin_dm))
     r_pad = q("bumpstop_pad.diameter") / 2
     # the pad's column stands square on the arm's plane, its top cut flat at the hardpoint,
@@ -318,6 +337,7 @@ def build_i_section_arm(gmsh, vehicle: Params, arm: Params) -> tuple[int, ArmFra
                 start = p0 + lo * a
                 occ.translate([(3, t)], start[0], start[1], 0.0)
                 tools.append((3, t))
+    tools += [(3, t) for t in reliefs]  # the damper bore's reliefs, if any
     if tools:
         cut, _ = occ.cut([(3, body)], tools)
         if len(cut) != 1:

@@ -11,7 +11,10 @@ inside that ball: per spot,
     size = max(Threshold(Distance(curved faces near the spot)), Ball(spot)),
 
 each growing linearly from ``size`` to the global size ``h`` over ``grow``; the arm's field is
-the minimum over the spots. Plane faces are left out of the distance (gmsh samples a face's
+the minimum over the spots. A spot may have its own size (``refinement.spot_size_ratios``, so
+that the spots that need it are finer without refining the others) and a ball of its own
+meshed at its size throughout, plane faces too (``refinement.spot_ball_radii``: a peak on a
+plane face away from the curved faces). Plane faces are left out of the distance (gmsh samples a face's
 distance on a parametric grid, too coarse on the arm's large plane faces); the elements on a
 plane face next to a refined fillet are graded by their distance to it.
 
@@ -78,17 +81,25 @@ def set_hot_spot_field(
     grow: float,
     exclude: set[int] = frozenset(),
     walls: tuple = (),
+    balls: np.ndarray | None = None,
 ) -> dict:
     """Install the background size field (see the module doc); all lengths in m.
 
-    spots: (k, 3) hot-spot centres in the model's axes; walls: (faces, size, grow) per thin wall
-    (:func:`thin_walls`), none by default. Returns what was refined: the number of spots and of
-    their faces (and, with walls, of the walls' faces). Deterministic (the faces are taken in tag
-    order).
+    spots: (k, 3) hot-spot centres in the model's axes; size: the spots' element size, one for
+    all or (k,) one per spot (:func:`meshes.arm_checks.spot_sizes`); walls: (faces, size, grow)
+    per thin wall (:func:`thin_walls`), none by default; balls: (k,) radii of a ball round each
+    spot meshed at its size throughout, plane faces too (0: none; a peak on a plane face, away
+    from the curved faces that grade the elements next to it), none by default. Returns what
+    was refined: the number of spots and of their faces (and, with walls, of the walls' faces,
+    with balls, of the balls). Deterministic (the faces are taken in tag order).
     """
     field = gmsh.model.mesh.field
-    per_spot, n_faces = [], 0
-    for c in np.atleast_2d(spots):
+    per_spot, n_faces, n_balls = [], 0, 0
+    spots = np.atleast_2d(spots)
+    sizes = np.broadcast_to(np.asarray(size, float), len(spots))
+    for c, fine, solid in zip(
+        spots, sizes.tolist(), [0.0] * len(spots) if balls is None else balls
+    ):
         faces = hot_spot_faces(gmsh, body, c, radius, set(exclude))
         if not faces:
             raise RuntimeError(
@@ -96,17 +107,14 @@ def set_hot_spot_field(
                 f"hot spot {np.round(c * 1e3, 1).tolist()} mm"
             )
         n_faces += len(faces)
-        t = _graded(field, faces, size, h, grow)
-        b = field.add("Ball")
-        for key, v in zip(("XCenter", "YCenter", "ZCenter"), c):
-            field.setNumber(b, key, float(v))
-        field.setNumber(b, "Radius", radius)
-        field.setNumber(b, "Thickness", grow)
-        field.setNumber(b, "VIn", size)
-        field.setNumber(b, "VOut", h)
+        t = _graded(field, faces, fine, h, grow)
+        b = _ball(field, c, radius, fine, h, grow)
         m = field.add("Max")
         field.setNumbers(m, "FieldsList", [t, b])
         per_spot.append(m)
+        if solid > 0:
+            per_spot.append(_ball(field, c, float(solid), fine, h, grow))
+            n_balls += 1
     wall_faces = 0
     for faces, wall_size, wall_grow in walls:
         wall_faces += len(faces)
@@ -117,8 +125,22 @@ def set_hot_spot_field(
     # the field alone sets the size: no extension of boundary sizes, none from points/curvature
     gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
     gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-    refined = {"hot_spots": len(per_spot) - len(walls), "refined_faces": n_faces}
-    return {**refined, "wall_faces": wall_faces} if walls else refined
+    refined = {"hot_spots": len(spots), "refined_faces": n_faces}
+    if walls:
+        refined["wall_faces"] = wall_faces
+    return {**refined, "balls": n_balls} if balls is not None else refined
+
+
+def _ball(field, centre: np.ndarray, radius: float, size: float, h: float, grow: float) -> int:
+    """A Ball field: ``size`` within ``radius`` of ``centre``, growing to ``h`` over ``grow``."""
+    b = field.add("Ball")
+    for key, v in zip(("XCenter", "YCenter", "ZCenter"), centre):
+        field.setNumber(b, key, float(v))
+    field.setNumber(b, "Radius", radius)
+    field.setNumber(b, "Thickness", grow)
+    field.setNumber(b, "VIn", size)
+    field.setNumber(b, "VOut", h)
+    return b
 
 
 def _strip_faces(gmsh, body, frame, p0, p1, half_width: float, end: float, exclude) -> list[int]:

@@ -16,6 +16,9 @@ the file without it gives (the same volume to the last digit).
   inside the old groove's mouth becomes solid.
 - ``i_section.rear_groove_taper``: the rear leg's grooves run out over their own length: the
   floor at 1 mm from the web's face is reached later along the sloped end.
+- ``damper_mount.relief``: the damper's bore cut along the boss alone and a sphere of this
+  radius at each end, centred on the axis in the end face (points inside and outside it placed
+  by hand); without it, o2's solid to the last digit; bad radii refused (exit 2, one line).
 """
 
 from __future__ import annotations
@@ -181,3 +184,89 @@ def test_a_drop_below_the_legs_bottom_is_refused():
     check_arm_geometry(Params(_with("i_section", mount_drop=10), BASE))
     with pytest.raises(InputError, match="i_section.mount_drop"):
         check_arm_geometry(Params(_with("i_section", mount_drop=10.5), BASE))
+
+
+def _relief_probes(arm, hp, frame):
+    """Local points (m) near the damper boss's end (x = +half), in the plane of the bore's axis,
+    for a 9 mm relief centred there: (a) 4 mm past the end, 7 mm below the axis (3.1 mm below
+    the land's face), 8.06 mm from the centre; (b) 4 mm past, 8.5 mm below: 9.39 mm from it;
+    (c) 2 mm inside the boss, 8 mm below the axis (1 mm into the bore's wall): 8.25 mm."""
+    d = frame.local(hp.quantity("damper_mount", "m"))
+    end = d[0] + arm.quantity("damper_mount.length", "m") / 2
+    return [
+        np.array([end + 0.004, d[1], d[2] - 0.007]),
+        np.array([end + 0.004, d[1], d[2] - 0.0085]),
+        np.array([end - 0.002, d[1], d[2] - 0.008]),
+    ]
+
+
+def _relief(mm: float) -> dict:
+    data = _with("damper_mount", relief=mm)
+    del data["damper_mount"]["overrun"]
+    return data
+
+
+def test_the_damper_bores_relief_is_a_sphere_where_stated():
+    """damper_mount.relief: at each end of the bore (cut along the boss alone) a sphere of that
+    radius centred on the axis in the end face; the 1 mm overrun's channel ends square."""
+    data = _base()
+    assert data["damper_mount"]["overrun"]["value"] == 1  # the square 1 mm channel
+    assert data["damper_mount"]["bore"]["value"] == 14
+    v0, inside0 = _solid(data, _relief_probes)
+    assert inside0 == [1, 1, 1]
+    v1, inside1 = _solid(_relief(9), _relief_probes)
+    assert inside1 == [0, 1, 0]
+    # by hand, per end: at least the sphere's cap below the land's face beyond the end face
+    # (the axis 3.88 mm above the face: cap height h = 9 - 3.88 mm, half of pi h^2 (3 R - h) / 3)
+    # less the 1 mm channel's segment under the face (7 mm circle, chord 3.88 mm below the
+    # axis: 49 acos(3.88 / 7) - 3.88 sqrt(49 - 3.88^2) mm^2 x 1 mm); at most the whole sphere
+    R, h, d = 9.0, 9.0 - 3.88, 3.88
+    cap = math.pi * h**2 * (3 * R - h) / 6
+    channel = 49 * math.acos(d / 7) - d * math.sqrt(49 - d**2)
+    assert 2 * (cap - channel) * 1e-9 < v0 - v1 < 2 * (4 / 3) * math.pi * R**3 * 1e-9
+
+
+def test_without_a_relief_the_solid_is_unchanged_to_the_last_digit():
+    """The shipped aluminium candidate o2's solid without the key, as recorded at commit
+    66a859b (before damper_mount.relief existed): 2199.0503226369588 cm^3."""
+    with open("meshes/lower_arm_al_best.toml", "rb") as f:
+        data = tomllib.load(f)
+    assert "relief" not in data["damper_mount"]
+    volume, _ = _solid(data, lambda arm, hp, frame: [])
+    assert volume == 0.0021990503226369588
+
+
+@pytest.mark.parametrize(
+    "line, words",
+    [
+        ("relief = { value = -1,", ["damper_mount.relief", "positive"]),
+        ("relief = { value = 6,", ["damper_mount.relief", "between the bore's 7", "got '6 mm'"]),
+        ("relief = { value = 17,", ["damper_mount.relief", "the boss's 17 mm", "got '17 mm'"]),
+        ("relief = { value = 9,", ["damper_mount.relief", "no damper_mount.overrun"]),
+    ],
+)
+def test_a_bad_relief_is_refused_with_one_line_and_exit_2(tmp_path, capfd, line, words):
+    lines = open(BASE).read().splitlines()
+    if "overrun" not in words[1]:  # the overrun dropped unless the refusal is about it
+        lines = [ln for ln in lines if not ln.startswith("overrun = ")]
+    text = "\n".join(lines) + "\n"
+    add = f'[damper_mount]\n{line} unit = "mm", source = "chosen: test" }}\n'
+    assert_generate_refuses(tmp_path, capfd, text.replace("[damper_mount]\n", add), words)
+
+
+def assert_generate_refuses(tmp_path, capfd, arm_text: str, words: list[str]) -> None:
+    """``durability generate`` on the geometry file ``arm_text``: exit 2, one line on stderr
+    with each of ``words``, no mesh written."""
+    from pipeline.cli import main
+
+    (tmp_path / "arm.toml").write_text(arm_text)
+    out = tmp_path / "a.msh"
+    args = ["generate", "--config", str(tmp_path / "arm.toml"), "--hardpoints", "models/mpv.toml"]
+    try:
+        code = main(["--quiet", *args, "--out", str(out)])
+    except SystemExit as exc:
+        code = int(exc.code)
+    err = capfd.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and not out.exists(), err
+    for word in words:
+        assert word in err, (word, err)

@@ -441,6 +441,7 @@ LOWER_ARM_GEOMETRY = {
         "length": "Q:m",
         "overrun": "Q:m",
         "land_margin": "Q:m",
+        "relief": "Q:m",  # optional (I-section): the bore's spherical reliefs at the ends
     },
     "bumpstop_pad": {"diameter": "Q:m"},
     "mesh": {"size": "Q:m", "min_jacobian_ratio": "Q:1"},
@@ -449,6 +450,9 @@ LOWER_ARM_GEOMETRY = {
         "radius": "Q:m",
         "grow": "Q:m",
         "size_ratio": "Q:1",
+        # optional: one size ratio per spot (meshes/refine.py spot_sizes)
+        "spot_size_ratios": "Q:1:n",
+        "spot_ball_radii": "Q:m:n",  # optional: a ball at each spot's size (meshes/refine.py)
         # optional: thin walls' own sizes (meshes/refine.py thin_walls)
         "bore_size": "Q:m",
         "flange_size_ratio": "Q:1",
