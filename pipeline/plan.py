@@ -66,6 +66,7 @@ class RunConfig:
     load_cases: Path = LOAD_CASES  # the arm's strength cases (one static step each)
     arm_generator: Path | None = None  # geometry file: the arm's mesh is generated from it
     arm_hardpoints: Path | None = None  # vehicle file of the generator's hardpoints
+    arm_design: Path | None = None  # the arm's design record (the report's "The arm's design")
     scope: str = "full"  # "chain": mesh to fatigue only (no studies, no report)
     parts_file: Path = PARTS_FILE  # the arm's parts file (density, selectors, order)
     # a user's arm: corner interface -> mesh set, transform, tolerance (m), overlay (stages/place)
@@ -134,7 +135,7 @@ def load_run(path: str | Path = DEFAULT_RUN, root: Path = PROJECT_ROOT) -> RunCo
     # a file or generated from the arm generator's geometry file
     optional = {
         k: _path(p, k, root)
-        for k in ("materials", "load_cases", "arm_generator", "arm_hardpoints")
+        for k in ("materials", "load_cases", "arm_generator", "arm_hardpoints", "arm_design")
         if p.has(k)
     }
     part = p.text("part") if p.has("part") else ""
@@ -834,6 +835,8 @@ def report_inputs(run: RunConfig, a: Artifacts) -> tuple[Path, ...]:
     simulate, stress, rainflow, fatigue) start before the paper studies and the pictures, which
     then fill the second core instead of leaving the chains' last steps alone at the end."""
     files: list[Path] = [run.file, run.mission, PUBLISHED_LEVELS]
+    if run.arm_design is not None:  # its text, and its geometry for the damper's clearance
+        files.append(run.arm_design)
     for m in run.models:
         files += [x for s in run.stations(m) for x in (a.damage(m, s), a.damage_summary(m, s))]
         files += [a.sim(m, e) for e in run.events]

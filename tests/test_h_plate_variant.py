@@ -24,8 +24,9 @@ def _lines(run_file: Path, build: Path) -> dict[str, str]:
 
 
 def test_the_variants_run_is_the_default_run_on_the_h_plate_mesh(tmp_path):
-    """The same steps with the same command lines, but the mesh step's input and the report's
-    run file (nothing run)."""
+    """The same steps with the same command lines, but the mesh step's input, the arm's
+    material (the H-plate's steel; reduce's --material, which the flex artifact carries on to
+    the static and fatigue steps) and the report's run file (nothing run)."""
     run = load_run(RUNS / "h-plate-arm.toml")
     assert run.mesh_file == H_PLATE.with_suffix(".msh") and run.arm_generator is None
     default = _lines(RUNS / "default.toml", tmp_path)
@@ -38,6 +39,11 @@ def test_the_variants_run_is_the_default_run_on_the_h_plate_mesh(tmp_path):
     report = default.pop("report").replace("default.toml", "h-plate-arm.toml")
     assert variant.pop("report") == report
     del variant["mesh"], default["mesh"]
+    shipped_material = f"--material {load_run(RUNS / 'default.toml').options['reduce']['material']} "
+    assert default["reduce"].count(shipped_material) == 1
+    assert variant.pop("reduce") == default.pop("reduce").replace(
+        shipped_material, "--material steel "
+    )
     # an option of the default run's (models/runs/default.toml) belongs in the variant's too
     assert variant == default
 

@@ -74,6 +74,7 @@ SHIPPED = {
     "models/mpv.toml": schemas.VEHICLE,
     "meshes/lower_arm*.toml": schemas.LOWER_ARM_GEOMETRY,  # the shipped arm and its variants
     "meshes/rigid_parts.toml": schemas.RIGID_PARTS_GEOMETRY,
+    "meshes/arm_design.toml": schemas.ARM_DESIGN,  # the shipped arm's design record
 }
 
 

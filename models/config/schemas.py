@@ -220,6 +220,7 @@ RUN = {
     "load_cases": "str",  # the arm's strength cases (default models/load_cases.toml)
     "arm_generator": "str",
     "arm_hardpoints": "str",
+    "arm_design": "str",  # the arm's design record (ARM_DESIGN), for the report
     "scope": "str:full|chain",
     # a user's arm (pipeline/plan.py, stages/place.py): the parts file of its mesh step (its
     # interface selectors), and how its interfaces map onto the lower-arm hardpoints
@@ -247,6 +248,20 @@ SELECTOR = OneOf(
         "sphere": {"centre": XYZ, "radius": "Q:m"},
     },
 )
+# the shipped arm's design record (pipeline/stage_artifacts/arm_design.py): the design loop that
+# found it, the constraints it met (the optimiser's --subject-to grammar), the one expected to
+# bind and why; the geometry file and hardpoints give the arm's packaging (arm.damper_clearance)
+ARM_DESIGN = {
+    "study": "str",
+    "objective": "str",  # what the loop minimised, with its bound ('arm.mass <= 6.0')
+    "geometry": "str",
+    "hardpoints": "str",
+    "found": "str",
+    "constraints": "str[]",
+    "binding": "str",
+    "why": "str",
+}
+
 PARTS = {
     "*": {
         "interfaces": "str",
@@ -460,6 +475,8 @@ LOWER_ARM_GEOMETRY = {
     },
     # the generator's second family (meshes/i_section.py): family = "i_section" and this table
     "family": "str:h_plate|i_section",
+    # optional: the arm's material in models/materials.toml (meshes/parts.toml's; default steel)
+    "material": "str",
     "i_section": {
         k: "Q:m"
         for k in (

@@ -19,7 +19,7 @@ import shutil
 import tempfile
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 
@@ -28,6 +28,7 @@ from pipeline.artifacts import read_npz, write_bytes, write_json
 from pipeline.campaign.graph import CasePlan, Graph
 from pipeline.campaign.study import Study
 from pipeline.plan import Artifacts
+from stages.report.summary_keys import summary_value
 
 # what a campaign writes in its folder (the design loop's two last), each a file
 OUTPUT_FILES = ("results.csv", "campaign.json", "index.html", "history.csv", "optimise.json")
@@ -80,15 +81,6 @@ def case_summary(plan: CasePlan) -> dict | None:
     return summary
 
 
-def _dig(tree: Any, key: str) -> Any:
-    node = tree
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
-
-
 def case_outputs(plan: CasePlan, keys: list[str]) -> dict[str, float]:
     """Each output key's value for one finished case (NaN where the summary has null)."""
     run = plan.run
@@ -116,14 +108,8 @@ def case_outputs(plan: CasePlan, keys: list[str]) -> dict[str, float]:
             out[k] = float(read_npz(a.flex, required=("mass",))["mass"])
         elif k == "arm.damper_clearance":
             out[k] = _damper_clearance(run)
-        elif parts[0] == "strength_cases" and parts[-1] == "utilisation":
-            case = _dig(summary, ".".join(parts[:-1]))  # max von Mises / allowable
-            out[k] = math.nan if case is None else case["max_von_mises"] / case["allowable"]
         else:
-            v = _dig(summary, k)
-            if v is not None and not isinstance(v, (int, float)):
-                raise InputError(plan.folder / "summary.json", k, "a number in the summary", v)
-            out[k] = math.nan if v is None else float(v)
+            out[k] = summary_value(summary, k, plan.folder / "summary.json")
     return out
 
 

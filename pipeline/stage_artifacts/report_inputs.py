@@ -22,6 +22,7 @@ from pipeline.artifacts import (
     read_provenance,
 )
 from pipeline.plan import Artifacts, RunConfig, default_plan
+from pipeline.stage_artifacts.arm_design import design_summary, load_design_record
 from pipeline.stage_artifacts.fatigue import read_fatigue
 from pipeline.stage_artifacts.report_data import run_load_levels, run_report_data
 from stages import study1, study2
@@ -32,6 +33,7 @@ from stages.report.durability import (
     ModelFatigue,
     RatioRange,
     ReportData,
+    summary_json,
 )
 from stages.report.load_levels import PUBLISHED as PUBLISHED_LEVELS
 from stages.static.strength import load_cases
@@ -115,8 +117,9 @@ def convergence_table(path: Path = CONVERGENCE) -> dict | None:
 def gather(run: RunConfig, build: Path) -> ReportData:
     """Every artifact the report shows of the run ``run`` in the build folder ``build``."""
     _check_present(run, build)
+    design = None if run.arm_design is None else load_design_record(run.arm_design)
     a = Artifacts(build, run)
-    flex = read_npz(a.flex, required=("nodes", "surface_triangles"))
+    flex = read_npz(a.flex, required=("nodes", "surface_triangles", "mass"))
     fatigue = {m: read_fatigue(a, m, run.events) for m in run.models}
     stations = station_fatigue(run, a)
     mission = dict(next(iter(fatigue.values())).summary.get("mission", {}))
@@ -162,7 +165,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
     inputs = input_files(run)
     tyre_file = _tyre_file(run)
     yield_strength = yield_strength_of(run)
-    return run_report_data(
+    data = run_report_data(
         run,
         mission,
         fatigue,
@@ -186,6 +189,11 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         load_levels=run_load_levels(run, a),
         stations=stations,
     )
+    if design is not None:  # judged on the summary the report writes
+        data.arm_design = design_summary(
+            design, summary_json(data), float(flex["mass"]), a.summary
+        )
+    return data
 
 
 def input_files(run: RunConfig) -> list[tuple[str, Path]]:
@@ -206,6 +214,8 @@ def input_files(run: RunConfig) -> list[tuple[str, Path]]:
         ("materials", run.materials),
         ("published load levels", PUBLISHED_LEVELS),
     ]
+    if run.arm_design is not None:
+        inputs.append(("arm design record", run.arm_design))
     inputs += [(f"event {e}", run.event_file(e)) for e in run.events]
     tyre_file = _tyre_file(run)
     if tyre_file is not None:

@@ -19,6 +19,7 @@ import numpy as np
 
 from models.runtime.progress import bar
 from models.vehicle.magic_formula import MagicFormula
+from stages.report.arm_design import arm_design_section
 from stages.report.figures import (
     damage_per_event_figure,
     interface_forces_figure,
@@ -102,6 +103,9 @@ class ReportData:
     # model -> {station: its fatigue}: the arm assessed beside fr (the full vehicle's fl when
     # the run asks, stages/report/stations.py); every other field is fr's
     stations: dict[str, dict[str, ModelFatigue]] = field(default_factory=dict)
+    # summary.json arm_design: the shipped arm's design record judged on this run (the run file's
+    # arm_design, pipeline/stage_artifacts/arm_design.py; None without one)
+    arm_design: dict | None = None
 
     @cached_property
     def pseudo_damage(self) -> dict | None:
@@ -462,6 +466,8 @@ def write_report(data: ReportData, out_dir: Path) -> str:
     verdict = verdict_section(data.fatigue, data.strength_cases, data.stations)
     if verdict is not None:
         sections.append(verdict)
+    if data.arm_design is not None:  # what the design loop found, and what binds
+        sections.append(arm_design_section(data.arm_design))
 
     # -- the answer: damage and life, QVM against FVM -----------------------------------------
     damage_png = "damage-per-event.png"
@@ -718,6 +724,8 @@ def summary_json(data: ReportData) -> dict:
         out["strength_cases"] = data.strength_cases
     if data.arm_checks is not None:  # the shipped arm's static checks (none for a user's arm)
         out["arm_checks"] = data.arm_checks
+    if data.arm_design is not None:  # the shipped arm's design constraints on this run
+        out["arm_design"] = data.arm_design
     return _finite(out)
 
 
