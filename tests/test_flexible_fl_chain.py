@@ -90,9 +90,10 @@ SHORT = {"speed-bumps": 0.8, "pothole-road-speed": 0.6}
 # node): measured 2.2e-7 for both on 2026-12-24 (the modal coordinates' mirror error, 3e-7 of
 # their peak, tests/test_flexible_fl.py, through a damage parameter's slope)
 SYMMETRIC_TOLERANCE = 1e-6
-# fr's damage over fl's on the pothole under the right wheels: measured 4.6e11 (fl's arm peaks
-# at 33 MPa, fr's at 362 MPa, on 2026-12-24); the bound two and a half decades below
-ASYMMETRIC_RATIO = 1e9
+# fr's damage over fl's on the pothole under the right wheels: measured 4.5e7 on the aluminium
+# arm (2026-12-25; the H-plate's 4.6e11, fl's arm peaking at 33 MPa and fr's at 362 MPa, on
+# 2026-12-24); the bound two and a half decades below
+ASYMMETRIC_RATIO = 1e5
 
 
 def _run_file(tmp: Path, event: str) -> Path:
@@ -190,7 +191,8 @@ def test_fr_damage_exceeds_fl_on_the_pothole_under_the_right_wheels(chains):
     d_fr, d_fl = f["fr"].summary["damage"], f["fl"].summary["damage"]
     assert d_fr > ASYMMETRIC_RATIO * d_fl
     peak = {st: x.summary["critical_max_equivalent_stress_Pa"] for st, x in f.items()}
-    assert peak["fr"] > 5 * peak["fl"]  # measured 10.9
+    # measured 2.47 on the aluminium arm (60.2 against 24.4 MPa, 2026-12-25; the H-plate 10.9)
+    assert peak["fr"] > 2 * peak["fl"]
 
 
 def _report_data(run, fatigue: dict, stations: dict) -> ReportData:

@@ -87,7 +87,7 @@ def test_channels_within_4e_4_of_their_range(runs):
     assert worst[0] < 4e-4, worst  # measured 2.5e-4 (arm.ball_joint.force); over 1 s 2.0e-4
 
 
-def test_surface_stress_within_2e_3_of_the_peak_range(runs):
+def test_surface_stress_within_8e_3_of_the_peak_range(runs):
     """sigma(node, t) = S[node] q(t) with each basis's own stress modes (Exudyn's recovery)."""
     (f0, c0), (f1, c1) = runs["normal"], runs["mta"]
     surface = np.asarray(f0["surface_nodes"])
@@ -98,8 +98,9 @@ def test_surface_stress_within_2e_3_of_the_peak_range(runs):
         v0 = _von_mises(s0)
         worst = max(worst, float(np.abs(_von_mises(s1) - v0).max()))
         peak_range = max(peak_range, float(np.ptp(v0, axis=0).max()))
-    assert peak_range > 100e6  # the block loads the arm (measured 190 MPa; 224 MPa over 1 s)
-    assert worst < 2e-3 * peak_range, (
-        worst,
-        peak_range,
-    )  # measured 1.3e-3 of 190 MPa; over 1 s 1.1e-3
+    # the block loads the arm: measured 34.8 MPa on the aluminium arm (25 Dec 2026; the H-plate
+    # 190 MPa, 224 MPa over 1 s)
+    assert peak_range > 20e6
+    # measured 5.4e-3 of 34.8 MPa (0.19 MPa) on the aluminium arm; the H-plate's 1.3e-3 of
+    # 190 MPa (0.25 MPa) was the same difference in MPa over a larger range
+    assert worst < 8e-3 * peak_range, (worst, peak_range)

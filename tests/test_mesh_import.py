@@ -424,6 +424,14 @@ def test_flexible_stl_is_tetrahedralised(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # the shipped arm
 
+# The shipped arm's node budget: its mesh feeds the reduction, the stress recovery at every
+# surface node and the static cases of the default run, which must stay under 3 minutes on
+# 2 cores from an empty build (docs/benchmarks.md); the flexible body's solve does not grow with
+# the nodes (its FFRF terms go with the modes' count). Chosen: 60 000, above the aluminium arm's
+# 55 657 (25 Dec 2026: 12.5 mm bulk, 1.25 mm hot spots; a 15 mm bulk within 45 000 read jounce-3g,
+# its binding case, 8.3 % low, docs/validation.md).
+NODE_BUDGET = 60_000
+
 
 @pytest.fixture(scope="module")
 def arm(tmp_path_factory):
@@ -433,13 +441,12 @@ def arm(tmp_path_factory):
 
 
 def test_shipped_arm_imports(arm):
-    """One Tet10 body of at most 45k nodes (refined at its hot spots only: the default run's node
-    budget) whose volume is the generated solid's (meshes/parts.toml ``cad_volume``, OpenCASCADE's
+    """One Tet10 body within the node budget (refined at its hot spots only: NODE_BUDGET) whose volume is the generated solid's (meshes/parts.toml ``cad_volume``, OpenCASCADE's
     volume of the CAD solid, written with the mesh by ``make meshes``) within 1 % (measured 24 Dec
     2026: the H-plate arm's Tet10 0.60 % more, an I-section's 0.66 %), its interfaces in the
     contract's order with the front bushing (the floating frame) first."""
     assert str(arm["element_type"]) == "tet10"
-    assert len(arm["nodes"]) <= 45_000
+    assert len(arm["nodes"]) <= NODE_BUDGET
     cad = Params.load(PARTS).quantity("lower_arm.cad_volume", "m^3", positive=True)
     assert float(arm["volume"]) == pytest.approx(cad, rel=0.01)
     names = list(arm["interface_names"])

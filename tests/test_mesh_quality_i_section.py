@@ -1,8 +1,8 @@
 """The I-section arm's mesh passes the shipped arm's mesh checks (issue 21 item 6's shipping
 blockers): ``meshes/lower_arm_i_section_light_best.toml`` generated here at its own mesh settings
 (about 60 s on 2 cores) has its bores' nodes on their CAD cylinders (tests/test_mesh_import.py's
-20 um), at most 0.5 % slivers (quality below 0.05) and none below 0.004, at most the 45 000 nodes
-of the shipped arm's budget, and its thin rear flanges meshed at their own size.
+20 um), at most 0.5 % slivers (quality below 0.05) and none below 0.004, within the shipped
+arm's node budget (tests/test_mesh_import.py NODE_BUDGET), and its thin rear flanges meshed at their own size.
 
 Before (the loop's 12 mm mesh, 24 Dec 2026): 15 bore nodes up to 0.83 mm off (the mid nodes of
 flat elements lying on the bores, folded by the bore's curvature, straightened onto chords),
@@ -83,12 +83,12 @@ def test_the_shipped_arms_bore_and_sliver_checks_pass(arm):
     and the ball-joint seat's nodes within 20 um of their cylinders (measured 0.0 um; the loop's
     12 mm mesh 0.83 mm; its bore sizes are the shipped file's, which that test reads), the pad's
     face level; at most 0.5 % slivers, none below 0.004 (measured 42 of 21 997, 0.19 %, min 0.033;
-    the loop's mesh 0.60 %); at most 45 000 nodes (measured 42 323)."""
+    the loop's mesh 0.60 %); within the shipped arm's node budget (measured 42 323)."""
     mine = Params.load(GEOMETRY, schemas.LOWER_ARM_GEOMETRY)
     shipped = Params.load(mesh_import_tests.ARM_GEOMETRY)
     for name in ("front_bushing", "rear_bushing", "ball_joint"):
         assert mine.quantity(f"{name}.bore", "m") == shipped.quantity(f"{name}.bore", "m")
-    assert len(arm["nodes"]) <= 45_000
+    assert len(arm["nodes"]) <= mesh_import_tests.NODE_BUDGET
     mesh_import_tests.test_shipped_arm_bores_on_their_hardpoints(arm)
     mesh_import_tests.test_shipped_arm_has_no_bad_slivers(arm)
 

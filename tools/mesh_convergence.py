@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from meshes.generate import ARM_PARAMS, VEHICLE, generate_arm
+from meshes.generate import ARM_PARAMS, VEHICLE, arm_material, generate_arm
 from models.config import schemas
 from models.config.params import Params
 from models.fe.stress_tensor import traction_residual
@@ -179,9 +179,14 @@ def study(out: Path = OUT, build: Path = PROJECT_ROOT / "build") -> dict:
     radius = arm.quantity("refinement.radius", "m")
     ratio = arm.number("refinement.size_ratio")
     h = arm.quantity("mesh.size", "m")
-    steel = Params.load(HERE.parent / "models" / "materials.toml").section("steel")
+    # the arm's own material (its geometry file's, as meshes/parts.toml says): the jounce case's
+    # stresses do not depend on E with both eyes clamped, but the ball joint's stiffness and the
+    # peak state on the bushings' springs do
+    elastic = Params.load(HERE.parent / "models" / "materials.toml").section(arm_material(arm))
     material = Material(
-        E=steel.quantity("E", "Pa"), nu=steel.number("nu"), rho=steel.quantity("rho", "kg/m^3")
+        E=elastic.quantity("E", "Pa"),
+        nu=elastic.number("nu"),
+        rho=elastic.quantity("rho", "kg/m^3"),
     )
     case = jounce_case(vehicle)
     fixed = ["front_bushing", "rear_bushing"]
