@@ -39,7 +39,9 @@ def test_the_variants_run_is_the_default_run_on_the_h_plate_mesh(tmp_path):
     report = default.pop("report").replace("default.toml", "h-plate-arm.toml")
     assert variant.pop("report") == report
     del variant["mesh"], default["mesh"]
-    shipped_material = f"--material {load_run(RUNS / 'default.toml').options['reduce']['material']} "
+    shipped_material = (
+        f"--material {load_run(RUNS / 'default.toml').options['reduce']['material']} "
+    )
     assert default["reduce"].count(shipped_material) == 1
     assert variant.pop("reduce") == default.pop("reduce").replace(
         shipped_material, "--material steel "

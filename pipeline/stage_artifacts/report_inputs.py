@@ -190,9 +190,7 @@ def gather(run: RunConfig, build: Path) -> ReportData:
         stations=stations,
     )
     if design is not None:  # judged on the summary the report writes
-        data.arm_design = design_summary(
-            design, summary_json(data), float(flex["mass"]), a.summary
-        )
+        data.arm_design = design_summary(design, summary_json(data), float(flex["mass"]), a.summary)
     return data
 
 
