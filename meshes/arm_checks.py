@@ -34,7 +34,14 @@ _OPTIONAL = (
 # the bosses' optional lengths: the damper bore's run past the boss's ends (meshes/i_section.py;
 # 10 mm if absent), the damper mount's land round the boss
 # (section.boss_clearance if absent)
-_OPTIONAL_BOSS = ("damper_mount.overrun", "damper_mount.land_margin", "damper_mount.relief")
+# the pad land's own fillet where it meets the front leg (meshes/i_section.py; the boss
+# fillet if absent)
+_OPTIONAL_BOSS = (
+    "damper_mount.overrun",
+    "damper_mount.land_margin",
+    "damper_mount.relief",
+    "bumpstop_pad.land_fillet",
+)
 # every length each family's solid is built from (meshes/arm.py, meshes/i_section.py)
 _SOLID = {
     "h_plate": [f"section.{k}" for k in LOWER_ARM_GEOMETRY["section"]],
@@ -164,10 +171,33 @@ def check_arm_geometry(arm: Params, size: float | None = None) -> tuple[float, f
                 f"a radius between the bore's {r_bore * 1e3:g} and the boss's {r_out * 1e3:g} mm",
                 f"{arm.quantity('damper_mount.relief', 'm') * 1e3:g} mm",
             )
+    if arm.has("bumpstop_pad.land_fillet"):
+        _pad_land_fillet(arm)
     n_spots = len(np.atleast_2d(arm.quantity("refinement.spots", "m")))
     spot_sizes(arm, h, n_spots)
     spot_balls(arm, n_spots)
     return h, h_spot
+
+
+def _pad_land_fillet(arm: Params) -> None:
+    """``bumpstop_pad.land_fillet`` (I-section only): at least the boss fillet, and less than
+    i_section.pad_groove_clearance, else an InputError: the fillet's circle touches the land's
+    (radius r) and the leg's side, so its run along the side ends within r + the fillet's radius
+    of the pad's axis, short of where the grooves may start (r + the clearance)."""
+    field = "bumpstop_pad.land_fillet"
+    if family(arm) != "i_section":
+        raise InputError(arm.file, field, "no such key in the h_plate family (I-section only)")
+    r, fillet = arm.quantity(field, "m"), arm.quantity("section.boss_fillet", "m")
+    gap_field = "i_section.pad_groove_clearance"
+    gap = arm.quantity(gap_field, "m") if arm.has(gap_field) else 0.0
+    if not fillet <= r < gap:
+        raise InputError(
+            arm.file,
+            field,
+            f"a radius from section.boss_fillet's {fillet * 1e3:g} mm to below "
+            f"{gap_field}'s {gap * 1e3:g} mm",
+            f"{r * 1e3:g} mm",
+        )
 
 
 def _per_spot(arm, field: str, unit: str, n_spots: int, **sign) -> np.ndarray:

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from meshes.arm import ArmFrame, bored_and_placed
-from meshes.fillets import fillet_concave
+from meshes.fillets import concave_sharp_edges, fillet_concave, midpoint
 from meshes.sketch import disk
 from models.config.params import Params
 
@@ -107,6 +107,22 @@ def _flared_boss(gmsh, d: np.ndarray, r: float, half: float, z_face: float, fill
     solid = occ.fuse([(3, cyl)], [(3, pedestal), (3, plate)])[0][0][1]
     solid = fillet_concave(gmsh, solid, fillet)
     return _above(occ, solid, z_face)
+
+
+def _round_land_corners(gmsh, prism: int, centre: np.ndarray, r_land: float, radius: float) -> int:
+    """The blank's prism ``prism`` with its vertical re-entrant edges on the round land of
+    radius ``r_land`` (m) about ``centre`` (plan, m) filleted at ``radius`` (m), in one call:
+    straight edges through a prism, OpenCASCADE's easy case, before the blank's other fillets."""
+    occ = gmsh.model.occ
+    occ.synchronize()
+    edges = [
+        c
+        for c in concave_sharp_edges(gmsh, prism)
+        if abs(np.linalg.norm(midpoint(gmsh, c)[:2] - centre) - r_land) < 1e-6
+    ]
+    if not edges:
+        raise RuntimeError("generator: no re-entrant edge where the pad's land meets the leg")
+    return occ.fillet([prism], edges, [radius])[0][1]
 
 
 def _above(occ, solid: int, z_face: float) -> int:
@@ -274,6 +290,15 @@ def build_i_section_arm(gmsh, vehicle: Params, arm: Params) -> tuple[int, ArmFra
     # moment, and its grooves end where the moment is lower (docs/validation.md)
     pad_gap = opt("i_section.pad_groove_clearance")
     lands.append((pad_foot, r_pad_land + pad_gap))
+    # the pad's land may meet the front leg's sides in its own, larger fillet
+    # (bumpstop_pad.land_fillet: jounce-3g's peak sits there, on the leg's top face)
+    land_fillet = opt("bumpstop_pad.land_fillet")
+
+    def legs_prism(faces: list[int], height: float) -> int:
+        prism = _prism(occ, faces, height)
+        if land_fillet:
+            prism = _round_land_corners(gmsh, prism, pad_foot, r_pad_land, land_fillet)
+        return prism
 
     # the blank: the members' strips and the lands round the hub, the damper and the pad; if
     # the legs stand taller than the mount, the legs' plan (legs, hub, pad) and the mount's
@@ -293,7 +318,7 @@ def build_i_section_arm(gmsh, vehicle: Params, arm: Params) -> tuple[int, ArmFra
 
     if HL == H:  # one plan, one prism
         faces = strips(-H / 2, slice(3)) + lands_of_legs(-H / 2) + mount_land(-H / 2)
-        blanks = [_prism(occ, faces, H)]
+        blanks = [legs_prism(faces, H)]
     else:
         # the bridge steps down to the mount's height within its own width, three fillets
         # short of the damper's land (a step onto the rear leg's side, a loop of re-entrant
@@ -301,7 +326,7 @@ def build_i_section_arm(gmsh, vehicle: Params, arm: Params) -> tuple[int, ArmFra
         # it meets the pad's land at the mount's height
         step = np.array([d_l[0] - half_dm - margin_dm - 3 * fillet, d_l[1]])
         tall = [_strip(occ, br, step, bridge_w, -HL / 2)]
-        legs = _prism(occ, strips(-HL / 2, slice(2)) + lands_of_legs(-HL / 2) + tall, HL)
+        legs = legs_prism(strips(-HL / 2, slice(2)) + lands_of_legs(-HL / 2) + tall, HL)
         low = [_strip(occ, step, bf, bridge_w, -H / 2 - drop)]
         blanks = [legs, _prism(occ, low + mount_land(-H / 2 - drop), H + drop)]
     fused, _ = occ.fuse([(3, blanks[0])], [(3, s) for s in blanks[1:] + solids])

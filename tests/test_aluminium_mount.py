@@ -19,6 +19,10 @@ the file without it gives (the same volume to the last digit).
 - ``damper_mount.relief``: the damper's bore cut along the boss alone and a sphere of this
   radius at each end, centred on the axis in the end face (points inside and outside it placed
   by hand); without it, o2's solid to the last digit; bad radii refused (exit 2, one line).
+- ``bumpstop_pad.land_fillet``: the pad's land meets the front leg's side in a fillet of this
+  radius (the boss fillet's 3 mm without it): a point in that corner's crevice air at 3 mm and
+  solid at 15 mm, the volume added within the hand area of one and of both corners times the
+  legs' height; bad radii refused (exit 2, one line).
 """
 
 from __future__ import annotations
@@ -270,3 +274,122 @@ def assert_generate_refuses(tmp_path, capfd, arm_text: str, words: list[str]) ->
     assert code == 2 and err.count("\n") == 1 and not out.exists(), err
     for word in words:
         assert word in err, (word, err)
+
+
+SHIP = "meshes/lower_arm_al_ship.toml"
+
+
+def _ship(land_fillet_mm: float | None) -> dict:
+    """The shipping candidate's geometry with ``bumpstop_pad.land_fillet`` set (None: absent)."""
+    with open(SHIP, "rb") as f:
+        data = tomllib.load(f)
+    data["bumpstop_pad"].pop("land_fillet", None)
+    if land_fillet_mm is not None:
+        data["bumpstop_pad"]["land_fillet"] = {"value": land_fillet_mm, "unit": "mm", "source": "x"}
+    return data
+
+
+def _land_corner(arm, hp, frame):
+    """The pad's land's corner towards the front eye, by hand, in the plane: (the foot of the
+    pad's axis on the front leg's side, the unit vector along the side towards the front eye,
+    the unit normal out of the leg, how far the axis stands outside the side (m), the land's
+    radius: the pad's radius + section.boss_clearance + section.boss_fillet)."""
+    f, b = (
+        frame.local(hp.quantity("front_pivot", "m"))[:2],
+        frame.local(hp.quantity("ball_joint", "m"))[:2],
+    )
+    p = frame.local(hp.quantity("bumpstop_pad", "m"))[:2]
+    a = (b - f) / np.linalg.norm(b - f)
+    perp = np.array([-a[1], a[0]])
+    s = float(perp @ (p - f))  # the pad's axis off the leg's axis
+    half = arm.quantity("i_section.flange", "m") / 2
+    out = math.copysign(1.0, s) * perp
+    r = sum(arm.quantity(k, "m") for k in ("section.boss_clearance", "section.boss_fillet"))
+    r += arm.quantity("bumpstop_pad.diameter", "m") / 2
+    delta = abs(s) - half
+    return p - delta * out, -a, out, delta, r
+
+
+def _fillet_centre(r: float, delta: float, R: float) -> np.ndarray:
+    """The centre (along, out; m) of a fillet of radius R touching the side (out = 0) and,
+    outside it, the land's circle (radius r about (0, delta))."""
+    return np.array([math.sqrt((r + R) ** 2 - (R - delta) ** 2), R])
+
+
+def _fillet_area(r: float, delta: float, R: float) -> float:
+    """The plan area (m^2) a fillet of radius R adds in the land's corner: the quadrilateral
+    (land's centre, where the land's circle crosses the side, the fillet's tangent point on
+    the side, the fillet's centre) less the land's sector and the fillet's sector in it."""
+    centre, c = np.array([0.0, delta]), _fillet_centre(r, delta, R)
+    cross = np.array([math.sqrt(r**2 - delta**2), 0.0])
+    touch = np.array([c[0], 0.0])
+    quad = [centre, cross, touch, c]
+    area = 0.5 * abs(sum(np.cross(quad[i], quad[(i + 1) % 4]) for i in range(4)))
+    angle = lambda u, v: math.acos(u @ v / np.linalg.norm(u) / np.linalg.norm(v))  # noqa: E731
+    land = 0.5 * r**2 * angle(cross - centre, c - centre)
+    fillet = 0.5 * R**2 * angle(touch - c, centre - c)
+    return area - land - fillet
+
+
+def _land_probes(arm, hp, frame):
+    """Local points (m) at mid-height: 1 mm out of the front leg's side and 1 mm along it
+    beyond where the pad's land's circle crosses 1 mm out (in the crevice of the land's
+    corner), and beside the side beyond a 15 mm fillet's tangent point."""
+    foot, along, out, delta, r = _land_corner(arm, hp, frame)
+    x = math.sqrt(r**2 - (0.001 - delta) ** 2) + 0.001
+    beyond = _fillet_centre(r, delta, 0.015)[0] + 0.001
+    return [
+        np.array([*(foot + x * along + 0.001 * out), 0.0]),
+        np.array([*(foot + beyond * along + 0.001 * out), 0.0]),
+    ]
+
+
+def test_the_pad_lands_own_fillet_fills_its_corner_as_stated():
+    """bumpstop_pad.land_fillet: the pad's land meets the front leg's side in a fillet of
+    that radius instead of the boss fillet's 3 mm: the crevice point is air at 3 mm (by hand:
+    within 3 mm of that fillet's centre) and solid at 15 mm (beyond 15 mm of its centre);
+    past the 15 mm fillet's tangent point air in both. The volume added: the plan area each
+    corner gains (by hand, :func:`_fillet_area`) times the legs' height, for at least the corner
+    towards the front eye and at most both (the other stands partly in the bridge)."""
+    from meshes.arm import ArmFrame
+    from models.config import schemas
+    from models.config.params import Params
+
+    arm = Params(_ship(None), SHIP)
+    hp = Params.load("models/mpv.toml", schemas.VEHICLE).section("hardpoints.lower_arm")
+    frame = ArmFrame(*(hp.quantity(k, "m") for k in ("front_pivot", "rear_pivot", "ball_joint")))
+    _, _, _, delta, r = _land_corner(arm, hp, frame)
+    p = np.array([math.sqrt(r**2 - (0.001 - delta) ** 2) + 0.001, 0.001])
+    assert np.linalg.norm(p - _fillet_centre(r, delta, 0.003)) < 0.003
+    assert np.linalg.norm(p - _fillet_centre(r, delta, 0.015)) > 0.015
+    v0, inside0 = _solid(_ship(None), _land_probes)
+    v1, inside1 = _solid(_ship(15), _land_probes)
+    assert inside0 == [0, 0] and inside1 == [1, 0]
+    added = (_fillet_area(r, delta, 0.015) - _fillet_area(r, delta, 0.003)) * 0.058
+    assert 0.058 == arm.quantity("i_section.leg_height", "m")
+    assert added < v1 - v0 < 2 * added
+
+
+@pytest.mark.parametrize(
+    "value, words",
+    [
+        (-1, ["bumpstop_pad.land_fillet", "positive"]),
+        (2, ["bumpstop_pad.land_fillet", "from section.boss_fillet's 3 mm", "got '2 mm'"]),
+        (19, ["bumpstop_pad.land_fillet", "pad_groove_clearance's 18.6546 mm", "got '19 mm'"]),
+    ],
+)
+def test_a_bad_land_fillet_is_refused_with_one_line_and_exit_2(tmp_path, capfd, value, words):
+    text = open(SHIP).read()
+    lines = [ln for ln in text.splitlines() if not ln.startswith("land_fillet = ")]
+    add = f'[bumpstop_pad]\nland_fillet = {{ value = {value}, unit = "mm", source = "chosen: test" }}\n'
+    assert_generate_refuses(
+        tmp_path, capfd, "\n".join(lines).replace("[bumpstop_pad]\n", add) + "\n", words
+    )
+
+
+def test_a_land_fillet_on_the_h_plate_is_refused(tmp_path, capfd):
+    text = open("meshes/lower_arm_h_plate.toml").read()
+    add = '[bumpstop_pad]\nland_fillet = { value = 10, unit = "mm", source = "chosen: test" }\n'
+    assert "[bumpstop_pad]\n" in text
+    words = ["bumpstop_pad.land_fillet", "I-section only"]
+    assert_generate_refuses(tmp_path, capfd, text.replace("[bumpstop_pad]\n", add), words)

@@ -458,7 +458,8 @@ LOWER_ARM_GEOMETRY = {
         "land_margin": "Q:m",
         "relief": "Q:m",  # optional (I-section): the bore's spherical reliefs at the ends
     },
-    "bumpstop_pad": {"diameter": "Q:m"},
+    # land_fillet (optional, I-section): the radius where the pad's land meets the front leg
+    "bumpstop_pad": {"diameter": "Q:m", "land_fillet": "Q:m"},
     "mesh": {"size": "Q:m", "min_jacobian_ratio": "Q:1"},
     "refinement": {
         "spots": "Q:m:n,3",
