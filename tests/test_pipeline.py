@@ -161,7 +161,8 @@ def test_damage_equals_miner_sum_of_stored_cycles(chain):
     each node's stored stress gradient; the mission damage = sum of passes x damage per pass."""
     config, a, _ = chain
     materials = PACKAGE_DATA / "materials.toml"
-    material = fatigue_material(Params.load(materials), config.options["fatigue"]["material"])
+    # the arm's material: reduce's, which the flex artifact carries to the fatigue stage
+    material = fatigue_material(Params.load(materials), config.options["reduce"]["material"])
     prov = json.loads(a.damage("qvm").with_suffix(".json").read_text())["options"]
     assert prov["method"] == "strain-life" and prov["miner"] == "haibach"
     assert prov["mean_stress"] == "fkm"
